@@ -1,6 +1,7 @@
-// App: initialisation, the step sequence, state/health, logging helpers.
-// The stages live in app_bus.cpp (receive, commands, publication) and
-// app_plan.cpp (limits, decision, planning).
+// App: configuration checks, initialisation, the step sequence, the
+// receive stage and its commands, state and health. The stages' work lives
+// in the units (limits_tracker, mission_inputs, replan_decision,
+// route_session, route_sender, route_commands, bus_monitor, publisher).
 #include "firmware/app.hpp"
 
 #include "engine_monitor/performance_model.hpp"
@@ -133,108 +134,41 @@ InitStatus App::init(const AppConfig& cfg, std::span<hal::CanPort* const> ports,
   if (cfg_.planner.clearance_margin_m < cfg_.min_clearance_margin_m) {
     cfg_.planner.clearance_margin_m = cfg_.min_clearance_margin_m;
   }
+  hal::native::Codec codec;
   if (telemetry_.init(cfg_.telemetry) != engine_monitor::ConfigStatus::kOk ||
-      codec_.set_id_base(cfg_.telemetry.native.base_id) != hal::native::BaseStatus::kOk) {
+      codec.set_id_base(cfg_.telemetry.native.base_id) != hal::native::BaseStatus::kOk) {
     return InitStatus::kBadTelemetryConfig;
   }
-  const planner::PlanStatus ps = planner_.reset(cfg_.world, cfg_.planner);
+  const planner::PlanStatus ps = session_.init_planner(cfg_);
   if (ps != planner::PlanStatus::kNotStarted) {
     return ps == planner::PlanStatus::kInvalidWorld ? InitStatus::kBadWorld : InitStatus::kBadPlannerConfig;
   }
-  ports_ = {};
-  port_count_ = ports.size();
-  for (std::size_t i = 0; i < port_count_; ++i) {
-    ports_[i] = ports[i];
+  ports_ = PortSet{};
+  ports_.count = ports.size();
+  ports_.tx = cfg_.tx_port;
+  for (std::size_t i = 0; i < ports_.count; ++i) {
+    ports_.ports[i] = ports[i];
   }
-  log_ = log;
+  log_.configure(log, cfg_.log_min_interval_ns);
   reset_runtime();
   configured_ = true;
   return InitStatus::kOk;
 }
 
 void App::reset_runtime() noexcept {
-  limiter_.reset();
-  limiter_.set_min_interval_ns(cfg_.log_min_interval_ns);
-  tx_counters_ = hal::native::TxCounters{};
   started_ = false;
   t0_ns_ = 0;
   last_now_ns_ = 0;
-  have_req_counter_ = false;
-  last_req_counter_ = 0;
-  have_ack_counter_ = false;
-  last_ack_counter_ = 0;
-  pending_events_ = 0;
-  // A TAS gap of more than three AIR_SPEED periods restarts the filter.
-  tas_filter_.configure(cfg_.tas_filter_tau_s, hal::native::stale_timeout_ns(hal::native::MsgId::kAirSpeed));
-  have_fuel_ = false;
-  fuel_kg_ = 0.0;
-  engine_monitor::make_fallback_limits(cfg_.profile, limits_);
-  plimits_ = planner::Limits{};
-  limits_usable_ = false;
-  mode_ = LimitsMode::kFallback;
-  inputs_mask_ = 0;
-  inputs_since_ns_ = 0;
-  degraded_ = true;
-  epoch_started_ = false;
-  epoch_ = 0;
-  epoch_limits_ = planner::Limits{};
-  epoch_mode_ = LimitsMode::kFallback;
-  epoch_usable_ = false;
-  epoch_changed_ = false;
-  nav_ok_ = false;
-  near_goal_ = false;
-  position_m_ = planner::Vec3{};
-  heading_ccw_rad_ = 0.0;
-  has_goal_ = cfg_.has_default_goal;
-  goal_from_bus_ = false;
-  goal_m_ = cfg_.default_goal_m;
-  goal_id_ = 0;
-  attempted_ = false;
-  ref_limits_ = planner::Limits{};
-  ref_mode_ = LimitsMode::kLive;
-  no_solution_ = false;
-  last_attempt_ns_ = 0;
-  last_violation_check_ns_ = 0;
-  violation_checked_ = false;
-  planning_ = false;
-  plan_reasons_ = 0;
-  plan_limits_ = planner::Limits{};
-  plan_mode_ = LimitsMode::kLive;
-  plan_epoch_ = 0;
-  plan_query_ = planner::Query{};
-  plan_begin_ns_ = 0;
-  routes_[0].valid = false;
-  routes_[1].valid = false;
-  active_ = 0;
-  ever_routed_ = false;
-  next_route_id_ = 0;
-  route_frames_.count = 0;
-  route_tx_ = hal::native::RouteTransmitter(cfg_.route_tx);
-  last_transfer_ns_ = 0;
-  transfer_pending_ = false;
-  route_acked_ = false;
-  ack_resends_ = 0;
-  route_given_up_ = false;
-  next_a_ns_ = 0;
-  next_b_ns_ = 0;
-  next_hb_ns_ = 0;
-  last_a_ = hal::native::PlnLimitsA{};
-  last_b_ = hal::native::PlnLimitsB{};
-  last_hb_ = hal::native::PlnHeartbeat{};
+  limits_.reset(cfg_, counters_, log_);
+  mission_.reset(cfg_, log_);
+  decision_.reset(cfg_, counters_, log_);
+  sender_.reset(cfg_, ports_, counters_, log_);
+  session_.reset(cfg_, sender_, counters_, log_);
+  commands_.reset(cfg_, counters_, log_);
+  bus_.reset(ports_, counters_, log_);
+  publisher_.reset(cfg_, ports_, bus_, counters_, log_);
   state_ = hal::native::PlannerState::kInit;
   health_ = hal::native::NodeHealth::kOk;
-  for (std::size_t i = 0; i < kMaxPorts; ++i) {
-    port_state_[i] = hal::BusState::kErrorActive;
-  }
-  worst_since_hb_ = hal::BusState::kErrorActive;
-  hb_tx_trouble_base_ = 0;
-  hb_rx_drop_base_ = 0;
-  hb_fault_base_ = 0;
-  for (std::size_t i = 0; i < port_count_; ++i) {
-    const hal::PortCounters& pc = ports_[i]->counters();
-    hb_tx_trouble_base_ += pc.tx_dropped + pc.tx_retry;
-    hb_rx_drop_base_ += pc.rx_overflow;
-  }
   counters_ = AppCounters{};
 }
 
@@ -243,27 +177,26 @@ std::uint64_t App::advance_clock(std::uint64_t now_ns) noexcept {
     started_ = true;
     t0_ns_ = now_ns;
     last_now_ns_ = now_ns;
-    next_a_ns_ = now_ns;
-    next_b_ns_ = now_ns;
-    next_hb_ns_ = now_ns;
-    inputs_since_ns_ = now_ns;
-    if (log_begin(LogLevel::kInfo, LogEvent::kStartup, now_ns)) {
-      record_.text.str("planner started: native block 0x")
+    publisher_.start(now_ns);
+    limits_.start(now_ns);
+    if (log_.begin(LogLevel::kInfo, LogEvent::kStartup, now_ns)) {
+      log_.text()
+          .str("planner started: native block 0x")
           .hex(cfg_.telemetry.native.base_id, 3)
           .str(", ")
-          .u64(port_count_)
+          .u64(ports_.count)
           .str(" port(s), ")
           .u64(cfg_.plan_ops_per_step)
           .str(" planner ops/step");
-      log_commit();
+      log_.commit();
     }
     return now_ns;
   }
   if (now_ns < last_now_ns_) {
     ++counters_.clock_regressions;
-    if (log_begin(LogLevel::kWarning, LogEvent::kClock, last_now_ns_)) {
-      record_.text.str("time went backwards by ").u64(last_now_ns_ - now_ns).str(" ns; using the last time");
-      log_commit();
+    if (log_.begin(LogLevel::kWarning, LogEvent::kClock, last_now_ns_)) {
+      log_.text().str("time went backwards by ").u64(last_now_ns_ - now_ns).str(" ns; using the last time");
+      log_.commit();
     }
     return last_now_ns_;
   }
@@ -279,14 +212,15 @@ StepResult App::step(std::uint64_t now_ns) noexcept {
   ++counters_.steps;
   drain(now);
   telemetry_.update(now);
-  update_bus_state(now);
-  update_limits(now);
-  update_epoch(now);
-  update_nav_and_goal(now);
-  decide(now);
-  if (planning_) {
-    run_plan(now);
+  if (bus_.update(now) && session_.active().valid) {
+    sender_.mark_pending();  // whatever was sent during the outage is lost: send the route again
   }
+  limits_.update(telemetry_, now);
+  limits_.update_epoch(now);
+  if (mission_.update(telemetry_, now)) {
+    decision_.latch(replan_reason::kNewGoal);
+  }
+  decide_and_plan(now);
   update_state();
   publish(now);
   return StepResult::kOk;
@@ -300,9 +234,89 @@ StepResult App::service_rx(std::uint64_t now_ns) noexcept {
   return StepResult::kOk;
 }
 
-double App::filtered_tas_mps() const noexcept {
-  return tas_filter_.has_value() ? tas_filter_.value() : engine_monitor::TelemetryState::kNaN;
+// ---------------------------------------------------------------- receive
+
+void App::drain(std::uint64_t now_ns) noexcept {
+  for (std::size_t p = 0; p < ports_.count; ++p) {
+    hal::CanPort& port = ports_.at(p);
+    std::uint16_t n = 0;
+    for (; n < cfg_.rx_frames_per_port; ++n) {
+      hal::CanFrame f;
+      const hal::RxStatus r = port.receive(f);
+      if (r == hal::RxStatus::kEmpty) {
+        break;
+      }
+      if (r == hal::RxStatus::kError) {
+        ++counters_.rx_errors;
+        break;
+      }
+      ++counters_.rx_frames;
+      (void)telemetry_.on_frame(static_cast<std::uint8_t>(p), f, now_ns);
+      if (p == cfg_.tx_port && !f.is_error() && !f.is_extended() && !f.is_remote()) {
+        on_command(commands_.on_frame(f, now_ns), now_ns);
+      }
+    }
+    if (n == cfg_.rx_frames_per_port) {
+      ++counters_.rx_budget_hits;
+      if (log_.begin(LogLevel::kWarning, LogEvent::kRxBudget, now_ns)) {
+        log_.text().str("port ").u64(p).str(": receive budget of ").u64(n).str(" frames used up; rest left queued");
+        log_.commit();
+      }
+    }
+  }
 }
+
+void App::on_command(const RouteCommand& cmd, std::uint64_t now_ns) noexcept {
+  if (cmd.kind == RouteCommand::Kind::kAck) {
+    sender_.on_ack(cmd.ack, now_ns);
+    return;
+  }
+  if (cmd.kind != RouteCommand::Kind::kRequest) {
+    return;
+  }
+  ++counters_.route_requests;
+  if (cmd.request.request_type == hal::native::RouteRequestType::kReplanNow) {
+    ++counters_.route_requests_replan;
+    decision_.latch(replan_reason::kOperatorRequest);
+    if (log_.begin(LogLevel::kInfo, LogEvent::kRouteRequest, now_ns)) {
+      log_.text().str("REPLAN_NOW requested");
+      log_.commit();
+    }
+    return;
+  }
+  sender_.on_resend_request(cmd.request, now_ns);
+}
+
+// ---------------------------------------------------------------- decision and plan
+
+void App::decide_and_plan(std::uint64_t now_ns) noexcept {
+  DecisionInputs in;
+  in.nav_ok = mission_.nav_ok();
+  in.has_goal = mission_.has_goal();
+  in.limits_usable = limits_.usable();
+  in.tx_usable = ports_.tx_usable();
+  in.position_m = mission_.position_m();
+  in.goal_m = mission_.goal_m();
+  in.limits = &limits_.planner_limits();
+  in.mode = limits_.mode();
+  in.inputs_since_ns = limits_.inputs_since_ns();
+  const std::uint16_t reasons = decision_.decide(in, session_, now_ns);
+  if (reasons != 0U) {
+    PlanInputs p;
+    p.limits = limits_.planner_limits();
+    p.mode = limits_.mode();
+    p.epoch = limits_.epoch();
+    p.position_m = mission_.position_m();
+    p.heading_ccw_rad = mission_.heading_ccw_rad();
+    p.goal_m = mission_.goal_m();
+    session_.begin(reasons, p, now_ns);
+  }
+  if (session_.planning()) {
+    session_.step(mission_.position_m(), now_ns);
+  }
+}
+
+// ---------------------------------------------------------------- state, publication
 
 std::uint64_t App::input_faults() const noexcept {
   const engine_monitor::TelemetryFaultSummary f = telemetry_.fault_summary();
@@ -311,26 +325,19 @@ std::uint64_t App::input_faults() const noexcept {
          counters_.command_duplicates;
 }
 
-bool App::tx_port_usable() const noexcept {
-  const hal::BusState s = ports_[cfg_.tx_port]->bus_state();
-  return s != hal::BusState::kBusOff && s != hal::BusState::kLinkDown;
-}
-
 void App::update_state() noexcept {
   using hal::native::NodeHealth;
   using hal::native::PlannerState;
-  const bool have_route = routes_[active_].valid;
-  hal::BusState worst_now = hal::BusState::kErrorActive;
-  for (std::size_t i = 0; i < port_count_; ++i) {
-    const hal::BusState s = ports_[i]->bus_state();
-    worst_now = static_cast<std::uint8_t>(s) > static_cast<std::uint8_t>(worst_now) ? s : worst_now;
-  }
-  const bool cannot_plan = no_solution_ || !limits_usable_;
+  const bool have_route = session_.active().valid;
+  const hal::BusState worst_now = bus_.worst_now();
+  const LimitsMode mode = limits_.mode();
+  const bool nav_ok = mission_.nav_ok();
+  const bool cannot_plan = session_.no_solution() || !limits_.usable();
   if (cannot_plan) {
     state_ = PlannerState::kNoSolution;
-  } else if (mode_ == LimitsMode::kFallback || !nav_ok_) {
+  } else if (mode == LimitsMode::kFallback || !nav_ok) {
     state_ = PlannerState::kDegraded;
-  } else if (planning_) {
+  } else if (session_.planning()) {
     state_ = PlannerState::kReplanning;
   } else if (!have_route) {
     state_ = PlannerState::kInit;
@@ -339,37 +346,28 @@ void App::update_state() noexcept {
   }
   if (cannot_plan && !have_route) {
     health_ = NodeHealth::kCritical;  // nothing to fly and nothing can be planned
-  } else if (cannot_plan || route_given_up_ || worst_now == hal::BusState::kBusOff ||
+  } else if (cannot_plan || sender_.given_up() || worst_now == hal::BusState::kBusOff ||
              worst_now == hal::BusState::kLinkDown) {
     health_ = NodeHealth::kError;
-  } else if (mode_ == LimitsMode::kFallback || !nav_ok_ || worst_now != hal::BusState::kErrorActive ||
-             worst_since_hb_ != hal::BusState::kErrorActive || input_faults() != hb_fault_base_) {
+  } else if (mode == LimitsMode::kFallback || !nav_ok || worst_now != hal::BusState::kErrorActive ||
+             bus_.worst_since_heartbeat() != hal::BusState::kErrorActive ||
+             input_faults() != publisher_.fault_base()) {
     health_ = NodeHealth::kWarning;
   } else {
     health_ = NodeHealth::kOk;
   }
 }
 
-bool App::log_begin(LogLevel level, LogEvent event, std::uint64_t now_ns) noexcept {
-  if (log_ == nullptr || !log_->enabled(level)) {
-    return false;
-  }
-  std::uint32_t suppressed = 0;
-  if (!limiter_.admit(event, now_ns, suppressed)) {
-    return false;
-  }
-  record_.time_ns = now_ns;
-  record_.level = level;
-  record_.event = event;
-  record_.suppressed = suppressed;
-  record_.text.clear();
-  return true;
-}
-
-void App::log_commit() noexcept {
-  if (log_ != nullptr) {
-    log_->write(record_);
-  }
+void App::publish(std::uint64_t now_ns) noexcept {
+  HeartbeatInputs hb;
+  hb.state = state_;
+  hb.health = health_;
+  hb.holding_last_route = holding_last_route();
+  hb.stale_mask = telemetry_.stale_mask();
+  hb.input_faults = input_faults();
+  hb.uptime_ns = now_ns - t0_ns_;
+  publisher_.publish(limits_, hb, now_ns);
+  sender_.service(now_ns);
 }
 
 }  // namespace firmware

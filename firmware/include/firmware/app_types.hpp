@@ -1,0 +1,195 @@
+#pragma once
+// The onboard application's configuration, statuses, route record and
+// counters: the types every unit of the application shares (app.hpp has the
+// App that ties the units together). Flight code, plain aggregates.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "engine_monitor/profile.hpp"
+#include "engine_monitor/telemetry_config.hpp"
+#include "firmware/config.hpp"
+#include "firmware/replan_policy.hpp"
+#include "hal/protocol/native.hpp"
+#include "hal/protocol/route_transfer.hpp"
+#include "planner/limits.hpp"
+
+namespace firmware {
+
+inline constexpr std::uint64_t kMs = 1'000'000ULL;
+inline constexpr std::uint64_t kS = 1'000'000'000ULL;
+
+struct AppConfig {
+  engine_monitor::Profile profile{};
+  engine_monitor::TelemetryConfig telemetry{};  // ports and decoders; native.base_id is the bus block
+  AppWorld world{};
+  planner::PlannerConfig planner{};
+  std::uint8_t tx_port = 0;  // the port limits, routes and heartbeats go out on (needs the native decoder)
+
+  // Goal used until the bus has sent one (MSN_GOAL_H/V); the bus goal wins from then on.
+  bool has_default_goal = false;
+  planner::Vec3 default_goal_m{};
+
+  // Planner z minus pressure altitude (shifts the model's band table); 0 when
+  // the flight box is referenced to pressure altitude, as in the scenarios.
+  double z_minus_pressure_altitude_m = 0.0;
+  // Lower bound on the planner's clearance margin. It must cover what lies
+  // between the certified polyline and the flown path: waypoint quantisation
+  // (0.1 m horizontally, 0.125 m vertically: ~0.2 m on a 2:1 slope) and the
+  // autopilot's tracking error: on the seed terrain's 2:1 shoulders a few
+  // metres of cross-track error cost 4-6 m of height, and a climb flown near
+  // top speed falls behind the route (docs/simulator.md, findings 1 and 3).
+  // Simulated, the flown path came to 4.7 m (UAV1) and 14.7 m (UAV2) below
+  // the certified margin with a 10 m margin; with 20 m every shipped fault
+  // mission of both aircraft stays 111 m or more above the terrain (engine
+  // failure aside).
+  double min_clearance_margin_m = 20.0;
+  // A start below terrain + clearance + margin (tracking error) is lifted to
+  // that height plus this much; the autopilot climbs to it.
+  double start_lift_m = 1.0;
+
+  std::uint64_t plan_ops_per_step = 10000;  // planner work per step() (WorkCounters::ops)
+  std::uint16_t rx_frames_per_port = 512;   // 1..kMaxRxFramesPerPort (a saturated 1 Mbit/s bus: ~450 per 50 ms)
+  double tas_filter_tau_s = 3.0;            // low-pass of the turn airspeed (see docs/firmware.md)
+  LimitsHysteresis hysteresis{};            // replan and limits-epoch threshold
+  PlanningMargin planning_margin{};         // plans are made this far inside the live limits
+  std::uint64_t violation_check_period_ns = 500 * kMs;  // route check of the remaining route
+  // The set of inputs behind the limits (live/fallback, and which of static
+  // pressure, OAT, fuel, measured power are fresh) must be unchanged for this
+  // long before limits start a plan (start of flight, fallback entered/left,
+  // limits changed, route violation; a new goal or REPLAN_NOW do not wait).
+  // Telemetry that comes back message by message after a bus-off or a burst
+  // of lost frames gives a few cycles of limits from partial inputs; they
+  // must not replace the route.
+  std::uint64_t inputs_settle_ns = 1 * kS;
+  std::uint64_t no_solution_retry_ns = 10 * kS;         // 0 = retry only on a change
+  // A plan that finds no route (or whose route the checker rejects) while the
+  // route in force no longer fits is tried again at once on other roadmaps
+  // (planner seed + 1, + 2, ...: deterministic), up to this many, before
+  // NO_SOLUTION. A 300-node roadmap misses routes that exist (docs/firmware.md);
+  // each retry costs one full plan (~35 000 planner operations, ~3 M M7
+  // instructions), time-sliced like any plan. A roadmap that found a route is
+  // kept; when all fail, the configured one is restored.
+  std::uint8_t max_roadmap_reseeds = 2;
+  std::uint64_t route_rebroadcast_ns = 5 * kS;
+  std::uint8_t max_ack_resends = 3;  // resends per route after a non-ACCEPTED ACK
+  hal::native::RouteTxConfig route_tx{};
+  hal::native::CoordFrame coord_frame = hal::native::CoordFrame::kScenarioLocal;
+  hal::native::PlnRouteOrigin origin{};  // sent iff coord_frame == kEnuFromOrigin
+  std::uint64_t log_min_interval_ns = 1 * kS;  // per log event kind
+};
+
+enum class InitStatus : std::uint8_t {
+  kOk,
+  kNoPorts,
+  kTooManyPorts,
+  kNullPort,
+  kPortCountMismatch,  // ports.size() != telemetry.port_count
+  kBadTxPort,          // out of range, or no native decoder on it
+  kBadProfile,         // engine_monitor::validate_profile failed
+  kBadTelemetryConfig, // TelemetryMonitor::init refused it
+  kBadWorld,
+  kBadPlannerConfig,
+  kBadBudget,          // plan_ops_per_step 0, rx_frames_per_port 0 or > kMaxRxFramesPerPort
+  kBadHysteresis,
+  kBadFilter,          // tau not finite or <= 0
+  kBadTiming,          // rebroadcast 0, margins / lift negative or not finite
+  kBadGoal,            // default goal not finite
+  kBadOrigin,
+  kBadRouteTx,         // frames_per_pump 0 or backoff 0
+};
+[[nodiscard]] const char* to_string(InitStatus s) noexcept;
+
+// Everything init() checks except the ports (for loaders: fail before any
+// port is opened). Cost: validate_profile + world validation; no heap.
+[[nodiscard]] InitStatus check_config(const AppConfig& cfg) noexcept;
+// True when every point of the box fits the PLN_ROUTE_WP signal ranges.
+[[nodiscard]] bool box_fits_route_transfer(const planner::Box& box) noexcept;
+
+enum class StepResult : std::uint8_t { kOk, kNotConfigured };
+
+enum class LimitsMode : std::uint8_t { kLive, kFallback };
+[[nodiscard]] const char* to_string(LimitsMode m) noexcept;
+
+// The route in force, with what it was planned under.
+struct ActiveRoute {
+  bool valid = false;
+  std::uint8_t route_id = 0;  // 0..254
+  AppRoute route{};
+  double cost_m = 0.0;
+  planner::Limits planned_limits{};
+  LimitsMode planned_mode = LimitsMode::kLive;
+  std::uint8_t limits_epoch = 0;
+  std::uint16_t reasons = 0;  // replan_reason bits of the plan that made it
+  hal::native::ReplanReason bus_reason = hal::native::ReplanReason::kStartOfFlight;
+  bool has_start_heading = false;
+  double start_heading_rad = 0.0;  // planner convention: counter-clockwise from +x (east)
+  planner::Vec3 goal_m{};
+  std::uint64_t activated_ns = 0;
+  double plan_time_s = 0.0;  // flight-clock time from begin() to completion
+  planner::PlanStatus plan_status = planner::PlanStatus::kNotStarted;  // kOk or kWorkBudgetExhausted
+  bool refined = false;
+  std::uint64_t plan_ops = 0;
+};
+
+struct AppCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t clock_regressions = 0;
+  // receive
+  std::uint64_t rx_frames = 0;
+  std::uint64_t rx_budget_hits = 0;  // a port still had frames after rx_frames_per_port reads
+  std::uint64_t rx_errors = 0;       // receive() answered kError
+  // route commands
+  std::uint64_t route_requests = 0;
+  std::uint64_t route_requests_replan = 0;
+  std::uint64_t route_requests_unknown_id = 0;  // asked for a route other than the active one: the active one is sent
+  std::uint64_t route_requests_no_route = 0;
+  std::uint64_t acks = 0;
+  std::uint64_t acks_accepted = 0;
+  std::uint64_t acks_rejected = 0;  // any status but ACCEPTED, for the active route
+  std::uint64_t acks_stale = 0;     // for another route id
+  std::uint64_t command_duplicates = 0;  // REQ/ACK with a repeated counter: ignored
+  std::uint64_t command_invalid = 0;     // REQ/ACK that failed DLC, CRC or range checks
+  std::uint64_t resends_on_request = 0;
+  std::uint64_t resends_on_bad_ack = 0;
+  std::uint64_t routes_given_up = 0;  // bad ACKs beyond max_ack_resends
+  // route transmission
+  std::uint64_t route_transfers = 0;  // transfers started: new routes, resends, re-broadcasts, recoveries
+  std::uint64_t route_rebroadcasts = 0;
+  std::uint64_t route_encode_failures = 0;
+  // planning
+  std::uint64_t replans_started = 0;
+  std::uint64_t replans_aborted = 0;  // a new goal arrived while planning
+  std::uint64_t routes_activated = 0;
+  std::array<std::uint64_t, replan_reason::kCount> replan_reasons{};  // per reason bit, per started plan
+  std::uint64_t no_solution = 0;           // plans that ended without a usable route
+  std::uint64_t route_check_failures = 0;  // planner routes the checker rejected (not swapped in)
+  std::uint64_t routes_kept = 0;  // failed replans whose active route still fits the limits (not NO_SOLUTION)
+  std::uint64_t roadmap_reseeds = 0;  // failed plans retried on a new roadmap (max_roadmap_reseeds)
+  std::uint64_t partial_routes = 0;        // budget-exhausted plans whose (valid) route was used
+  std::uint64_t plan_steps = 0;
+  std::uint64_t plan_ops = 0;
+  std::uint64_t start_lifts = 0;           // start raised to the clearance
+  std::uint64_t violation_checks = 0;
+  std::uint64_t violations_found = 0;
+  // limits
+  std::uint64_t limits_computations = 0;
+  std::uint64_t fallback_cycles = 0;
+  std::uint64_t health_held_cycles = 0;  // limits used the held health factor (no power measurement)
+  std::uint64_t fallback_entries = 0;
+  std::uint64_t unusable_limits_cycles = 0;  // the planner cannot use this cycle's limits
+  std::uint64_t limits_epochs = 0;           // epoch changes
+  // periodic transmission
+  std::uint64_t limits_a_sent = 0;
+  std::uint64_t limits_b_sent = 0;
+  std::uint64_t heartbeats_sent = 0;
+  std::uint64_t tx_dropped = 0;  // periodic frames dropped after kRetryLater
+  std::uint64_t tx_failed = 0;   // periodic frames answered kFailed
+  std::uint64_t tx_encode_errors = 0;
+  // bus state
+  std::uint64_t bus_off_entries = 0;
+  std::uint64_t link_down_entries = 0;
+  std::uint64_t bus_recoveries = 0;
+};
+
+}  // namespace firmware

@@ -1,0 +1,323 @@
+// The route session: planning in time slices, checking, the outcome of a
+// failed plan, swapping routes in.
+#include "firmware/route_session.hpp"
+
+namespace firmware {
+
+namespace {
+
+// Distance from p to the segment a-b (3-D).
+double segment_distance(const planner::Vec3& p, const planner::Vec3& a, const planner::Vec3& b) noexcept {
+  const planner::Vec3 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  double t = l2 > 0.0 ? (p - a).dot(ab) / l2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  return (p - (a + ab * t)).norm();
+}
+
+// Lowest set bit's index (reason masks are small and non-zero here).
+std::size_t first_bit(std::uint16_t mask) noexcept {
+  for (std::size_t i = 0; i < 16U; ++i) {
+    if ((mask & (1U << i)) != 0U) {
+      return i;
+    }
+  }
+  return 16U;
+}
+
+}  // namespace
+
+planner::PlanStatus RouteSession::init_planner(const AppConfig& cfg) noexcept {
+  return planner_.reset(cfg.world, cfg.planner);
+}
+
+void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters& counters, Logger& log) noexcept {
+  cfg_ = &cfg;
+  sender_ = &sender;
+  counters_ = &counters;
+  log_ = &log;
+  policy_.configure(cfg.max_roadmap_reseeds);  // init_planner() put the planner on the configured roadmap
+  planning_ = false;
+  no_solution_ = false;
+  plan_reasons_ = 0;
+  plan_limits_ = planner::Limits{};
+  plan_mode_ = LimitsMode::kLive;
+  plan_epoch_ = 0;
+  plan_query_ = planner::Query{};
+  plan_begin_ns_ = 0;
+  routes_[0].valid = false;
+  routes_[1].valid = false;
+  active_ = 0;
+  next_route_id_ = 0;
+}
+
+void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint64_t now_ns) noexcept {
+  const AppConfig& cfg = *cfg_;
+  ++counters_->replans_started;
+  for (std::size_t i = 0; i < replan_reason::kCount; ++i) {
+    if ((reasons & (1U << i)) != 0U) {
+      ++counters_->replan_reasons[i];
+    }
+  }
+  policy_.begin_plan();
+  plan_limits_ = with_planning_margin(in.limits, cfg.planning_margin);
+  plan_mode_ = in.mode;
+  plan_epoch_ = in.epoch;
+  plan_reasons_ = reasons;
+  plan_begin_ns_ = now_ns;
+
+  plan_query_ = planner::Query{};
+  planner::Vec3 start = in.position_m;
+  const double floor_m =
+      cfg.world.terrain_m(start.x(), start.y()) + cfg.world.clearance_m() + cfg.planner.clearance_margin_m;
+  if (start.z() < floor_m) {
+    start.z() = floor_m + cfg.start_lift_m;
+    ++counters_->start_lifts;
+  }
+  plan_query_.start_m = start;
+  plan_query_.goal_m = in.goal_m;
+  plan_query_.has_start_heading = true;
+  plan_query_.start_heading_rad = in.heading_ccw_rad;
+  (void)planner_.begin(plan_query_, plan_limits_);  // a final status shows up in the first step()
+  planning_ = true;
+  if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
+    log_->text()
+        .str("replan (")
+        .str(replan_reason_name(first_bit(reasons)))
+        .str(reasons == (1U << first_bit(reasons)) ? "" : "+")
+        .str(") from [")
+        .fixed(start.x(), 0)
+        .str(", ")
+        .fixed(start.y(), 0)
+        .str(", ")
+        .fixed(start.z(), 0)
+        .str("] to [")
+        .fixed(in.goal_m.x(), 0)
+        .str(", ")
+        .fixed(in.goal_m.y(), 0)
+        .str(", ")
+        .fixed(in.goal_m.z(), 0)
+        .str("], epoch ")
+        .u64(in.epoch);
+    log_->commit();
+  }
+}
+
+void RouteSession::abort(std::uint64_t now_ns) noexcept {
+  planning_ = false;
+  ++counters_->replans_aborted;
+  if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
+    log_->text().str("plan aborted: new goal");
+    log_->commit();
+  }
+}
+
+void RouteSession::step(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
+  ++counters_->plan_steps;
+  if (planner_.step(cfg_->plan_ops_per_step) == planner::StepStatus::kDone) {
+    finish(position_m, now_ns);
+  }
+}
+
+void RouteSession::finish(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
+  planning_ = false;
+  const AppPlanner::ResultType& res = planner_.result();
+  counters_->plan_ops += res.work.ops;
+  const bool have_route = res.status == planner::PlanStatus::kOk ||
+                          (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
+  if (!have_route) {
+    plan_failed(planner::to_string(res.status), true, position_m, now_ns);
+    return;
+  }
+  planner::CheckOptions opt{};
+  opt.has_start_heading = plan_query_.has_start_heading;
+  opt.start_heading_rad = plan_query_.start_heading_rad;
+  opt.check_endpoints = true;
+  opt.start_m = plan_query_.start_m;
+  opt.goal_m = plan_query_.goal_m;
+  if (!planner::check_route(cfg_->world, res.route, plan_limits_, opt, check_)) {
+    ++counters_->route_check_failures;
+    if (log_->begin(LogLevel::kError, LogEvent::kRouteCheck, now_ns)) {
+      log_->text().str("planner route rejected by the route checker (violations 0x").hex(check_.violations).str(")");
+      log_->commit();
+    }
+    plan_failed("route check", true, position_m, now_ns);
+    return;
+  }
+  if (res.status == planner::PlanStatus::kWorkBudgetExhausted) {
+    ++counters_->partial_routes;
+  }
+  activate(res.route, position_m, now_ns);
+}
+
+void RouteSession::plan_failed(const char* why, bool may_reseed, const planner::Vec3& position_m,
+                               std::uint64_t now_ns) noexcept {
+  const AppConfig& cfg = *cfg_;
+  // The route in force may still be good: same goal, and its remaining part
+  // fits the limits the plan was for (e.g. a power loss whose climbs it
+  // never needed). Then nothing is wrong with the flight: keep it, stay
+  // NOMINAL, count it, and replan again on the next change as usual.
+  std::size_t k = 0;
+  if (routes_[active_].valid && routes_[active_].goal_m == plan_query_.goal_m &&
+      remaining_route_fits(plan_limits_, position_m, k)) {
+    ++counters_->routes_kept;
+    no_solution_ = false;
+    if (log_->begin(LogLevel::kWarning, LogEvent::kNoSolution, now_ns)) {
+      log_->text()
+          .str("no new route (")
+          .str(why)
+          .str("); route ")
+          .u64(routes_[active_].route_id)
+          .str(" from segment ")
+          .u64(k)
+          .str(" still fits the new limits: kept");
+      log_->commit();
+    }
+    return;
+  }
+  // The roadmap may be the problem, not the limits: try others, at once
+  // (plan_policy.hpp).
+  std::uint16_t off = 0;
+  if (may_reseed && policy_.next_roadmap(off) && apply_roadmap(planner_, cfg.world, cfg.planner, off)) {
+    policy_.on_retry(off);
+    ++counters_->roadmap_reseeds;
+    (void)planner_.begin(plan_query_, plan_limits_);  // a final status shows up in the next step()
+    planning_ = true;
+    if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
+      log_->text()
+          .str("no route (")
+          .str(why)
+          .str("): another roadmap, seed ")
+          .u64(cfg.planner.seed + off)
+          .str(", attempt ")
+          .u64(policy_.retries())
+          .str(" of ")
+          .u64(cfg.max_roadmap_reseeds);
+      log_->commit();
+    }
+    return;
+  }
+  if (policy_.offset() != 0U) {
+    (void)apply_roadmap(planner_, cfg.world, cfg.planner, 0);
+    policy_.on_restored();
+  }
+  ++counters_->no_solution;
+  no_solution_ = true;
+  if (log_->begin(LogLevel::kWarning, LogEvent::kNoSolution, now_ns)) {
+    log_->text().str("no route (").str(why).str(")");
+    if (routes_[active_].valid) {
+      log_->text().str(": holding route ").u64(routes_[active_].route_id);
+    } else {
+      log_->text().str(": no route to hold");
+    }
+    log_->text().str("; retry on the next change");
+    log_->commit();
+  }
+}
+
+void RouteSession::activate(const AppRoute& route, const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
+  const std::size_t prev = active_;
+  const std::size_t next = 1U - active_;
+  ActiveRoute& r = routes_[next];
+  r.route = route;
+  r.cost_m = route.cost_m;
+  r.route_id = next_route_id_;
+  r.planned_limits = plan_limits_;
+  r.planned_mode = plan_mode_;
+  r.limits_epoch = plan_epoch_;
+  r.reasons = plan_reasons_;
+  r.bus_reason = to_bus_reason(plan_reasons_);
+  r.has_start_heading = plan_query_.has_start_heading;
+  r.start_heading_rad = plan_query_.start_heading_rad;
+  r.goal_m = plan_query_.goal_m;
+  r.activated_ns = now_ns;
+  r.plan_time_s = static_cast<double>(now_ns - plan_begin_ns_) * 1e-9;
+  r.plan_status = planner_.result().status;
+  r.refined = planner_.result().refined;
+  r.plan_ops = planner_.result().work.ops;
+  r.valid = true;
+  // The swap: one index flip once the standby copy is complete.
+  active_ = next;
+  if (!sender_->load(r)) {
+    // Cannot happen for a route inside a box that init() checked against the
+    // transfer's ranges; if it does, the previous route stays in force.
+    ++counters_->route_encode_failures;
+    r.valid = false;
+    active_ = prev;
+    (void)sender_->load(routes_[active_]);
+    plan_failed("route encoding", false, position_m, now_ns);
+    return;
+  }
+  sender_->on_new_route();
+  next_route_id_ = static_cast<std::uint8_t>(next_route_id_ >= 254U ? 0U : next_route_id_ + 1U);
+  no_solution_ = false;
+  ++counters_->routes_activated;
+  sender_->start(now_ns);
+  if (log_->begin(LogLevel::kInfo, LogEvent::kRoute, now_ns)) {
+    log_->text()
+        .str("route ")
+        .u64(r.route_id)
+        .str(": ")
+        .u64(r.route.count)
+        .str(" wp, ")
+        .fixed(r.cost_m, 1)
+        .str(" m, ")
+        .u64(r.plan_ops)
+        .str(" ops, ")
+        .str(planner::to_string(r.plan_status))
+        .str(", epoch ")
+        .u64(r.limits_epoch);
+    log_->commit();
+  }
+}
+
+bool RouteSession::remaining_route_fits(const planner::Limits& limits, const planner::Vec3& position_m,
+                                        std::size_t& from_segment) noexcept {
+  from_segment = 0;
+  const AppRoute& route = routes_[active_].route;
+  if (route.count < 2U) {
+    return true;  // nothing left to fly: nothing to break
+  }
+  // The remaining part: from the segment the aircraft is nearest to.
+  std::size_t k = 0;
+  double best = segment_distance(position_m, route.points[0], route.points[1]);
+  for (std::size_t i = 1; i + 1 < route.count; ++i) {
+    const double d = segment_distance(position_m, route.points[i], route.points[i + 1]);
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  from_segment = k;
+  scratch_route_.count = route.count - k;
+  scratch_route_.cost_m = 0.0;
+  for (std::size_t i = 0; i < scratch_route_.count; ++i) {
+    scratch_route_.points[i] = route.points[k + i];
+  }
+  const planner::CheckOptions opt{};
+  return planner::check_route(cfg_->world, scratch_route_, limits, opt, check_);
+}
+
+bool RouteSession::remaining_route_breaks(const planner::Limits& limits, const planner::Vec3& position_m,
+                                          std::uint64_t now_ns) noexcept {
+  ++counters_->violation_checks;
+  std::size_t k = 0;
+  if (remaining_route_fits(limits, position_m, k)) {
+    return false;
+  }
+  ++counters_->violations_found;
+  if (log_->begin(LogLevel::kWarning, LogEvent::kRouteCheck, now_ns)) {
+    log_->text()
+        .str("route ")
+        .u64(routes_[active_].route_id)
+        .str(" from segment ")
+        .u64(k)
+        .str(" breaks the current limits (")
+        .str(planner::violation_name(check_.violations & (~check_.violations + 1U)))
+        .str(")");
+    log_->commit();
+  }
+  return true;
+}
+
+}  // namespace firmware
