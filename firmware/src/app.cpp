@@ -41,7 +41,7 @@ const char* to_string(InitStatus s) noexcept {
     case InitStatus::kBadTelemetryConfig: return "telemetry configuration rejected";
     case InitStatus::kBadWorld: return "world invalid or outside the route transfer's coordinate range";
     case InitStatus::kBadPlannerConfig: return "planner configuration rejected";
-    case InitStatus::kBadBudget: return "plan_ops_per_step or rx_frames_per_port out of range";
+    case InitStatus::kBadBudget: return "plan_ops_per_step, check_evals_per_step or rx_frames_per_port out of range";
     case InitStatus::kBadHysteresis: return "limits hysteresis negative or not finite";
     case InitStatus::kBadFilter: return "tas_filter_tau_s must be finite and > 0";
     case InitStatus::kBadTiming: return "periods, margins or lift out of range";
@@ -79,7 +79,7 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   if (cfg.world.validate() != planner::WorldStatus::kOk || !box_fits_route_transfer(cfg.world.box())) {
     return InitStatus::kBadWorld;
   }
-  if (cfg.plan_ops_per_step == 0U || cfg.rx_frames_per_port == 0U || cfg.rx_frames_per_port > kMaxRxFramesPerPort) {
+  if (cfg.plan_ops_per_step == 0U || cfg.check_evals_per_step == 0U || cfg.rx_frames_per_port == 0U || cfg.rx_frames_per_port > kMaxRxFramesPerPort) {
     return InitStatus::kBadBudget;
   }
   if (!valid(cfg.hysteresis) || !valid(cfg.planning_margin)) {
@@ -290,6 +290,7 @@ void App::on_command(const RouteCommand& cmd, std::uint64_t now_ns) noexcept {
 // ---------------------------------------------------------------- decision and plan
 
 void App::decide_and_plan(std::uint64_t now_ns) noexcept {
+  session_.new_step(mission_.position_m());
   DecisionInputs in;
   in.nav_ok = mission_.nav_ok();
   in.has_goal = mission_.has_goal();
@@ -312,7 +313,7 @@ void App::decide_and_plan(std::uint64_t now_ns) noexcept {
     session_.begin(reasons, p, now_ns);
   }
   if (session_.planning()) {
-    session_.step(mission_.position_m(), now_ns);
+    session_.step(now_ns);
   }
 }
 

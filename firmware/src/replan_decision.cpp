@@ -21,6 +21,8 @@ void ReplanDecision::reset(const AppConfig& cfg, AppCounters& counters, Logger& 
 std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& session, std::uint64_t now_ns) noexcept {
   namespace r = replan_reason;
   const AppConfig& cfg = *cfg_;
+  // A violation check that ran over several steps may finish now.
+  const bool late_violation = session.service_violation_check(now_ns);
   if (counters_->routes_activated != routes_seen_) {
     routes_seen_ = counters_->routes_activated;
     violation_checked_ = false;  // a new route is checked at the first chance
@@ -65,7 +67,8 @@ std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& ses
       reasons |= r::kLimitsChanged;
     }
     // After a failed attempt the violation is known: retry on a change only.
-    if (!session.no_solution() && session.active().valid && reasons == 0U && route_violates_now(in, session, now_ns)) {
+    if (!session.no_solution() && session.active().valid && reasons == 0U &&
+        (late_violation || route_violates_now(session, *in.limits, now_ns))) {
       reasons |= r::kRouteViolates;
     }
   }
@@ -85,14 +88,17 @@ std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& ses
   return reasons;
 }
 
-bool ReplanDecision::route_violates_now(const DecisionInputs& in, RouteSession& session,
+bool ReplanDecision::route_violates_now(RouteSession& session, const planner::Limits& limits,
                                         std::uint64_t now_ns) noexcept {
+  if (session.violation_check_running()) {
+    return false;  // its verdict comes from service_violation_check() in a later step
+  }
   if (violation_checked_ && now_ns - last_violation_check_ns_ < cfg_->violation_check_period_ns) {
     return false;
   }
   violation_checked_ = true;
   last_violation_check_ns_ = now_ns;
-  return session.remaining_route_breaks(*in.limits, in.position_m, now_ns);
+  return session.start_violation_check(limits, now_ns);
 }
 
 }  // namespace firmware

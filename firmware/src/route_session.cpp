@@ -45,6 +45,12 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   plan_epoch_ = 0;
   plan_query_ = planner::Query{};
   plan_begin_ns_ = 0;
+  check_ = CheckKind::kNone;
+  check_budget_ = 0;
+  position_m_ = planner::Vec3{};
+  check_from_segment_ = 0;
+  failed_why_ = "";
+  failed_may_reseed_ = false;
   routes_[0].valid = false;
   routes_[1].valid = false;
   active_ = 0;
@@ -53,6 +59,7 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
 
 void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint64_t now_ns) noexcept {
   const AppConfig& cfg = *cfg_;
+  check_ = CheckKind::kNone;  // a violation check in progress is moot now
   ++counters_->replans_started;
   for (std::size_t i = 0; i < replan_reason::kCount; ++i) {
     if ((reasons & (1U << i)) != 0U) {
@@ -112,21 +119,50 @@ void RouteSession::abort(std::uint64_t now_ns) noexcept {
   }
 }
 
-void RouteSession::step(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
-  ++counters_->plan_steps;
-  if (planner_.step(cfg_->plan_ops_per_step) == planner::StepStatus::kDone) {
-    finish(position_m, now_ns);
+void RouteSession::new_step(const planner::Vec3& position_m) noexcept {
+  position_m_ = position_m;
+  check_budget_ = cfg_->check_evals_per_step;
+}
+
+void RouteSession::step(std::uint64_t now_ns) noexcept {
+  if (planning_) {
+    ++counters_->plan_steps;
+    if (planner_.step(cfg_->plan_ops_per_step) == planner::StepStatus::kDone) {
+      finish(now_ns);
+    }
+  }
+  // A finished plan's route check, then possibly the kept check of a failed
+  // one (plan_failed() only begins it): at most these two in one step,
+  // within the one budget.
+  for (int i = 0; i < 2 && (check_ == CheckKind::kNewRoute || check_ == CheckKind::kKept); ++i) {
+    if (!run_check()) {
+      return;
+    }
+    on_check_done(now_ns);
   }
 }
 
-void RouteSession::finish(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
+bool RouteSession::run_check() noexcept {
+  if (check_budget_ == 0U) {
+    return false;
+  }
+  const std::uint64_t before = checker_.work();
+  const bool done = checker_.step(check_budget_);
+  const std::uint64_t used = checker_.work() - before;
+  ++counters_->check_steps;
+  counters_->check_evals += used;
+  check_budget_ = used >= check_budget_ ? 0U : check_budget_ - used;
+  return done;
+}
+
+void RouteSession::finish(std::uint64_t now_ns) noexcept {
   planning_ = false;
   const AppPlanner::ResultType& res = planner_.result();
   counters_->plan_ops += res.work.ops;
   const bool have_route = res.status == planner::PlanStatus::kOk ||
                           (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
   if (!have_route) {
-    plan_failed(planner::to_string(res.status), true, position_m, now_ns);
+    plan_failed(planner::to_string(res.status), true, now_ns);
     return;
   }
   planner::CheckOptions opt{};
@@ -135,31 +171,59 @@ void RouteSession::finish(const planner::Vec3& position_m, std::uint64_t now_ns)
   opt.check_endpoints = true;
   opt.start_m = plan_query_.start_m;
   opt.goal_m = plan_query_.goal_m;
-  if (!planner::check_route(cfg_->world, res.route, plan_limits_, opt, check_)) {
+  // The planner's result stays unchanged until its next begin(), which only
+  // follows this check.
+  check_ = CheckKind::kNewRoute;
+  (void)checker_.begin(cfg_->world, res.route, plan_limits_, opt, check_result_);
+}
+
+void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
+  const CheckKind kind = check_;
+  check_ = CheckKind::kNone;
+  if (kind == CheckKind::kKept) {
+    after_kept_check(check_result_.ok, now_ns);
+    return;
+  }
+  if (kind != CheckKind::kNewRoute) {
+    return;
+  }
+  const AppPlanner::ResultType& res = planner_.result();
+  if (!check_result_.ok) {
     ++counters_->route_check_failures;
     if (log_->begin(LogLevel::kError, LogEvent::kRouteCheck, now_ns)) {
-      log_->text().str("planner route rejected by the route checker (violations 0x").hex(check_.violations).str(")");
+      log_->text()
+          .str("planner route rejected by the route checker (violations 0x")
+          .hex(check_result_.violations)
+          .str(")");
       log_->commit();
     }
-    plan_failed("route check", true, position_m, now_ns);
+    plan_failed("route check", true, now_ns);
     return;
   }
   if (res.status == planner::PlanStatus::kWorkBudgetExhausted) {
     ++counters_->partial_routes;
   }
-  activate(res.route, position_m, now_ns);
+  activate(res.route, now_ns);
 }
 
-void RouteSession::plan_failed(const char* why, bool may_reseed, const planner::Vec3& position_m,
-                               std::uint64_t now_ns) noexcept {
-  const AppConfig& cfg = *cfg_;
+void RouteSession::plan_failed(const char* why, bool may_reseed, std::uint64_t now_ns) noexcept {
   // The route in force may still be good: same goal, and its remaining part
   // fits the limits the plan was for (e.g. a power loss whose climbs it
   // never needed). Then nothing is wrong with the flight: keep it, stay
   // NOMINAL, count it, and replan again on the next change as usual.
-  std::size_t k = 0;
-  if (routes_[active_].valid && routes_[active_].goal_m == plan_query_.goal_m &&
-      remaining_route_fits(plan_limits_, position_m, k)) {
+  failed_why_ = why;
+  failed_may_reseed_ = may_reseed;
+  if (routes_[active_].valid && routes_[active_].goal_m == plan_query_.goal_m) {
+    begin_remaining_check(CheckKind::kKept, plan_limits_);  // step() runs it, this step if the budget allows
+    return;
+  }
+  after_kept_check(false, now_ns);
+}
+
+void RouteSession::after_kept_check(bool fits, std::uint64_t now_ns) noexcept {
+  const AppConfig& cfg = *cfg_;
+  const char* why = failed_why_;
+  if (fits) {
     ++counters_->routes_kept;
     no_solution_ = false;
     if (log_->begin(LogLevel::kWarning, LogEvent::kNoSolution, now_ns)) {
@@ -169,7 +233,7 @@ void RouteSession::plan_failed(const char* why, bool may_reseed, const planner::
           .str("); route ")
           .u64(routes_[active_].route_id)
           .str(" from segment ")
-          .u64(k)
+          .u64(check_from_segment_)
           .str(" still fits the new limits: kept");
       log_->commit();
     }
@@ -178,7 +242,7 @@ void RouteSession::plan_failed(const char* why, bool may_reseed, const planner::
   // The roadmap may be the problem, not the limits: try others, at once
   // (plan_policy.hpp).
   std::uint16_t off = 0;
-  if (may_reseed && policy_.next_roadmap(off) && apply_roadmap(planner_, cfg.world, cfg.planner, off)) {
+  if (failed_may_reseed_ && policy_.next_roadmap(off) && apply_roadmap(planner_, cfg.world, cfg.planner, off)) {
     policy_.on_retry(off);
     ++counters_->roadmap_reseeds;
     (void)planner_.begin(plan_query_, plan_limits_);  // a final status shows up in the next step()
@@ -215,7 +279,7 @@ void RouteSession::plan_failed(const char* why, bool may_reseed, const planner::
   }
 }
 
-void RouteSession::activate(const AppRoute& route, const planner::Vec3& position_m, std::uint64_t now_ns) noexcept {
+void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcept {
   const std::size_t prev = active_;
   const std::size_t next = 1U - active_;
   ActiveRoute& r = routes_[next];
@@ -245,7 +309,7 @@ void RouteSession::activate(const AppRoute& route, const planner::Vec3& position
     r.valid = false;
     active_ = prev;
     (void)sender_->load(routes_[active_]);
-    plan_failed("route encoding", false, position_m, now_ns);
+    plan_failed("route encoding", false, now_ns);
     return;
   }
   sender_->on_new_route();
@@ -271,38 +335,52 @@ void RouteSession::activate(const AppRoute& route, const planner::Vec3& position
   }
 }
 
-bool RouteSession::remaining_route_fits(const planner::Limits& limits, const planner::Vec3& position_m,
-                                        std::size_t& from_segment) noexcept {
-  from_segment = 0;
+void RouteSession::begin_remaining_check(CheckKind kind, const planner::Limits& limits) noexcept {
+  check_from_segment_ = 0;
   const AppRoute& route = routes_[active_].route;
-  if (route.count < 2U) {
-    return true;  // nothing left to fly: nothing to break
-  }
   // The remaining part: from the segment the aircraft is nearest to.
   std::size_t k = 0;
-  double best = segment_distance(position_m, route.points[0], route.points[1]);
-  for (std::size_t i = 1; i + 1 < route.count; ++i) {
-    const double d = segment_distance(position_m, route.points[i], route.points[i + 1]);
-    if (d < best) {
-      best = d;
-      k = i;
+  if (route.count >= 2U) {
+    double best = segment_distance(position_m_, route.points[0], route.points[1]);
+    for (std::size_t i = 1; i + 1 < route.count; ++i) {
+      const double d = segment_distance(position_m_, route.points[i], route.points[i + 1]);
+      if (d < best) {
+        best = d;
+        k = i;
+      }
     }
   }
-  from_segment = k;
+  check_from_segment_ = k;
   scratch_route_.count = route.count - k;
   scratch_route_.cost_m = 0.0;
   for (std::size_t i = 0; i < scratch_route_.count; ++i) {
     scratch_route_.points[i] = route.points[k + i];
   }
-  const planner::CheckOptions opt{};
-  return planner::check_route(cfg_->world, scratch_route_, limits, opt, check_);
+  check_ = kind;
+  (void)checker_.begin(cfg_->world, scratch_route_, limits, planner::CheckOptions{}, check_result_);
+  if (route.count < 2U) {
+    // Nothing left to fly: nothing to break (the checker decided "too few
+    // points" at begin; run_check() finds it done).
+    check_result_.ok = true;
+    check_result_.violations = planner::kViolationNone;
+  }
 }
 
-bool RouteSession::remaining_route_breaks(const planner::Limits& limits, const planner::Vec3& position_m,
-                                          std::uint64_t now_ns) noexcept {
+bool RouteSession::start_violation_check(const planner::Limits& limits, std::uint64_t now_ns) noexcept {
+  if (planning() || !routes_[active_].valid) {
+    return false;
+  }
   ++counters_->violation_checks;
-  std::size_t k = 0;
-  if (remaining_route_fits(limits, position_m, k)) {
+  begin_remaining_check(CheckKind::kRemaining, limits);
+  return service_violation_check(now_ns);
+}
+
+bool RouteSession::service_violation_check(std::uint64_t now_ns) noexcept {
+  if (check_ != CheckKind::kRemaining || !run_check()) {
+    return false;
+  }
+  check_ = CheckKind::kNone;
+  if (check_result_.ok) {
     return false;
   }
   ++counters_->violations_found;
@@ -311,9 +389,9 @@ bool RouteSession::remaining_route_breaks(const planner::Limits& limits, const p
         .str("route ")
         .u64(routes_[active_].route_id)
         .str(" from segment ")
-        .u64(k)
+        .u64(check_from_segment_)
         .str(" breaks the current limits (")
-        .str(planner::violation_name(check_.violations & (~check_.violations + 1U)))
+        .str(planner::violation_name(check_result_.violations & (~check_result_.violations + 1U)))
         .str(")");
     log_->commit();
   }

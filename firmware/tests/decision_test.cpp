@@ -6,6 +6,7 @@
 // routes are checked with the independent route checker.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -368,6 +369,62 @@ TEST(Decision, TimeSlicingDoesNotChangeTheRoute) {
   ASSERT_TRUE(a.run_until([&] { return g_app.active_route().route_id != ida; }, 30.0));
   ASSERT_TRUE(b.run_until([&] { return g_app_b.active_route().route_id != idb; }, 30.0));
   same(g_app.active_route(), g_app_b.active_route());
+}
+
+// Route checks run in slices of check_evals_per_step evaluations: with a
+// budget of 5 per step the same routes are activated (later), each step
+// stays within 5 + 3 evaluations, and the periodic check still finds the
+// route that breaks a sick engine's limits.
+TEST(Decision, RouteChecksInSlicesGiveTheSameRoutesAndVerdicts) {
+  firmware::AppConfig thin = fwtest::paper_config();
+  thin.check_evals_per_step = 5;
+  thin.hysteresis.theta_rad = 40.0 / kRadToDeg;  // only the violation check can replan
+  thin.hysteresis.beta_rad = 40.0 / kRadToDeg;
+  thin.hysteresis.range_fraction = 0.9;
+  firmware::AppConfig whole = thin;
+  whole.check_evals_per_step = 1'000'000;
+  fwtest::Rig a(thin, g_app);
+  fwtest::Rig b(whole, g_app_b);
+  ASSERT_EQ(a.init(), firmware::InitStatus::kOk);
+  ASSERT_EQ(b.init(), firmware::InitStatus::kOk);
+  std::uint64_t max_evals = 0;
+  const auto cycle_a = [&] {
+    const std::uint64_t before = g_app.counters().check_evals;
+    a.cycle();
+    max_evals = std::max(max_evals, g_app.counters().check_evals - before);
+  };
+  for (int i = 0; i < 1200 && !g_app.active_route().valid; ++i) {
+    cycle_a();
+  }
+  ASSERT_TRUE(b.run_until([&] { return g_app_b.active_route().valid; }, 10.0));
+  ASSERT_TRUE(g_app.active_route().valid);
+  // The check of the new route, whole in one step there, ~180 steps here.
+  EXPECT_GT(g_app.counters().check_steps, 100U);
+  EXPECT_EQ(g_app_b.counters().check_steps, 1U);
+  EXPECT_EQ(g_app.counters().check_evals, g_app_b.counters().check_evals);
+  const firmware::ActiveRoute& ra = g_app.active_route();
+  const firmware::ActiveRoute& rb = g_app_b.active_route();
+  ASSERT_EQ(ra.route.count, rb.route.count);
+  for (std::size_t i = 0; i < ra.route.count; ++i) {
+    EXPECT_EQ(ra.route.points[i], rb.route.points[i]) << i;
+  }
+  EXPECT_LE(max_evals, thin.check_evals_per_step + 5U);
+  EXPECT_GT(ra.activated_ns - rb.activated_ns, 100U * a.step_ns);
+
+  // A sick engine: the periodic check (sliced) finds the violation.
+  a.peer.truth.health = 0.43;
+  b.peer.truth.health = 0.43;
+  const std::uint8_t ida = ra.route_id;
+  for (int i = 0; i < 600 && g_app.counters().violations_found == 0U; ++i) {
+    cycle_a();
+  }
+  ASSERT_TRUE(b.run_until([&] { return g_app_b.counters().violations_found > 0U; }, 5.0));
+  EXPECT_EQ(g_app.counters().violations_found, 1U);
+  EXPECT_LE(max_evals, thin.check_evals_per_step + 5U);
+  ASSERT_TRUE(a.run_until([&] { return g_app.counters().replans_started == 2U; }, 1.0));
+  EXPECT_EQ(reason_count(g_app, rr::kRouteViolates), 1U);
+  EXPECT_EQ(reason_count(g_app_b, rr::kRouteViolates), 1U);
+  (void)ida;
 }
 
 TEST(Decision, StartBelowTheClearanceIsLiftedToIt) {

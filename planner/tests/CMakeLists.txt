@@ -10,6 +10,8 @@ uav_add_gtest(NAME planner_world_test SOURCES world_test.cpp LIBS planner LABELS
 uav_add_gtest(NAME planner_clearance_test SOURCES clearance_test.cpp LIBS planner LABELS unit)
 # Route checker against the seed's published climb angles and hand-built violations.
 uav_add_gtest(NAME planner_checker_test SOURCES checker_test.cpp LIBS planner LABELS unit)
+# The resumable check: any slicing gives check_route()'s result, each step within its budget.
+uav_add_gtest(NAME planner_check_session_test SOURCES check_session_test.cpp LIBS planner LABELS unit)
 # Planner behaviour: statuses, determinism, time slicing, replanning, world updates.
 uav_add_gtest(NAME planner_plan_test SOURCES plan_test.cpp LIBS planner LABELS unit)
 # Zero heap in plan and replan, with negative controls in the same binary.
@@ -26,6 +28,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_dependencies(planner_cli_test uav-plan)
 endif()
 foreach(t planner_math_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
+          planner_check_session_test
           planner_plan_test planner_alloc_test planner_sweep_test)
   target_include_directories(${t} PRIVATE ${PLANNER_TEST_SUPPORT})
 endforeach()

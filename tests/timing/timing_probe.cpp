@@ -6,6 +6,7 @@
 //                    firmware_step|firmware_step_plan|telemetry_frame
 // Exit 0 when the workload produced a valid result, 1 when not, 2 on usage.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "app_workload.hpp"
@@ -68,6 +69,46 @@ bool run(const char* name) {
     uavw_telemetry_frame();
     return uavw::telemetry_frame().status == engine_monitor::FrameStatus::kAccepted;
   }
+  // The adversarial workloads (app_workload.hpp, worst_case.cpp).
+  if (std::strcmp(name, "firmware_step_plan_crowded") == 0) {
+    if (uavw_crowded_prepare() != 0) {
+      return false;
+    }
+    uavw_firmware_step_plan_crowded();
+    uavw_app_finish();
+    const uavw::StepRecord& s = uavw::crowded_plan_step();
+    return s.done && s.planning_before && s.planning_after && s.after.plan_steps == s.before.plan_steps + 1U;
+  }
+  if (std::strcmp(name, "firmware_step_finish_crowded") == 0) {
+    if (uavw_crowded_prepare() != 0) {
+      return false;
+    }
+    uavw_firmware_step_plan_crowded();
+    if (uavw_crowded_stage_finish() != 0) {
+      return false;
+    }
+    uavw_firmware_step_finish_crowded();
+    uavw_app_finish();
+    const uavw::StepRecord& s = uavw::crowded_finish_step();
+    return s.done && s.planning_before && !s.planning_after && s.route_valid_after &&
+           s.after.check_evals > s.before.check_evals && s.after.plan_steps == s.before.plan_steps + 1U;
+  }
+  if (std::strcmp(name, "check_step_worst") == 0 || std::strncmp(name, "check_step_at=", 14) == 0) {
+    const bool at = name[0] == 'c' && name[10] == 'a';
+    const int rc = at ? uavw_check_step_prepare_at(std::strtoull(name + 14, nullptr, 10)) : uavw_check_step_prepare();
+    if (rc != 0) {
+      return false;
+    }
+    uavw_check_step_worst();
+    (void)uavw_check_step_finish();
+    const uavw::CheckStepRecord& c = uavw::check_step();
+    std::printf("probe: check step %llu work %llu of budget %llu, total %llu, verdict %s\n",
+                static_cast<unsigned long long>(c.step_index),
+                static_cast<unsigned long long>(c.work_after - c.work_before),
+                static_cast<unsigned long long>(c.budget), static_cast<unsigned long long>(c.total_work),
+                c.verdict_ok ? "ok" : "violation");
+    return !c.done_after && c.work_after - c.work_before >= c.budget;
+  }
   std::fprintf(stderr, "uav_timing_probe: unknown workload '%s'\n", name);
   return false;
 }
@@ -78,7 +119,9 @@ int main(int argc, char** argv) {
   if (argc != 2 || std::strcmp(argv[1], "--help") == 0) {
     std::fprintf(argc == 2 ? stdout : stderr,
                  "usage: uav_timing_probe plan_full|replan_limits|compute_limits|encode_frame|decode_frame|\n"
-                 "                        firmware_step|firmware_step_plan|telemetry_frame\n");
+                 "                        firmware_step|firmware_step_plan|telemetry_frame|\n"
+                 "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst\n"
+                 "       uav_timing_probe check_step_at=K   (the adversarial check's step K: to find the costliest)\n");
     return argc == 2 ? 0 : 2;
   }
   if (uavw_prepare() != 0) {

@@ -339,6 +339,54 @@ TEST_F(WorkCounters, ApplicationRunIsRepeatable) {
   EXPECT_EQ(std::bit_cast<std::uint64_t>(r.cost_m), std::bit_cast<std::uint64_t>(first_route.cost_m));
 }
 
+// The adversarial workloads (worst_case.cpp): what each measured call did,
+// from the configuration and the independent route checker.
+TEST_F(WorkCounters, AdversarialStepsAreWhatTheyClaim) {
+  const firmware::AppConfig& cfg = uavw::crowded_config();
+  ASSERT_EQ(cfg.world.peaks().size(), planner::DefaultWorld::kMaxPeaks);
+  ASSERT_EQ(cfg.world.no_fly().size(), planner::DefaultWorld::kMaxNoFly);
+  ASSERT_EQ(uavw_crowded_prepare(), 0);
+  uavw_firmware_step_plan_crowded();
+  ASSERT_EQ(uavw_crowded_stage_finish(), 0);
+  const uavw::StepRecord& p = uavw::crowded_plan_step();
+  EXPECT_TRUE(p.planning_before && p.planning_after);
+  EXPECT_EQ(p.after.plan_steps - p.before.plan_steps, 1U);
+  EXPECT_EQ(p.after.check_evals, p.before.check_evals);  // no check yet
+  uavw_firmware_step_finish_crowded();
+  uavw_app_finish();
+  const uavw::StepRecord& f = uavw::crowded_finish_step();
+  EXPECT_TRUE(f.planning_before);
+  EXPECT_FALSE(f.planning_after);
+  EXPECT_EQ(f.after.plan_steps - f.before.plan_steps, 1U);
+  EXPECT_EQ(f.after.routes_activated - f.before.routes_activated, 1U);
+  EXPECT_EQ(f.after.check_steps - f.before.check_steps, 1U);  // the whole check in this step
+  const std::uint64_t evals = f.after.check_evals - f.before.check_evals;
+  EXPECT_LE(evals, cfg.check_evals_per_step + 5U);
+  // About one evaluation per 10 m of route plus 5 per segment.
+  const firmware::ActiveRoute& r = uavw::app().active_route();
+  ASSERT_TRUE(r.valid);
+  EXPECT_GE(evals, static_cast<std::uint64_t>(r.cost_m / planner::kCheckStepM));
+  planner::RouteCheck<firmware::kMaxRouteWaypoints> out;
+  planner::CheckOptions opt;
+  opt.has_start_heading = r.has_start_heading;
+  opt.start_heading_rad = r.start_heading_rad;
+  EXPECT_TRUE(planner::check_route(cfg.world, r.route, r.planned_limits, opt, out)) << std::hex << out.violations;
+
+  ASSERT_EQ(uavw_check_step_prepare(), 0);
+  uavw_check_step_worst();
+  ASSERT_EQ(uavw_check_step_finish(), 0);
+  const uavw::CheckStepRecord& k = uavw::check_step();
+  EXPECT_EQ(k.waypoints, firmware::kMaxRouteWaypoints);
+  EXPECT_EQ(k.budget, firmware::AppConfig{}.check_evals_per_step);
+  EXPECT_FALSE(k.done_after);
+  EXPECT_GE(k.work_after - k.work_before, k.budget);
+  EXPECT_LE(k.work_after - k.work_before, k.budget + 5U);
+  // 63 legs of 38 km: ~3800 samples each, so the check takes > 100 steps.
+  EXPECT_GT(k.total_work, 100U * k.budget);
+  EXPECT_NE(k.violations & planner::kViolationNoFly, 0U);  // the legs cross the zones below their tops
+  EXPECT_EQ(k.violations & (planner::kViolationClearance | planner::kViolationClearanceUnproven), 0U);
+}
+
 TEST_F(WorkCounters, AllocationProbeSeesAVector) {
   alloc_probe::Scope scope;
   {

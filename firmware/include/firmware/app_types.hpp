@@ -49,6 +49,13 @@ struct AppConfig {
   double start_lift_m = 1.0;
 
   std::uint64_t plan_ops_per_step = 10000;  // planner work per step() (WorkCounters::ops)
+  // Route-check work per step() (RouteCheckSession evaluations, shared by
+  // every check a step runs: a finished plan's route, the route kept after a
+  // failed plan, the periodic check of the remaining route). A check needs
+  // about one evaluation per 10 m of route (the seed route: ~900), so the
+  // default finishes it in the step it starts; a longer or grazing route
+  // takes more steps, never more work per step (docs/timing.md).
+  std::uint64_t check_evals_per_step = 2048;
   std::uint16_t rx_frames_per_port = 512;   // 1..kMaxRxFramesPerPort (a saturated 1 Mbit/s bus: ~450 per 50 ms)
   double tas_filter_tau_s = 3.0;            // low-pass of the turn airspeed (see docs/firmware.md)
   LimitsHysteresis hysteresis{};            // replan and limits-epoch threshold
@@ -90,7 +97,7 @@ enum class InitStatus : std::uint8_t {
   kBadTelemetryConfig, // TelemetryMonitor::init refused it
   kBadWorld,
   kBadPlannerConfig,
-  kBadBudget,          // plan_ops_per_step 0, rx_frames_per_port 0 or > kMaxRxFramesPerPort
+  kBadBudget,          // plan_ops_per_step or check_evals_per_step 0, rx_frames_per_port 0 or > kMaxRxFramesPerPort
   kBadHysteresis,
   kBadFilter,          // tau not finite or <= 0
   kBadTiming,          // rebroadcast 0, margins / lift negative or not finite
@@ -171,6 +178,8 @@ struct AppCounters {
   std::uint64_t plan_ops = 0;
   std::uint64_t start_lifts = 0;           // start raised to the clearance
   std::uint64_t violation_checks = 0;
+  std::uint64_t check_steps = 0;       // steps that ran a slice of a route check
+  std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)
   std::uint64_t violations_found = 0;
   // limits
   std::uint64_t limits_computations = 0;

@@ -11,8 +11,9 @@
 //   decision.latch(replan_reason::kOperatorRequest);   // events, any time
 //   const std::uint16_t reasons = decision.decide(inputs, session, now_ns);
 //   if (reasons != 0U) session.begin(reasons, ...);
-// Cost: O(bands) for the hysteresis, plus (at most every 500 ms) one route
-// check through the session. No heap.
+// Cost: O(bands) for the hysteresis, plus (at most every 500 ms) the start
+// of a route check through the session, which runs it in bounded slices
+// (its verdict may come some steps later). No heap.
 #include <cstdint>
 
 #include "firmware/app_types.hpp"
@@ -46,7 +47,8 @@ class ReplanDecision {
   [[nodiscard]] bool near_goal() const noexcept { return near_goal_; }
 
  private:
-  [[nodiscard]] bool route_violates_now(const DecisionInputs& in, RouteSession& session, std::uint64_t now_ns) noexcept;
+  [[nodiscard]] bool route_violates_now(RouteSession& session, const planner::Limits& limits,
+                                        std::uint64_t now_ns) noexcept;
 
   const AppConfig* cfg_ = nullptr;
   AppCounters* counters_ = nullptr;

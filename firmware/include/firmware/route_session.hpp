@@ -8,12 +8,18 @@
 // it hands every new route to.
 //
 //   session.reset(cfg, sender, counters, log);   // init (after init_planner())
+//   session.new_step(position);                   // every step, first: the step's check budget
 //   session.begin(reasons, plan_inputs, now);     // the decision asked for a plan
-//   if (session.planning()) session.step(position, now);   // every step: one planner slice
-//   session.remaining_route_breaks(limits, position, now)  // the periodic violation check
-// Cost of step(): one planner.step(plan_ops_per_step); when the plan finishes,
-// one route check (and on a failure another of the remaining route).
-// No heap.
+//   if (session.planning()) session.step(now);    // a planner slice and/or route-check slices
+//   session.start_violation_check(limits, now)    // the periodic check of the remaining route
+//
+// Every route check runs in slices (planner::RouteCheckSession): one step does
+// at most check_evals_per_step (+ 5) evaluation units of checking in all, whatever
+// it checks (a finished plan's route, the route in force after a failed plan,
+// the remaining route), so a step costs at most one planner slice
+// (plan_ops_per_step operations) plus one check slice, on any route and world
+// (docs/timing.md has the counted worst case). "Planning" lasts until the new
+// route is checked and active (or the plan has failed). No heap.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -42,31 +48,50 @@ class RouteSession {
   [[nodiscard]] planner::PlanStatus init_planner(const AppConfig& cfg) noexcept;
   void reset(const AppConfig& cfg, RouteSender& sender, AppCounters& counters, Logger& log) noexcept;
 
+  // A new control step: the check budget is check_evals_per_step again; the
+  // aircraft is at `position_m` (the remaining route starts nearest to it).
+  void new_step(const planner::Vec3& position_m) noexcept;
+  // Begins a plan (a violation check in progress is dropped).
   void begin(std::uint16_t reasons, const PlanInputs& in, std::uint64_t now_ns) noexcept;
   // The plan in progress is dropped (its goal no longer holds).
   void abort(std::uint64_t now_ns) noexcept;
-  // One planner slice; a finished plan is checked and activated, or fails.
-  void step(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept;
-  // The periodic check: true when the active route's remaining part (from
-  // the segment nearest `position_m`) breaks `limits`. Counted and logged.
-  [[nodiscard]] bool remaining_route_breaks(const planner::Limits& limits, const planner::Vec3& position_m,
-                                            std::uint64_t now_ns) noexcept;
+  // One planner slice, then route-check slices within this step's budget; a
+  // checked route is activated, a failed plan kept, retried or NO_SOLUTION.
+  void step(std::uint64_t now_ns) noexcept;
 
-  [[nodiscard]] bool planning() const noexcept { return planning_; }
+  // The periodic check of the active route's remaining part (from the
+  // segment nearest the aircraft) against `limits`, in slices. Only while no
+  // plan is in progress. Returns true when it finished in this call and the
+  // route breaks the limits; otherwise its verdict comes later from
+  // service_violation_check(). Counted and logged.
+  [[nodiscard]] bool start_violation_check(const planner::Limits& limits, std::uint64_t now_ns) noexcept;
+  // Continues a violation check in progress (call once per step, before the
+  // decision); true when it finished now and the route breaks the limits.
+  [[nodiscard]] bool service_violation_check(std::uint64_t now_ns) noexcept;
+  [[nodiscard]] bool violation_check_running() const noexcept { return check_ == CheckKind::kRemaining; }
+
+  [[nodiscard]] bool planning() const noexcept { return planning_ || check_ == CheckKind::kNewRoute || check_ == CheckKind::kKept; }
   [[nodiscard]] bool no_solution() const noexcept { return no_solution_; }
   [[nodiscard]] const ActiveRoute& active() const noexcept { return routes_[active_]; }
   [[nodiscard]] std::uint16_t roadmap_offset() const noexcept { return policy_.offset(); }
   [[nodiscard]] const AppPlanner& route_planner() const noexcept { return planner_; }
 
  private:
-  void finish(const planner::Vec3& position_m, std::uint64_t now_ns) noexcept;
-  void plan_failed(const char* why, bool may_reseed, const planner::Vec3& position_m, std::uint64_t now_ns) noexcept;
-  void activate(const AppRoute& route, const planner::Vec3& position_m, std::uint64_t now_ns) noexcept;
-  // Checks the active route's remaining part (from the segment nearest
-  // `position_m`) against `limits`; `from_segment` is that segment's index.
-  // O(waypoints) plus one route check; no allocation.
-  [[nodiscard]] bool remaining_route_fits(const planner::Limits& limits, const planner::Vec3& position_m,
-                                          std::size_t& from_segment) noexcept;
+  enum class CheckKind : std::uint8_t { kNone, kNewRoute, kKept, kRemaining };
+  using Checker = planner::RouteCheckSession<AppWorld, kMaxRouteWaypoints>;
+
+  void finish(std::uint64_t now_ns) noexcept;
+  // A plan produced no usable route: check whether the route in force still
+  // fits (kept), else retry on another roadmap or NO_SOLUTION.
+  void plan_failed(const char* why, bool may_reseed, std::uint64_t now_ns) noexcept;
+  void after_kept_check(bool fits, std::uint64_t now_ns) noexcept;
+  void activate(const AppRoute& route, std::uint64_t now_ns) noexcept;
+  // Starts a check of the active route's remaining part (from the segment
+  // nearest the aircraft) against `limits`; O(waypoints).
+  void begin_remaining_check(CheckKind kind, const planner::Limits& limits) noexcept;
+  // Runs the check in progress within the step's budget; true when it finished.
+  [[nodiscard]] bool run_check() noexcept;
+  void on_check_done(std::uint64_t now_ns) noexcept;
 
   const AppConfig* cfg_ = nullptr;
   RouteSender* sender_ = nullptr;
@@ -76,7 +101,7 @@ class RouteSession {
   RoadmapRetryPolicy policy_{};
 
   // planning in progress (inputs frozen at begin)
-  bool planning_ = false;
+  bool planning_ = false;  // the planner is running (the check of its route follows)
   bool no_solution_ = false;
   std::uint16_t plan_reasons_ = 0;
   planner::Limits plan_limits_{};
@@ -84,8 +109,15 @@ class RouteSession {
   std::uint8_t plan_epoch_ = 0;
   planner::Query plan_query_{};
   std::uint64_t plan_begin_ns_ = 0;
-  planner::RouteCheck<kMaxRouteWaypoints> check_{};
-  AppRoute scratch_route_{};
+  planner::RouteCheck<kMaxRouteWaypoints> check_result_{};
+  AppRoute scratch_route_{};  // the remaining route being checked
+  Checker checker_{};
+  CheckKind check_ = CheckKind::kNone;
+  std::uint64_t check_budget_ = 0;  // evaluations left in this step
+  planner::Vec3 position_m_{};      // the aircraft, this step
+  std::size_t check_from_segment_ = 0;
+  const char* failed_why_ = "";      // the failed plan waiting for the kept check
+  bool failed_may_reseed_ = false;
 
   // routes: double buffer, routes_[active_] is in force
   std::array<ActiveRoute, 2> routes_{};

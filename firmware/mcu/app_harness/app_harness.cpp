@@ -191,6 +191,47 @@ void section_telemetry(Text& t, Checks& c) noexcept {
         "no counter gap");
 }
 
+// The adversarial workloads (app_workload.hpp): the application in the
+// crowded world, one route-check step on the costliest route.
+void section_worst(Text& t, Checks& c) noexcept {
+  check(t, c, uavw_crowded_prepare() == 0, "crowded world: the application reached its 2nd planner slice");
+  measure(t, "firmware_step_plan_crowded", [] { uavw_firmware_step_plan_crowded(); });
+  check(t, c, uavw_crowded_stage_finish() == 0, "crowded world: staged at the step that finishes the plan");
+  const uavw::StepRecord& p = uavw::crowded_plan_step();
+  put_step(t, "crowded_plan_step:", p);
+  check(t, c, p.planning_before && p.planning_after && p.after.plan_steps - p.before.plan_steps == 1U,
+        "crowded world: one full planner slice");
+  measure(t, "firmware_step_finish_crowded", [] { uavw_firmware_step_finish_crowded(); });
+  uavw_app_finish();
+  const uavw::StepRecord& f = uavw::crowded_finish_step();
+  put_step(t, "crowded_finish_step:", f);
+  t.str("crowded_finish_step:");
+  kv(t, "check_evals", f.after.check_evals - f.before.check_evals);
+  kv(t, "routes_activated", f.after.routes_activated - f.before.routes_activated);
+  kv(t, "route_transfers", f.after.route_transfers - f.before.route_transfers).nl();
+  check(t, c, f.planning_before && !f.planning_after && f.route_valid_after &&
+                  f.after.routes_activated - f.before.routes_activated == 1U,
+        "crowded world: the plan finished, was checked and activated in one step");
+  check(t, c, f.after.check_evals - f.before.check_evals <= uavw::crowded_config().check_evals_per_step + 5U,
+        "crowded world: the route check stayed within one step's budget");
+
+  check(t, c, uavw_check_step_prepare() == 0, "adversarial route check staged");
+  measure(t, "check_step_worst", [] { uavw_check_step_worst(); });
+  (void)uavw_check_step_finish();
+  const uavw::CheckStepRecord& k = uavw::check_step();
+  t.str("check_step:");
+  kv(t, "waypoints", static_cast<std::uint64_t>(k.waypoints));
+  kv(t, "step", k.step_index);
+  kv(t, "work", k.work_after - k.work_before);
+  kv(t, "budget", k.budget);
+  kv(t, "total_work", k.total_work);
+  kb(t, "ok", k.verdict_ok);
+  kv(t, "violations", static_cast<std::uint64_t>(k.violations)).nl();
+  check(t, c, !k.done_after && k.work_after - k.work_before >= k.budget &&
+                  k.work_after - k.work_before <= k.budget + 5U,
+        "adversarial check: one full step of the default budget");
+}
+
 }  // namespace
 
 int run_app_harness(Sink& sink) noexcept {
@@ -198,6 +239,7 @@ int run_app_harness(Sink& sink) noexcept {
   Checks c;
   section_steps(t, c);
   section_telemetry(t, c);
+  section_worst(t, c);
   t.str("harness: ").str(c.failed == 0U ? "ok" : "FAILED");
   kv(t, "checks", static_cast<std::uint64_t>(c.run));
   kv(t, "failed", static_cast<std::uint64_t>(c.failed)).nl();

@@ -5,55 +5,18 @@
 
 #include <array>
 
+#include "app_run.hpp"
 #include "hal/clock.hpp"
 #include "workload.hpp"
 
-namespace {
-
-// Counts what the application logs (records are built but go nowhere: a
-// flight image has no console). Info and above, as uav-planner's default.
-class CountingSink final : public firmware::LogSink {
- public:
-  [[nodiscard]] bool enabled(firmware::LogLevel level) const noexcept override {
-    return static_cast<std::uint8_t>(level) <= static_cast<std::uint8_t>(firmware::LogLevel::kInfo);
-  }
-  void write(const firmware::LogRecord&) noexcept override { ++records_; }
-  [[nodiscard]] std::uint64_t records() const noexcept { return records_; }
-
- private:
-  std::uint64_t records_ = 0;
-};
-
-struct AppRun {
-  firmware::App app;
-  uavw::ScriptedPort port;
-  uavw::ScriptedPeer peer{port};
-  hal::ManualClock clock{uavw::kAppStartNs};
-  CountingSink log;
-  bool staged = false;          // the current cycle's frames are queued, its step not yet run
-  uavw::StepRecord* recording = nullptr;  // the staged step is a measured one
-  std::size_t tx_before = 0;
-  std::uint64_t rx_before = 0;
-  uavw::StepRecord plan{};
-  uavw::StepRecord steady{};
-  uavw::SentFrames steady_frames{};
-};
+namespace uavw::detail {
 
 AppRun& run() noexcept {
   static AppRun r;
   return r;
 }
 
-struct TelemetryRun {
-  engine_monitor::TelemetryMonitor monitor;
-  uavw::TelemetryFrameRecord record{};
-};
-
-TelemetryRun& telemetry_run() noexcept {
-  static TelemetryRun t;
-  return t;
-}
-
+namespace {
 void snapshot(const AppRun& r, uavw::StepRecord& s, bool after) noexcept {
   const engine_monitor::TelemetryFaultSummary f = r.app.telemetry().fault_summary();
   if (!after) {
@@ -72,6 +35,7 @@ void snapshot(const AppRun& r, uavw::StepRecord& s, bool after) noexcept {
   s.route_acked_after = r.app.route_acknowledged();
   s.done = true;
 }
+}  // namespace
 
 // Queue the frames of the cycle at clock.now_ns() (nav from kNavStartNs on).
 void stage(AppRun& r, uavw::StepRecord* record) noexcept {
@@ -119,6 +83,26 @@ bool run_until(AppRun& r, std::uint64_t until_ns) noexcept {
     finish(r);
   }
   return true;
+}
+
+}  // namespace uavw::detail
+
+namespace {
+
+using uavw::detail::AppRun;
+using uavw::detail::run;
+using uavw::detail::stage;
+using uavw::detail::finish;
+using uavw::detail::run_until;
+
+struct TelemetryRun {
+  engine_monitor::TelemetryMonitor monitor;
+  uavw::TelemetryFrameRecord record{};
+};
+
+TelemetryRun& telemetry_run() noexcept {
+  static TelemetryRun t;
+  return t;
 }
 
 int prepare_telemetry() noexcept {

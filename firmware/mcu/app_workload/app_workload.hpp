@@ -116,3 +116,58 @@ struct TelemetryFrameRecord {
 [[nodiscard]] const engine_monitor::TelemetryMonitor& telemetry_monitor() noexcept;
 
 }  // namespace uavw
+
+// ---- adversarial workloads (worst_case.cpp) ---------------------------------
+// The crowded world fills the default world's capacity: the seed's box and
+// two peaks plus six smaller peaks and eight no-fly zones (every terrain
+// evaluation costs 8 exponentials, every segment 8 no-fly chords), the
+// seed's start and goal. The same App, port and peer as the seed run,
+// initialised again (static memory is not doubled).
+//   uavw_crowded_prepare()               init in the crowded world, run to the
+//                                        2nd cycle of the first plan, stage it
+//   uavw_firmware_step_plan_crowded()    (measured) a step with a full planner slice
+//   uavw_crowded_stage_finish()          run on to the step that finishes the plan
+//   uavw_firmware_step_finish_crowded()  (measured) that step: the last planner
+//                                        slice, the whole check of the route,
+//                                        activation, the transfer's first frames
+//   uavw_check_step_prepare()            the adversarial route check staged
+//   uavw_check_step_worst()              (measured) one RouteCheckSession::step of
+//                                        the firmware's default budget on a 64-waypoint
+//                                        route of 38 km legs grazing 8 peaks in a
+//                                        40 x 40 km box with 8 no-fly zones
+// A step of the application costs at most the steady step + one planner
+// slice + one check slice (docs/timing.md: firmware_step_plan_crowded +
+// check_step_worst bounds it).
+extern "C" {
+int uavw_crowded_prepare(void);
+void uavw_firmware_step_plan_crowded(void);
+int uavw_crowded_stage_finish(void);
+void uavw_firmware_step_finish_crowded(void);
+int uavw_check_step_prepare(void);
+// The same, staged at step `step_index` of the check (to find the costliest).
+int uavw_check_step_prepare_at(std::uint64_t step_index);
+void uavw_check_step_worst(void);
+// Records the measured step's work and runs the check to its end.
+int uavw_check_step_finish(void);
+}
+
+namespace uavw {
+
+[[nodiscard]] const firmware::AppConfig& crowded_config() noexcept;
+[[nodiscard]] const StepRecord& crowded_plan_step() noexcept;
+[[nodiscard]] const StepRecord& crowded_finish_step() noexcept;
+
+struct CheckStepRecord {
+  std::size_t waypoints = 0;
+  std::uint64_t step_index = 0;   // the measured step's index in the check (0 = first)
+  std::uint64_t budget = 0;       // evaluations allowed (AppConfig::check_evals_per_step default)
+  std::uint64_t work_before = 0;  // RouteCheckSession::work() before and after the measured step
+  std::uint64_t work_after = 0;
+  bool done_after = false;
+  bool verdict_ok = false;        // the whole check's verdict (finished after the measurement)
+  std::uint32_t violations = 0;
+  std::uint64_t total_work = 0;
+};
+[[nodiscard]] const CheckStepRecord& check_step() noexcept;
+
+}  // namespace uavw

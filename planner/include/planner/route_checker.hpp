@@ -16,7 +16,7 @@
 //
 // Cost: O(route length / kCheckStepM) terrain evaluations plus the
 // subdivisions near tangencies (bounded by kCheckMaxIntervals per segment).
-// No heap.
+// No heap. RouteCheckSession (below) does the same check in bounded slices.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -153,88 +153,184 @@ double gradient_bound(const WorldT& w, double ax, double ay, double bx, double b
 
 }  // namespace check_detail
 
-// Checks `route` against `limits` in `world` (clearance from world.clearance_m()
-// with no margin). Returns true when every limit holds; `out` gets details.
+// Resumable form of the check (the firmware runs it in time slices, so one
+// control step never checks a whole route in one piece):
+//
+//   RouteCheckSession<WorldT, N> s;
+//   s.begin(world, route, limits, opt, out);     // O(waypoints): validation, endpoints
+//   while (!s.step(kFirmwareBudget)) { ...next control step... }
+//   out.ok                                       // the verdict
+//
+// The check is the same computation whatever the slicing: `out` is bit for
+// bit what check_route() gives (check_route is this session run with an
+// unlimited budget). world, route and out must stay alive and unchanged
+// until step() returns true.
+//
+// Work is counted in evaluation units of about equal cost: a terrain height
+// (O(peaks) std::exp) is 1, a gradient bound of the clearance proof
+// (O(peaks) std::exp and std::sqrt, measured at ~3.3 heights with 8 peaks)
+// is 3, a segment's set-up 5 (its first height, its gradient bound, its
+// no-fly chords, O(zones)). step(budget) stops before the action that
+// would exceed the budget once it has done at least `budget`, so one step
+// does at most budget + 5 units plus O(waypoints) for the turns at the end.
+// The whole check is bounded by segments x (ceil(len / kCheckStepM) + 1 +
+// 4 x kCheckMaxIntervals + 5) units. No heap; the session is ~1.2 KiB plus
+// 8 B per waypoint.
 template <class WorldT, std::size_t MaxWaypoints>
-bool check_route(const WorldT& world, const Route<MaxWaypoints>& route, const Limits& limits,
-                 const CheckOptions& opt, RouteCheck<MaxWaypoints>& out) {
-  using namespace check_detail;
-  out = RouteCheck<MaxWaypoints>{};
-  const std::size_t n = route.count;
-  if (n < 2 || n > MaxWaypoints) {
-    out.violations |= n > MaxWaypoints ? kViolationCapacity : kViolationTooFewPoints;
+class RouteCheckSession {
+ public:
+  // Starts a check of `route`; O(waypoints). Returns done() (a route that
+  // fails validation is decided at once).
+  bool begin(const WorldT& world, const Route<MaxWaypoints>& route, const Limits& limits, const CheckOptions& opt,
+             RouteCheck<MaxWaypoints>& out) noexcept {
+    world_ = &world;
+    route_ = &route;
+    limits_ = limits;
+    opt_ = opt;
+    out_ = &out;
+    work_ = 0;
+    out = RouteCheck<MaxWaypoints>{};
+    phase_ = Phase::kDone;
+    n_ = route.count;
+    if (n_ < 2 || n_ > MaxWaypoints) {
+      out.violations |= n_ > MaxWaypoints ? kViolationCapacity : kViolationTooFewPoints;
+      return true;
+    }
+    PreparedLimits probe;
+    if (probe.prepare(limits) != LimitsStatus::kOk) {
+      out.violations |= kViolationInvalidLimits;
+      return true;
+    }
+    const Box& box = world.box();
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Vec3& p = route.points[i];
+      if (!(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()))) {
+        out.violations |= kViolationNotFinite;
+        return true;
+      }
+      if (p.x() < box.x_min_m || p.x() > box.x_max_m || p.y() < box.y_min_m || p.y() > box.y_max_m ||
+          p.z() < box.z_min_m || p.z() > box.z_max_m) {
+        out.violations |= kViolationOutsideBox;
+        out.first_bad_waypoint = std::min(out.first_bad_waypoint, i);
+      }
+    }
+    if (opt.check_endpoints) {
+      if ((route.points[0] - opt.start_m).norm() > 1e-3) {
+        out.violations |= kViolationStartMismatch;
+      }
+      if ((route.points[n_ - 1] - opt.goal_m).norm() > 1e-3) {
+        out.violations |= kViolationGoalMismatch;
+      }
+    }
+    out.segments = n_ - 1;
+    c_ = world.clearance_m();
+    out.min_clearance_m = std::numeric_limits<double>::infinity();
+    k_ = 0;
+    phase_ = Phase::kSegment;
     return false;
   }
-  PreparedLimits probe;
-  if (probe.prepare(limits) != LimitsStatus::kOk) {
-    out.violations |= kViolationInvalidLimits;
-    return false;
+
+  // Continues the check with about `budget_evals` evaluations (see above);
+  // true when the check is complete (out.ok is the verdict). A step after
+  // completion does nothing and returns true.
+  bool step(std::uint64_t budget_evals) noexcept {
+    std::uint64_t used = 0;
+    // Bounded: every pass does at least one evaluation or moves to a later
+    // phase, and the work of a check is bounded (see above).
+    while (phase_ != Phase::kDone) {
+      if (phase_ == Phase::kTurns) {
+        finish_turns();
+        return true;
+      }
+      if (used >= budget_evals) {
+        return false;
+      }
+      if (phase_ == Phase::kSegment) {
+        if (k_ + 1 >= n_) {
+          phase_ = Phase::kTurns;
+          continue;
+        }
+        setup_segment();
+        used += 5;
+      } else if (phase_ == Phase::kSample) {
+        used += sample();
+      } else {
+        used += subdivide();
+      }
+    }
+    return true;
   }
-  const Box& box = world.box();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& p = route.points[i];
-    if (!(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()))) {
-      out.violations |= kViolationNotFinite;
-      return false;
-    }
-    if (p.x() < box.x_min_m || p.x() > box.x_max_m || p.y() < box.y_min_m || p.y() > box.y_max_m ||
-        p.z() < box.z_min_m || p.z() > box.z_max_m) {
-      out.violations |= kViolationOutsideBox;
-      out.first_bad_waypoint = std::min(out.first_bad_waypoint, i);
+
+  [[nodiscard]] bool done() const noexcept { return phase_ == Phase::kDone; }
+  // Evaluation units done so far (see above).
+  [[nodiscard]] std::uint64_t work() const noexcept { return work_; }
+
+ private:
+  enum class Phase : std::uint8_t { kSegment, kSample, kSubdivide, kTurns, kDone };
+  struct Iv {
+    double t0, t1, f0, f1;
+    std::uint32_t depth;
+  };
+
+  double f_at(double t, double& height_above) noexcept {
+    const double x = a_.x() + t * dx_;
+    const double y = a_.y() + t * dy_;
+    const double z = a_.z() + t * dz_;
+    ++out_->terrain_evals;
+    ++work_;
+    height_above = z - check_detail::terrain_libm(*world_, x, y);
+    return height_above - c_;
+  }
+  void note_height(double h) noexcept {
+    if (h < out_->min_clearance_m) {
+      out_->min_clearance_m = h;
+      out_->min_clearance_segment = k_;
     }
   }
-  if (opt.check_endpoints) {
-    if ((route.points[0] - opt.start_m).norm() > 1e-3) {
-      out.violations |= kViolationStartMismatch;
-    }
-    if ((route.points[n - 1] - opt.goal_m).norm() > 1e-3) {
-      out.violations |= kViolationGoalMismatch;
-    }
-  }
-  out.segments = n - 1;
-  const double c = world.clearance_m();
-  out.min_clearance_m = std::numeric_limits<double>::infinity();
-  std::array<double, MaxWaypoints> heading_deg{};
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    const Vec3& a = route.points[k];
-    const Vec3& b = route.points[k + 1];
-    const double dx = b.x() - a.x();
-    const double dy = b.y() - a.y();
-    const double dz = b.z() - a.z();
-    const double horiz = std::hypot(dx, dy);
-    const double len = std::sqrt(horiz * horiz + dz * dz);
-    out.length_m[k] = len;
+
+  void setup_segment() noexcept {
+    using namespace check_detail;
+    RouteCheck<MaxWaypoints>& out = *out_;
+    const Limits& limits = limits_;
+    a_ = route_->points[k_];
+    b_ = route_->points[k_ + 1];
+    dx_ = b_.x() - a_.x();
+    dy_ = b_.y() - a_.y();
+    dz_ = b_.z() - a_.z();
+    horiz_ = std::hypot(dx_, dy_);
+    const double len = std::sqrt(horiz_ * horiz_ + dz_ * dz_);
+    out.length_m[k_] = len;
     out.total_m += len;
-    heading_deg[k] = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
-    const double climb = std::atan2(std::fabs(dz), horiz) * 180.0 / std::numbers::pi;
-    out.climb_deg[k] = dz >= 0.0 ? climb : -climb;
+    heading_deg_[k_] = std::atan2(dy_, dx_) * 180.0 / std::numbers::pi;
+    const double climb = std::atan2(std::fabs(dz_), horiz_) * 180.0 / std::numbers::pi;
+    out.climb_deg[k_] = dz_ >= 0.0 ? climb : -climb;
     // Climb limit: the smallest theta_max over the bands the segment spans.
-    const std::size_t b0 = band(limits, std::fmin(a.z(), b.z()));
-    const std::size_t b1 = band(limits, std::fmax(a.z(), b.z()));
+    const std::size_t b0 = band(limits, std::fmin(a_.z(), b_.z()));
+    const std::size_t b1 = band(limits, std::fmax(a_.z(), b_.z()));
     double theta_lim = theta_deg(limits, b0);
     for (std::size_t bb = b0 + 1; bb <= b1; ++bb) {
       theta_lim = std::fmin(theta_lim, theta_deg(limits, bb));
     }
     if (climb > theta_lim) {
       out.violations |= kViolationClimb;
-      out.first_bad_segment = std::min(out.first_bad_segment, k);
+      out.first_bad_segment = std::min(out.first_bad_segment, k_);
     }
     if (len < limits.min_segment_m) {
       out.violations |= kViolationSegmentShort;
-      out.first_bad_segment = std::min(out.first_bad_segment, k);
+      out.first_bad_segment = std::min(out.first_bad_segment, k_);
     }
     // No-fly zones: the horizontal chord inside each circle, then the lowest
     // altitude on it (z is linear along the segment).
-    for (const NoFlyZone& zone : world.no_fly()) {
-      const double e2 = dx * dx + dy * dy;
+    for (const NoFlyZone& zone : world_->no_fly()) {
+      const double e2 = dx_ * dx_ + dy_ * dy_;
       double t_lo = 0.0;
       double t_hi = 1.0;
       bool inside;
       if (e2 == 0.0) {
-        inside = std::hypot(a.x() - zone.x_m, a.y() - zone.y_m) <= zone.radius_m;
+        inside = std::hypot(a_.x() - zone.x_m, a_.y() - zone.y_m) <= zone.radius_m;
       } else {
-        const double tc = ((zone.x_m - a.x()) * dx + (zone.y_m - a.y()) * dy) / e2;
-        const double d = std::hypot(a.x() + tc * dx - zone.x_m, a.y() + tc * dy - zone.y_m);
+        const double tc = ((zone.x_m - a_.x()) * dx_ + (zone.y_m - a_.y()) * dy_) / e2;
+        const double d = std::hypot(a_.x() + tc * dx_ - zone.x_m, a_.y() + tc * dy_ - zone.y_m);
         inside = d <= zone.radius_m;
         if (inside) {
           const double half = std::sqrt(zone.radius_m * zone.radius_m - d * d) / std::sqrt(e2);
@@ -243,123 +339,177 @@ bool check_route(const WorldT& world, const Route<MaxWaypoints>& route, const Li
           inside = t_lo <= t_hi;
         }
       }
-      if (inside && std::fmin(a.z() + t_lo * dz, a.z() + t_hi * dz) <= zone.top_m) {
+      if (inside && std::fmin(a_.z() + t_lo * dz_, a_.z() + t_hi * dz_) <= zone.top_m) {
         out.violations |= kViolationNoFly;
-        out.first_bad_segment = std::min(out.first_bad_segment, k);
+        out.first_bad_segment = std::min(out.first_bad_segment, k_);
       }
     }
     // Clearance: samples at <= kCheckStepM, Lipschitz bound between them.
     const auto steps = static_cast<std::size_t>(std::ceil(len / kCheckStepM));
-    const std::size_t ns = steps < 1 ? 1 : steps;
-    auto f_at = [&](double t, double& height_above) {
-      const double x = a.x() + t * dx;
-      const double y = a.y() + t * dy;
-      const double z = a.z() + t * dz;
-      ++out.terrain_evals;
-      height_above = z - terrain_libm(world, x, y);
-      return height_above - c;
-    };
-    double h_prev = 0.0;
-    double f_prev = f_at(0.0, h_prev);
-    if (h_prev < out.min_clearance_m) {
-      out.min_clearance_m = h_prev;
-      out.min_clearance_segment = k;
+    ns_ = steps < 1 ? 1 : steps;
+    double h0 = 0.0;
+    f_prev_ = f_at(0.0, h0);
+    note_height(h0);
+    seg_bad_ = false;
+    seg_unproven_ = false;
+    intervals_ = 0;
+    work_ += 3;
+    lip_segment_ = std::fabs(dz_) + gradient_bound(*world_, a_.x(), a_.y(), b_.x(), b_.y()) * horiz_;
+    ++work_;  // the no-fly chords
+    s_ = 1;
+    phase_ = Phase::kSample;
+  }
+
+  // The next sample of the segment: one evaluation.
+  std::uint64_t sample() noexcept {
+    if (s_ > ns_ || seg_bad_) {
+      end_segment();
+      return 0;
     }
-    bool seg_bad = false;
-    bool seg_unproven = false;
-    std::uint32_t intervals = 0;
-    const double lip_segment = std::fabs(dz) + gradient_bound(world, a.x(), a.y(), b.x(), b.y()) * horiz;
-    for (std::size_t s = 1; s <= ns && !seg_bad; ++s) {
-      const double t0 = static_cast<double>(s - 1) / static_cast<double>(ns);
-      const double t1 = static_cast<double>(s) / static_cast<double>(ns);
-      double h1 = 0.0;
-      const double f1 = f_at(t1, h1);
-      if (h1 < out.min_clearance_m) {
-        out.min_clearance_m = h1;
-        out.min_clearance_segment = k;
-      }
-      if (f_prev < 0.0 || f1 < 0.0) {
-        seg_bad = true;
-        break;
-      }
-      // Adaptive subdivision of [t0, t1] with an explicit stack.
-      struct Iv {
-        double t0, t1, f0, f1;
-        std::uint32_t depth;
-      };
-      std::array<Iv, kCheckMaxDepth + 2> st{};
-      std::size_t top = 0;
-      st[top++] = Iv{t0, t1, f_prev, f1, 0};
-      while (top > 0 && !seg_bad && !seg_unproven) {
-        const Iv iv = st[--top];
-        ++intervals;
-        // |df/dt| <= |dz| + |grad z_t| * horizontal length; min f on the
-        // interval >= (f0 + f1)/2 - lip * w / 2. First with the whole
-        // segment's gradient bound, then with the interval's own (tighter).
-        const double w = iv.t1 - iv.t0;
-        if (0.5 * (iv.f0 + iv.f1) - 0.5 * lip_segment * w >= 0.0) {
-          continue;
-        }
-        const double xa = a.x() + iv.t0 * dx;
-        const double ya = a.y() + iv.t0 * dy;
-        const double xb = a.x() + iv.t1 * dx;
-        const double yb = a.y() + iv.t1 * dy;
-        const double lip = std::fabs(dz) + gradient_bound(world, xa, ya, xb, yb) * horiz;
-        if (0.5 * (iv.f0 + iv.f1) - 0.5 * lip * w >= 0.0) {
-          continue;
-        }
-        if (iv.depth >= kCheckMaxDepth || intervals >= kCheckMaxIntervals) {
-          seg_unproven = true;
-          break;
-        }
-        const double tm = 0.5 * (iv.t0 + iv.t1);
-        double hm = 0.0;
-        const double fm = f_at(tm, hm);
-        if (hm < out.min_clearance_m) {
-          out.min_clearance_m = hm;
-          out.min_clearance_segment = k;
-        }
-        if (fm < 0.0) {
-          seg_bad = true;
-          break;
-        }
-        st[top++] = Iv{tm, iv.t1, fm, iv.f1, iv.depth + 1};
-        st[top++] = Iv{iv.t0, tm, iv.f0, fm, iv.depth + 1};
-      }
-      if (seg_unproven) {
-        break;
-      }
-      f_prev = f1;
+    t0_ = static_cast<double>(s_ - 1) / static_cast<double>(ns_);
+    const double t1 = static_cast<double>(s_) / static_cast<double>(ns_);
+    double h1 = 0.0;
+    f1_ = f_at(t1, h1);
+    note_height(h1);
+    if (f_prev_ < 0.0 || f1_ < 0.0) {
+      seg_bad_ = true;
+      end_segment();
+      return 1;
     }
-    if (seg_bad) {
+    // Adaptive subdivision of [t0, t1] with an explicit stack.
+    top_ = 0;
+    st_[top_++] = Iv{t0_, t1, f_prev_, f1_, 0};
+    phase_ = Phase::kSubdivide;
+    return 1;
+  }
+
+  // One interval of the subdivision: at most a gradient bound and a height (4 units).
+  std::uint64_t subdivide() noexcept {
+    if (top_ == 0) {  // [t0, t1] proven: the next sample
+      f_prev_ = f1_;
+      ++s_;
+      phase_ = Phase::kSample;
+      return 0;
+    }
+    const Iv iv = st_[--top_];
+    ++intervals_;
+    // |df/dt| <= |dz| + |grad z_t| * horizontal length; min f on the
+    // interval >= (f0 + f1)/2 - lip * w / 2. First with the whole
+    // segment's gradient bound, then with the interval's own (tighter).
+    const double w = iv.t1 - iv.t0;
+    if (0.5 * (iv.f0 + iv.f1) - 0.5 * lip_segment_ * w >= 0.0) {
+      return 0;
+    }
+    const double xa = a_.x() + iv.t0 * dx_;
+    const double ya = a_.y() + iv.t0 * dy_;
+    const double xb = a_.x() + iv.t1 * dx_;
+    const double yb = a_.y() + iv.t1 * dy_;
+    work_ += 3;
+    const double lip = std::fabs(dz_) + check_detail::gradient_bound(*world_, xa, ya, xb, yb) * horiz_;
+    if (0.5 * (iv.f0 + iv.f1) - 0.5 * lip * w >= 0.0) {
+      return 3;
+    }
+    if (iv.depth >= kCheckMaxDepth || intervals_ >= kCheckMaxIntervals) {
+      seg_unproven_ = true;
+      end_segment();
+      return 3;
+    }
+    const double tm = 0.5 * (iv.t0 + iv.t1);
+    double hm = 0.0;
+    const double fm = f_at(tm, hm);
+    note_height(hm);
+    if (fm < 0.0) {
+      seg_bad_ = true;
+      end_segment();
+      return 4;
+    }
+    st_[top_++] = Iv{tm, iv.t1, fm, iv.f1, iv.depth + 1};
+    st_[top_++] = Iv{iv.t0, tm, iv.f0, fm, iv.depth + 1};
+    return 4;
+  }
+
+  void end_segment() noexcept {
+    RouteCheck<MaxWaypoints>& out = *out_;
+    if (seg_bad_) {
       out.violations |= kViolationClearance;
-      out.first_bad_segment = std::min(out.first_bad_segment, k);
-    } else if (seg_unproven) {
+      out.first_bad_segment = std::min(out.first_bad_segment, k_);
+    } else if (seg_unproven_) {
       out.violations |= kViolationClearanceUnproven;
-      out.first_bad_segment = std::min(out.first_bad_segment, k);
+      out.first_bad_segment = std::min(out.first_bad_segment, k_);
     }
+    ++k_;
+    phase_ = Phase::kSegment;
   }
-  // Turns.
-  if (opt.has_start_heading) {
-    const double t = wrap_deg(heading_deg[0] - opt.start_heading_rad * 180.0 / std::numbers::pi);
-    out.turn_deg[0] = t;
-    if (std::fabs(t) > beta_deg(limits, band(limits, route.points[0].z()))) {
-      out.violations |= kViolationStartTurn;
-      out.first_bad_waypoint = std::min(out.first_bad_waypoint, std::size_t{0});
+
+  void finish_turns() noexcept {
+    using namespace check_detail;
+    RouteCheck<MaxWaypoints>& out = *out_;
+    const Limits& limits = limits_;
+    const Route<MaxWaypoints>& route = *route_;
+    if (opt_.has_start_heading) {
+      const double t = wrap_deg(heading_deg_[0] - opt_.start_heading_rad * 180.0 / std::numbers::pi);
+      out.turn_deg[0] = t;
+      if (std::fabs(t) > beta_deg(limits, band(limits, route.points[0].z()))) {
+        out.violations |= kViolationStartTurn;
+        out.first_bad_waypoint = std::min(out.first_bad_waypoint, std::size_t{0});
+      }
     }
-  }
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    const double t = wrap_deg(heading_deg[k] - heading_deg[k - 1]);
-    out.turn_deg[k] = t;
-    if (std::fabs(t) > beta_deg(limits, band(limits, route.points[k].z()))) {
-      out.violations |= kViolationTurn;
-      out.first_bad_waypoint = std::min(out.first_bad_waypoint, k);
+    for (std::size_t k = 1; k + 1 < n_; ++k) {
+      const double t = wrap_deg(heading_deg_[k] - heading_deg_[k - 1]);
+      out.turn_deg[k] = t;
+      if (std::fabs(t) > beta_deg(limits, band(limits, route.points[k].z()))) {
+        out.violations |= kViolationTurn;
+        out.first_bad_waypoint = std::min(out.first_bad_waypoint, k);
+      }
     }
+    if (out.total_m > limits.range_m) {
+      out.violations |= kViolationRange;
+    }
+    out.ok = out.violations == kViolationNone;
+    phase_ = Phase::kDone;
   }
-  if (out.total_m > limits.range_m) {
-    out.violations |= kViolationRange;
+
+  const WorldT* world_ = nullptr;
+  const Route<MaxWaypoints>* route_ = nullptr;
+  RouteCheck<MaxWaypoints>* out_ = nullptr;
+  Limits limits_{};
+  CheckOptions opt_{};
+  Phase phase_ = Phase::kDone;
+  std::size_t n_ = 0;
+  double c_ = 0.0;
+  std::uint64_t work_ = 0;
+  std::array<double, MaxWaypoints> heading_deg_{};
+  // the segment being checked
+  std::size_t k_ = 0;
+  Vec3 a_ = Vec3::Zero();
+  Vec3 b_ = Vec3::Zero();
+  double dx_ = 0.0;
+  double dy_ = 0.0;
+  double dz_ = 0.0;
+  double horiz_ = 0.0;
+  double lip_segment_ = 0.0;
+  std::size_t ns_ = 1;
+  std::size_t s_ = 1;
+  double t0_ = 0.0;
+  double f_prev_ = 0.0;
+  double f1_ = 0.0;
+  bool seg_bad_ = false;
+  bool seg_unproven_ = false;
+  std::uint32_t intervals_ = 0;
+  std::array<Iv, kCheckMaxDepth + 2> st_{};
+  std::size_t top_ = 0;
+};
+
+// Checks `route` against `limits` in `world` (clearance from world.clearance_m()
+// with no margin). Returns true when every limit holds; `out` gets details.
+// One RouteCheckSession run to completion in one call.
+template <class WorldT, std::size_t MaxWaypoints>
+bool check_route(const WorldT& world, const Route<MaxWaypoints>& route, const Limits& limits,
+                 const CheckOptions& opt, RouteCheck<MaxWaypoints>& out) {
+  RouteCheckSession<WorldT, MaxWaypoints> session;
+  if (!session.begin(world, route, limits, opt, out)) {
+    (void)session.step(std::numeric_limits<std::uint64_t>::max());
   }
-  out.ok = out.violations == kViolationNone;
   return out.ok;
 }
 
