@@ -31,6 +31,9 @@ const char* to_string(WorldStatus s) noexcept {
     case WorldStatus::kInvalidClearance: return "invalid_clearance";
     case WorldStatus::kInvalidPeak: return "invalid_peak";
     case WorldStatus::kInvalidNoFly: return "invalid_no_fly";
+    case WorldStatus::kInvalidSite: return "invalid_landing_site";
+    case WorldStatus::kSiteBelowTerrain: return "landing_site_below_terrain";
+    case WorldStatus::kDuplicateSite: return "duplicate_landing_site";
   }
   return "unknown";
 }

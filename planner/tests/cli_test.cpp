@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -72,6 +75,27 @@ TEST(Cli, PlanSummaryAndFailureExitCodes) {
   const CliResult help = run("plan --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("usage: uav-plan plan"), std::string::npos);
+}
+
+// A bad landing site is bad input: exit 2, the message names the key.
+TEST(Cli, BadLandingSiteIsExit2NamingTheKey) {
+  std::string text;
+  {
+    std::ifstream in(uavtest::source_dir() + "/scenarios/paper-uav1.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string from = "name = \"goal field\"";
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "name = \"start strip\"");
+  const std::string path = (std::filesystem::temp_directory_path() / "planner_cli_dup_site.toml").string();
+  std::ofstream(path) << text;
+  const CliResult r = run("plan " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("world.landing_site[2].name"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("duplicate"), std::string::npos) << r.out;
 }
 
 TEST(Cli, SweepReportsStatistics) {

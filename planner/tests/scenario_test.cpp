@@ -167,6 +167,100 @@ TEST(Scenario, TooManyPeaksOrZones) {
   EXPECT_NE(load_error("peaks.toml", t).find("world.peak"), std::string::npos);
 }
 
+// [[world.landing_site]] (issue 11): the shipped sites load; every bad site
+// is an error that names the file and the key (uav-plan / uav-sim exit 2).
+TEST(Scenario, LandingSites) {
+  const auto s1 = uavcfg::load_scenario(ptest::source_dir() + "/scenarios/paper-uav1.toml");
+  ASSERT_EQ(s1.world.sites().size(), 3U);
+  EXPECT_STREQ(s1.world.sites()[0].name.data(), "start strip");
+  EXPECT_TRUE(s1.world.sites()[0].has_heading);
+  EXPECT_NEAR(s1.world.sites()[0].heading_rad, 70 * ptest::kDeg, 1e-15);
+  EXPECT_FALSE(s1.world.sites()[2].has_heading);  // a field
+  EXPECT_EQ(s1.world.sites()[2].length_m, 400.0);
+  for (const planner::LandingSite& site : s1.world.sites()) {
+    // On the ground: at or above the terrain, by less than 5 m.
+    const double t = s1.world.terrain_m(site.x_m, site.y_m);
+    EXPECT_GE(site.elevation_m, t);
+    EXPECT_LT(site.elevation_m - t, 5.0) << site.name.data();
+  }
+  EXPECT_EQ(uavcfg::load_scenario(ptest::source_dir() + "/scenarios/paper-uav2.toml").world.sites().size(), 3U);
+
+  const auto site = [](const char* name, const char* x, const char* y, const char* elev, const char* extra = "") {
+    return std::string("[[world.landing_site]]\nname = \"") + name + "\"\nx_m = " + x + "\ny_m = " + y +
+           "\nelevation_m = " + elev + "\nlength_m = 600\n" + extra;
+  };
+  const auto with = [&](const std::string& sites) { return replace(kValid, "[mission]", sites + "[mission]"); };
+  const auto ok = uavcfg::load_scenario(write_temp("sites_ok.toml", with(site("a", "500", "500", "2", "heading_deg = 45\n"))));
+  ASSERT_EQ(ok.world.sites().size(), 1U);
+  EXPECT_TRUE(ok.world.sites()[0].has_heading);
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* key;
+    const char* words;
+  };
+  std::string nine;
+  for (int i = 0; i < 9; ++i) {
+    nine += site(("s" + std::to_string(i)).c_str(), "500", std::to_string(300 + 10 * i).c_str(), "2");
+  }
+  const Case cases[] = {
+      {"site_x.toml", with(site("a", "8500", "500", "2")), "world.landing_site[0].x_m", "outside the world box"},
+      {"site_y.toml", with(site("a", "500", "-1", "2")), "world.landing_site[0].y_m", "outside the world box"},
+      {"site_below.toml", with(site("a", "3000", "4000", "100")), "world.landing_site[0].elevation_m",
+       "below the terrain"},
+      {"site_dup.toml", with(site("a", "500", "500", "2") + site("a", "600", "300", "2")),
+       "world.landing_site[1].name", "duplicate"},
+      {"site_cap.toml", with(nine), "world.landing_site", "at most 8"},
+      {"site_heading.toml", with(site("a", "500", "500", "2", "heading_deg = 361\n")),
+       "world.landing_site[0].heading_deg", ""},
+      {"site_len.toml", replace(with(site("a", "500", "500", "2")), "length_m = 600", "length_m = 0"),
+       "world.landing_site[0].length_m", ""},
+      {"site_key.toml", with(site("a", "500", "500", "2", "runway = 1\n")), "world.landing_site[0].runway", ""},
+      {"site_noname.toml", replace(with(site("a", "500", "500", "2")), "name = \"a\"\n", ""),
+       "world.landing_site[0].name", ""},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = load_error(c.name, c.text);
+    EXPECT_NE(msg.find(c.key), std::string::npos) << c.name << ": '" << msg << "' does not name " << c.key;
+    EXPECT_NE(msg.find(c.words), std::string::npos) << c.name << ": '" << msg << "'";
+  }
+}
+
+// The world's own checks (flight code: a world built field by field).
+TEST(Scenario, WorldRefusesBadSites) {
+  planner::DefaultWorld w = ptest::seed_world();
+  planner::LandingSite s;
+  s.name[0] = 'a';
+  s.x_m = 500;
+  s.y_m = 500;
+  s.elevation_m = 1;
+  s.length_m = 500;
+  EXPECT_EQ(w.add_site(s), planner::WorldStatus::kOk);
+  EXPECT_EQ(w.add_site(s), planner::WorldStatus::kDuplicateSite);
+  planner::LandingSite low = s;
+  low.name[0] = 'b';
+  low.x_m = 3000;
+  low.y_m = 4000;
+  EXPECT_EQ(w.add_site(low), planner::WorldStatus::kSiteBelowTerrain);
+  planner::LandingSite out = s;
+  out.name[0] = 'c';
+  out.x_m = -1;
+  EXPECT_EQ(w.add_site(out), planner::WorldStatus::kInvalidSite);
+  planner::LandingSite unnamed = s;
+  unnamed.name[0] = '\0';
+  EXPECT_EQ(w.add_site(unnamed), planner::WorldStatus::kInvalidSite);
+  for (std::size_t i = 1; i < planner::kMaxLandingSites; ++i) {
+    planner::LandingSite more = s;
+    more.name[0] = static_cast<char>('d' + i);
+    EXPECT_EQ(w.add_site(more), planner::WorldStatus::kOk);
+  }
+  planner::LandingSite extra = s;
+  extra.name[0] = 'z';
+  EXPECT_EQ(w.add_site(extra), planner::WorldStatus::kCapacityExhausted);
+  EXPECT_EQ(w.validate(), planner::WorldStatus::kOk);
+  EXPECT_EQ(w.sites().size(), planner::kMaxLandingSites);
+}
+
 TEST(Scenario, ProfileLimitsReproduceTable2AtTheDesignPoint) {
   // Start at the profile's design point (1000 m, ISA): the engine model gives
   // the seed's Table 2 values (26.87 / 47.34 deg), published figures.

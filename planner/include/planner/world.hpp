@@ -10,6 +10,10 @@
 // A point is free when it lies inside the box, at least clearance_m above
 // the terrain, and outside every no-fly zone (inside means horizontal
 // distance <= radius and altitude <= top).
+//
+// Landing sites (runways and fields an engine-out glide can reach) have one
+// fixed capacity, kMaxLandingSites, for every world: the route planner does
+// not use them, the glide planner (glide/) does.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -44,14 +48,38 @@ struct NoFlyZone {
   double top_m = 0.0;     // > 0; the zone spans altitudes [-inf, top]
 };
 
+// A landing site: a runway (with a direction) or a field (without one).
+inline constexpr std::size_t kMaxLandingSites = 8;
+inline constexpr std::size_t kLandingSiteNameCapacity = 24;  // characters + the terminating NUL
+static_assert(kMaxLandingSites >= 1 && kMaxLandingSites <= 32, "landing site capacity must be 1..32");
+
+struct LandingSite {
+  std::array<char, kLandingSiteNameCapacity> name{};  // NUL-terminated, not empty
+  double x_m = 0.0;          // touchdown point (the runway's threshold or the field's centre)
+  double y_m = 0.0;
+  double elevation_m = 0.0;  // at or above the terrain there
+  bool has_heading = false;  // false: a field with no direction
+  // Runway direction, clockwise from north (the bus convention); either end
+  // may be landed on.
+  double heading_rad = 0.0;
+  double length_m = 0.0;     // > 0
+};
+
 enum class WorldStatus : std::uint8_t {
   kOk = 0,
-  kCapacityExhausted,  // more peaks / zones than the world's capacity
+  kCapacityExhausted,  // more peaks / zones / landing sites than the world's capacity
   kInvalidBox,         // not finite, or empty in some axis
   kInvalidClearance,   // negative or not finite
   kInvalidPeak,        // not finite, height <= 0 or spread <= 0
   kInvalidNoFly,       // not finite, radius <= 0 or top <= 0
+  kInvalidSite,        // empty or unterminated name, not finite, length <= 0, outside the box
+  kSiteBelowTerrain,   // elevation below the terrain at the site (by more than kSiteTerrainToleranceM)
+  kDuplicateSite,      // a site of that name exists
 };
+
+// How far a site's elevation may lie below the modelled terrain (the
+// Gaussian terrain is a model; a runway is where the ground is).
+inline constexpr double kSiteTerrainToleranceM = 0.5;
 
 [[nodiscard]] const char* to_string(WorldStatus s) noexcept;
 
@@ -125,6 +153,28 @@ class World {
     return WorldStatus::kOk;
   }
 
+  // Adds a landing site. Peaks first: the elevation is checked against the
+  // terrain. O(sites x name length + peaks).
+  WorldStatus add_site(const LandingSite& site) noexcept {
+    const WorldStatus v = check_site(site);
+    if (v != WorldStatus::kOk) {
+      return v;
+    }
+    if (site_count_ >= kMaxLandingSites) {
+      return WorldStatus::kCapacityExhausted;
+    }
+    for (std::size_t i = 0; i < site_count_; ++i) {
+      if (same_name(sites_[i].name, site.name)) {
+        return WorldStatus::kDuplicateSite;
+      }
+    }
+    sites_[site_count_] = site;
+    ++site_count_;
+    return WorldStatus::kOk;
+  }
+
+  void clear_sites() noexcept { site_count_ = 0; }
+
   // Removes zone i (later zones move down one place). Returns false when i is
   // out of range.
   bool remove_no_fly(std::size_t i) noexcept {
@@ -160,6 +210,15 @@ class World {
         return WorldStatus::kInvalidNoFly;
       }
     }
+    if (site_count_ > kMaxLandingSites) {
+      return WorldStatus::kCapacityExhausted;
+    }
+    for (std::size_t i = 0; i < site_count_; ++i) {
+      const WorldStatus st = probe.add_site(sites_[i]);
+      if (st != WorldStatus::kOk) {
+        return st;
+      }
+    }
     return WorldStatus::kOk;
   }
 
@@ -167,6 +226,7 @@ class World {
   [[nodiscard]] double clearance_m() const noexcept { return clearance_m_; }
   [[nodiscard]] std::span<const Peak> peaks() const noexcept { return {peaks_.data(), peak_count_}; }
   [[nodiscard]] std::span<const NoFlyZone> no_fly() const noexcept { return {zones_.data(), zone_count_}; }
+  [[nodiscard]] std::span<const LandingSite> sites() const noexcept { return {sites_.data(), site_count_}; }
   [[nodiscard]] double inv_spread2(std::size_t i) const noexcept { return inv_spread2_[i]; }
 
   // Terrain height at (x, y). Cost: one det::exp per peak.
@@ -237,13 +297,47 @@ class World {
   }
 
  private:
+  [[nodiscard]] static bool same_name(const std::array<char, kLandingSiteNameCapacity>& a,
+                                      const std::array<char, kLandingSiteNameCapacity>& b) noexcept {
+    for (std::size_t i = 0; i < kLandingSiteNameCapacity; ++i) {
+      if (a[i] != b[i]) {
+        return false;
+      }
+      if (a[i] == '\0') {
+        return true;
+      }
+    }
+    return true;
+  }
+
+  [[nodiscard]] WorldStatus check_site(const LandingSite& s) const noexcept {
+    bool terminated = false;
+    for (const char c : s.name) {
+      terminated = terminated || c == '\0';
+    }
+    const bool ok = terminated && s.name[0] != '\0' && detail::finite(s.x_m) && detail::finite(s.y_m) &&
+                    detail::finite(s.elevation_m) && detail::finite(s.length_m) && s.length_m > 0.0 &&
+                    (!s.has_heading || detail::finite(s.heading_rad)) && s.x_m >= box_.x_min_m &&
+                    s.x_m <= box_.x_max_m && s.y_m >= box_.y_min_m && s.y_m <= box_.y_max_m &&
+                    s.elevation_m >= box_.z_min_m && s.elevation_m <= box_.z_max_m;
+    if (!ok) {
+      return WorldStatus::kInvalidSite;
+    }
+    if (s.elevation_m < terrain_m(s.x_m, s.y_m) - kSiteTerrainToleranceM) {
+      return WorldStatus::kSiteBelowTerrain;
+    }
+    return WorldStatus::kOk;
+  }
+
   Box box_{};
   double clearance_m_ = 0.0;
   std::array<Peak, MaxPeaks> peaks_{};
   std::array<double, MaxPeaks> inv_spread2_{};
   std::array<NoFlyZone, MaxNoFly> zones_{};
+  std::array<LandingSite, kMaxLandingSites> sites_{};
   std::size_t peak_count_ = 0;
   std::size_t zone_count_ = 0;
+  std::size_t site_count_ = 0;
 };
 
 }  // namespace planner

@@ -45,6 +45,64 @@ void check_inside(TableReader& t, const char* key, const planner::Vec3& p, const
   }
 }
 
+// [[world.landing_site]]: name, x_m, y_m, elevation_m, heading_deg (runway
+// direction; omitted for a field with no direction), length_m. After the
+// peaks: the elevation is checked against the terrain.
+void read_sites(TableReader& w, Scenario& s) {
+  std::vector<TableReader> sites = w.array_of_tables("landing_site");
+  if (sites.size() > planner::kMaxLandingSites) {
+    w.fail("landing_site", "at most " + std::to_string(planner::kMaxLandingSites) +
+                               " landing sites are supported, found " + std::to_string(sites.size()));
+  }
+  const planner::Box& box = s.world.box();
+  for (TableReader& t : sites) {
+    planner::LandingSite site;
+    const std::string name = t.string("name");
+    if (name.empty() || name.size() >= planner::kLandingSiteNameCapacity) {
+      t.fail("name", "must have 1.." + std::to_string(planner::kLandingSiteNameCapacity - 1U) +
+                         " characters, found " + std::to_string(name.size()));
+    }
+    for (std::size_t i = 0; i < name.size(); ++i) {
+      site.name[i] = name[i];
+    }
+    site.x_m = t.number("x_m");
+    if (!(site.x_m >= box.x_min_m && site.x_m <= box.x_max_m)) {
+      t.fail("x_m", "landing site \"" + name + "\" at x " + fmt(site.x_m) + " m is outside the world box [" +
+                        fmt(box.x_min_m) + ", " + fmt(box.x_max_m) + "]");
+    }
+    site.y_m = t.number("y_m");
+    if (!(site.y_m >= box.y_min_m && site.y_m <= box.y_max_m)) {
+      t.fail("y_m", "landing site \"" + name + "\" at y " + fmt(site.y_m) + " m is outside the world box [" +
+                        fmt(box.y_min_m) + ", " + fmt(box.y_max_m) + "]");
+    }
+    site.elevation_m = t.number("elevation_m");
+    if (!(site.elevation_m >= box.z_min_m && site.elevation_m <= box.z_max_m)) {
+      t.fail("elevation_m", "landing site \"" + name + "\" elevation " + fmt(site.elevation_m) +
+                                " m is outside the world box [" + fmt(box.z_min_m) + ", " + fmt(box.z_max_m) + "]");
+    }
+    const double terrain = s.world.terrain_m(site.x_m, site.y_m);
+    if (site.elevation_m < terrain - planner::kSiteTerrainToleranceM) {
+      t.fail("elevation_m", "landing site \"" + name + "\" elevation " + fmt(site.elevation_m) +
+                                " m is below the terrain there (" + fmt(terrain) + " m)");
+    }
+    if (const auto h = t.optional_number_in("heading_deg", 0.0, 360.0)) {
+      site.has_heading = true;
+      site.heading_rad = *h * kDegToRad;
+    }
+    site.length_m = t.number_in("length_m", 1.0, 20000.0);
+    t.finish();
+    for (const planner::LandingSite& other : s.world.sites()) {
+      if (std::string(other.name.data()) == name) {
+        t.fail("name", "duplicate landing site name \"" + name + "\"");
+      }
+    }
+    const planner::WorldStatus st = s.world.add_site(site);
+    if (st != planner::WorldStatus::kOk) {
+      t.fail("name", std::string("landing site \"") + name + "\" rejected: " + planner::to_string(st));
+    }
+  }
+}
+
 void read_world(TableReader& w, Scenario& s) {
   planner::Box box;
   read_interval(w, "x_m", box.x_min_m, box.x_max_m);
@@ -95,6 +153,7 @@ void read_world(TableReader& w, Scenario& s) {
     z.finish();
     (void)s.world.add_no_fly(nf);
   }
+  read_sites(w, s);
   w.finish();
 }
 
