@@ -235,6 +235,7 @@ std::size_t TelemetryMonitor::checked_components(Quantity q) const noexcept {
     case Quantity::kPosition:
     case Quantity::kVelocity:
     case Quantity::kGoal: return 3U;  // the goal's 4th component is its id
+    case Quantity::kWind: return 2U;
     default: return 1U;               // fuel remaining: [1] is the low-fuel flag
   }
 }
@@ -638,6 +639,9 @@ void TelemetryMonitor::write_state(Quantity q, const Candidate* c) noexcept {
       s.goal_enu_m = c != nullptr ? std::array<double, 3>{c->v[0], c->v[1], c->v[2]}
                                   : std::array<double, 3>{kNaN, kNaN, kNaN};
       s.goal_id = c != nullptr ? static_cast<std::uint32_t>(c->v[3]) : 0U;
+      break;
+    case Quantity::kWind:
+      s.wind_en_mps = c != nullptr ? std::array<double, 2>{c->v[0], c->v[1]} : std::array<double, 2>{kNaN, kNaN};
       break;
     case Quantity::kCount: break;
   }

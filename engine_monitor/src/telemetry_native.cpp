@@ -33,6 +33,8 @@ constexpr std::uint32_t kAdOat = signal_bit(MsgId::kAirData, "OutsideAirTemp");
 constexpr std::uint32_t kAdOatSource = signal_bit(MsgId::kAirData, "OatSource");
 constexpr std::uint32_t kAsTas = signal_bit(MsgId::kAirSpeed, "TrueAirspeed");
 constexpr std::uint32_t kAsIas = signal_bit(MsgId::kAirSpeed, "IndicatedAirspeed");
+constexpr std::uint32_t kAsWindE = signal_bit(MsgId::kAirSpeed, "WindEast");
+constexpr std::uint32_t kAsWindN = signal_bit(MsgId::kAirSpeed, "WindNorth");
 constexpr std::uint32_t kNpEast = signal_bit(MsgId::kNavPos, "PositionEast");
 constexpr std::uint32_t kNpNorth = signal_bit(MsgId::kNavPos, "PositionNorth");
 constexpr std::uint32_t kNaUp = signal_bit(MsgId::kNavAlt, "PositionUp");
@@ -53,6 +55,7 @@ static_assert(kEfSpeed != 0U && kEfPower != 0U && kEfThrottle != 0U && kEfState 
 static_assert(kEtCht != 0U && kEtEgt != 0U && kEtOil != 0U && kEaPower != 0U && kEaFuelFlow != 0U &&
               kEaCoolant != 0U);
 static_assert(kFsRemaining != 0U && kFsSource != 0U && kAdPressure != 0U && kAdOat != 0U && kAdOatSource != 0U);
+static_assert(kAsWindE != 0U && kAsWindN != 0U);
 static_assert(kAsTas != 0U && kAsIas != 0U && kNpEast != 0U && kNpNorth != 0U && kNaUp != 0U && kNaHeading != 0U &&
               kNaStatus != 0U);
 static_assert(kNvEast != 0U && kNvNorth != 0U && kNvUp != 0U && kGhEast != 0U && kGhNorth != 0U && kGhId != 0U &&
@@ -257,6 +260,16 @@ FrameStatus TelemetryMonitor::handle_native(const hal::CanFrame& f, std::uint64_
       }
       if (in_range(m, info, kAsIas)) {
         offer_or_na(Quantity::kIas, m, v.ias_mps, false, now_ns);
+      }
+      // Wind: both components or none (a receiver from before the wind
+      // signals sees reserved bits; NA from a sender without an estimate).
+      if (in_range(m, info, kAsWindE) && in_range(m, info, kAsWindN)) {
+        if (std::isnan(v.wind_east_mps) || std::isnan(v.wind_north_mps)) {
+          offer_not_available(Quantity::kWind, m, now_ns);
+        } else {
+          const double w[2] = {v.wind_east_mps, v.wind_north_mps};
+          (void)offer(Quantity::kWind, m, w, 2U, false, now_ns);
+        }
       }
       return FrameStatus::kAccepted;
     }

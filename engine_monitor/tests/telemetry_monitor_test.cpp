@@ -697,6 +697,29 @@ TEST_F(MonitorTest, DegradedUntilEveryRequiredInputIsFresh) {
   EXPECT_FALSE(mon.degraded());
 }
 
+// Wind (AIR_SPEED.WindEast/North): both components fresh together; NA when
+// the sender has none; never a reason to degrade.
+TEST_F(MonitorTest, WindComesFromAirSpeedAndIsOptional) {
+  hal::native::AirSpeed as;
+  as.tas_mps = 41.0;
+  as.ias_mps = 37.0;
+  as.wind_east_mps = -7.25;
+  as.wind_north_mps = 10.0;
+  feed(make(as, MsgId::kAirSpeed));
+  update();
+  ASSERT_TRUE(mon.state().fresh(Quantity::kWind));
+  EXPECT_DOUBLE_EQ(mon.state().wind_en_mps[0], -7.25);
+  EXPECT_DOUBLE_EQ(mon.state().wind_en_mps[1], 10.0);
+  as.wind_east_mps = std::nan("");
+  feed(make(as, MsgId::kAirSpeed));
+  update();
+  EXPECT_FALSE(mon.state().fresh(Quantity::kWind));
+  EXPECT_EQ(mon.state().info(Quantity::kWind).validity, QuantityValidity::kNotAvailable);
+  EXPECT_TRUE(std::isnan(mon.state().wind_en_mps[0]));
+  EXPECT_TRUE(std::isnan(mon.state().wind_en_mps[1]));
+  EXPECT_TRUE(std::isfinite(mon.state().tas_mps));  // the airspeeds are unaffected
+}
+
 TEST_F(MonitorTest, FlightConditionTakesOnlyFullThrottlePowerAsMeasured) {
   feed(make(eng_fast(5200.0, 38500.0, 62.0), MsgId::kEngFast));
   feed(make(eng_aux(52000.0), MsgId::kEngAux));

@@ -179,9 +179,9 @@ TEST_F(Faults, RawNotAvailableValuesBecomeNaNAndAreCounted) {
   EXPECT_TRUE(std::isnan(g_app.telemetry().state().engine_speed_rpm));
   EXPECT_TRUE(std::isnan(g_app.telemetry().state().shaft_power_w));
   rig->run_s(2.0);
-  // EngineSpeed, ShaftPower and Throttle of 10 frames, both airspeeds of 5.
+  // EngineSpeed, ShaftPower and Throttle of 10 frames, both airspeeds and the wind of 5.
   EXPECT_EQ(counters(TelemetryMessage::kNativeEngFast).not_available, 30U);
-  EXPECT_EQ(counters(TelemetryMessage::kNativeAirSpeed).not_available, 10U);
+  EXPECT_EQ(counters(TelemetryMessage::kNativeAirSpeed).not_available, 15U);
   // The available power comes from ENG_AUX: the limits stayed live throughout.
   EXPECT_EQ(g_app.counters().fallback_entries, 0U);
   EXPECT_FALSE(std::isnan(g_app.telemetry().state().engine_speed_rpm));

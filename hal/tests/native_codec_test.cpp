@@ -217,7 +217,7 @@ TEST(Scaling, InvalidIntegersAndEnumsProduceNoFrame) {
   EXPECT_EQ(c.encode(PlnRouteHdr{1, 3, 0, static_cast<ReplanReason>(9), 100, 1, CoordFrame::kScenarioLocal}, f),
             EncodeStatus::kInvalidValue);  // unknown enum code
   PlnHeartbeat hb{};
-  hb.planner_state = static_cast<PlannerState>(6);
+  hb.planner_state = static_cast<PlannerState>(7);
   EXPECT_EQ(c.encode(hb, 0, f), EncodeStatus::kInvalidValue);
   std::array<double, 11> v{};
   v[3] = 2.5;  // EngineState must be integral

@@ -209,10 +209,18 @@ TEST_F(Golden, AirDataSpeed) {
   expect_phys(a.oat_k, 281.65, 0.01);
   EXPECT_EQ(a.oat_source, OatSource::kExternalProbe);
 
-  EXPECT_EQ(text_of(enc(AirSpeed{41.23, kNA}, 4)), "319#1B10FFFF0000044C");
-  const auto s = dec<AirSpeed>("319#1B10FFFF0000044C", 4);
+  // The wind signals (bytes 4, 5): NA 0x80 when the sender has no estimate.
+  EXPECT_EQ(text_of(enc(AirSpeed{41.23, kNA}, 4)), "319#1B10FFFF80800445");
+  const auto s = dec<AirSpeed>("319#1B10FFFF80800445", 4);
   expect_phys(s.tas_mps, 41.23, 0.01);
   EXPECT_TRUE(std::isnan(s.ias_mps));
+  EXPECT_TRUE(std::isnan(s.wind_east_mps));
+  EXPECT_TRUE(std::isnan(s.wind_north_mps));
+  // -7.25 m/s / 0.25 = -29 = 0xE3; 10 / 0.25 = 40 = 0x28.
+  EXPECT_EQ(text_of(enc(AirSpeed{30.5, 28.75, -7.25, 10.0}, 11)), "319#EA0B3B0BE3280B6D");
+  const auto w = dec<AirSpeed>("319#EA0B3B0BE3280B6D", 11);
+  expect_phys(w.wind_east_mps, -7.25, 0.25);
+  expect_phys(w.wind_north_mps, 10.0, 0.25);
 }
 
 TEST_F(Golden, Navigation) {
@@ -262,6 +270,13 @@ TEST_F(Golden, RouteFrames) {
   expect_phys(h.route_length_m, 8941, 1);
   expect_phys(h.plan_time_s, 4.31, 0.01);
   EXPECT_EQ(h.coord_frame, CoordFrame::kEnuFromOrigin);
+  EXPECT_FALSE(h.emergency);
+  // An engine-out glide route: ENGINE_OUT (6) and EmergencyRoute (bit 58 = byte 7 bit 2).
+  const PlnRouteHdr glide{7, 12, 3, ReplanReason::kEngineOut, 5210, 0.02, CoordFrame::kScenarioLocal, true};
+  EXPECT_EQ(text_of(enc(glide)), "320#070C635A14200004");
+  const auto g = dec<PlnRouteHdr>("320#070C635A14200004");
+  EXPECT_EQ(g.replan_reason, ReplanReason::kEngineOut);
+  EXPECT_TRUE(g.emergency);
 
   EXPECT_EQ(text_of(enc(PlnRouteOrigin{47.3977419, -8.5455938})), "321#4B52401CBE0BE8FA");
   const auto o = dec<PlnRouteOrigin>("321#4B52401CBE0BE8FA");

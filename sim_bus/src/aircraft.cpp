@@ -52,6 +52,7 @@ AircraftStatus Aircraft::configure(const AirframeParams& af, const ControlConfig
   af_ = af;
   ctl_ = ctl;
   s_ = initial;
+  s_.track_rad = s_.heading_rad;
   s_.fuel_kg = af.fuel_mass_kg;
   s_.mass_kg = af.mass_empty_kg + af.fuel_mass_kg;
   s_.load_factor = std::cos(s_.gamma_rad) / std::cos(s_.bank_rad);
@@ -61,6 +62,14 @@ AircraftStatus Aircraft::configure(const AirframeParams& af, const ControlConfig
   climb_speed_mode_ = false;
   perf_ = PerformanceNow{};
   return AircraftStatus::kOk;
+}
+
+double Aircraft::ground_east_mps() const noexcept {
+  return s_.airspeed_mps * std::cos(s_.gamma_rad) * std::sin(s_.heading_rad) + wind_e_mps_;
+}
+
+double Aircraft::ground_north_mps() const noexcept {
+  return s_.airspeed_mps * std::cos(s_.gamma_rad) * std::cos(s_.heading_rad) + wind_n_mps_;
 }
 
 double Aircraft::drag_n(double rho, double v_mps, double load_factor, double mass_kg) const noexcept {
@@ -127,7 +136,13 @@ void Aircraft::step(double dt_s, const AircraftCommand& cmd, PistonEngine& engin
   const double n_lift_cap = std::min(n_cl, af_.n_struct_max);
   const double n_max = std::min(n_thrust, n_lift_cap);
   const double bank_floor = ctl_.min_bank_limit_deg * kDegToRad;
-  const double bank_limit = n_max > 1.0 / std::cos(bank_floor) ? std::acos(1.0 / n_max) : bank_floor;
+  double bank_limit = n_max > 1.0 / std::cos(bank_floor) ? std::acos(1.0 / n_max) : bank_floor;
+  if (cmd.glide) {
+    // Gliding turns take their energy from height (the glide steepens): the
+    // autopilot's glide bank limit, within lift and structure.
+    const double b_lift = n_lift_cap > 1.0 ? std::acos(1.0 / n_lift_cap) : bank_floor;
+    bank_limit = std::min(std::max(cmd.glide_bank_limit_rad, bank_floor), b_lift);
+  }
 
   // Bank: first order with a roll-rate limit.
   const double bank_cmd = std::isfinite(cmd.bank_rad) ? clampd(cmd.bank_rad, -bank_limit, bank_limit) : 0.0;
@@ -183,7 +198,13 @@ void Aircraft::step(double dt_s, const AircraftCommand& cmd, PistonEngine& engin
   const double gamma_lim = safe_asin((t_full - d_turn) / w + trade / kG0);
   double gamma_eff = gamma_cmd <= 0.0 ? gamma_cmd : std::min(gamma_cmd, std::max(0.0, gamma_lim));
   const bool protection = v < v_protect;
-  if (protection) {
+  if (cmd.glide) {
+    // Speed by pitch: dV/dt = (T - D)/m - g sin(gamma) = (v_cmd - V)/tau.
+    const double v_want = finite_positive(cmd.speed_mps) ? cmd.speed_mps : v;
+    const double t_now = thrust_n(engine.outputs().shaft_power_w, v);
+    gamma_eff = safe_asin((t_now - d_turn) / w - (v_want - v) / (ctl_.speed_time_constant_s * kG0));
+    gamma_eff = std::min(gamma_eff, 0.0);
+  } else if (protection) {
     const double sin_p = (t_full - d_turn) / w - (v_protect - v) / (ctl_.speed_time_constant_s * kG0);
     gamma_eff = std::min(gamma_eff, safe_asin(sin_p));
   }
@@ -196,7 +217,7 @@ void Aircraft::step(double dt_s, const AircraftCommand& cmd, PistonEngine& engin
 
   // Throttle holds the speed reference.
   const double t_req = drag_n(rho, v, n, m) + w * std::sin(s_.gamma_rad) + m * (speed_ref_mps_ - v) / ctl_.speed_time_constant_s;
-  const double throttle = t_full > 0.0 ? clampd(t_req / t_full, 0.0, 1.0) : 0.0;
+  const double throttle = cmd.glide ? 0.0 : (t_full > 0.0 ? clampd(t_req / t_full, 0.0, 1.0) : 0.0);
   (void)engine.set_throttle(throttle);
   const double burnt = engine.step(dt_s, air, v, s_.fuel_kg);
   const double p_shaft = engine.outputs().shaft_power_w;
@@ -211,8 +232,8 @@ void Aircraft::step(double dt_s, const AircraftCommand& cmd, PistonEngine& engin
     d.v = (thrust_n(p_shaft, vv) - drag_n(rho, vv, n, m)) / m - kG0 * std::sin(x.gamma);
     d.gamma = kG0 * (n * cphi - cg) / vv;
     d.psi = kG0 * n * sphi / (vv * cg);
-    d.e = vv * cg * std::sin(x.psi);
-    d.n = vv * cg * std::cos(x.psi);
+    d.e = vv * cg * std::sin(x.psi) + wind_e_mps_;
+    d.n = vv * cg * std::cos(x.psi) + wind_n_mps_;
     d.u = vv * std::sin(x.gamma);
     return d;
   };
@@ -236,6 +257,15 @@ void Aircraft::step(double dt_s, const AircraftCommand& cmd, PistonEngine& engin
     psi += 2.0 * std::numbers::pi;
   }
   s_.heading_rad = psi;
+  if (wind_e_mps_ == 0.0 && wind_n_mps_ == 0.0) {
+    s_.track_rad = psi;
+  } else {
+    double trk = std::atan2(ground_east_mps(), ground_north_mps());
+    if (trk < 0.0) {
+      trk += 2.0 * std::numbers::pi;
+    }
+    s_.track_rad = trk;
+  }
   s_.load_factor = n;
   s_.throttle = throttle;
   s_.fuel_kg = std::max(0.0, s_.fuel_kg - burnt);

@@ -30,6 +30,9 @@ Leg leg_of(const RoutePoint& a, const RoutePoint& b) noexcept {
 
 // Angle in [-pi, pi]; NaN for a non-finite input (no unbounded loop).
 double wrap_pi(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// Course over ground (the heading when no track is known).
+double track_of(const AircraftState& a) noexcept { return std::isfinite(a.track_rad) ? a.track_rad : a.heading_rad; }
 }  // namespace
 
 double distance_to_segment_m(double e, double n, const RoutePoint& a, const RoutePoint& b) noexcept {
@@ -137,7 +140,8 @@ AircraftCommand RouteFollower::update(const AircraftState& a, double bank_limit_
   const double s = re * l.te + rn * l.tn;
   const double xt = l.tn * re - l.te * rn;  // right of the leg positive
   const double course = std::atan2(l.te, l.tn);
-  const double heading_error = wrap_pi(course - a.heading_rad);
+  // Course over ground: the track, not the heading (they differ in wind).
+  const double heading_error = wrap_pi(course - track_of(a));
 
   if (turning_ && (std::fabs(heading_error) < cfg_.turn_exit_rad || heading_error * turn_dir_ < 0.0)) {
     turning_ = false;
@@ -192,12 +196,12 @@ AircraftCommand RouteFollower::circle(const AircraftState& a, const RoutePoint& 
   const double dist = std::hypot(re, rn);
   // Clockwise: the course is the bearing from the centre + 90 deg; the
   // circle lies to the right, so "right of the path" = inside the circle.
-  const double bearing = dist > 1e-6 ? std::atan2(re, rn) : a.heading_rad - std::numbers::pi / 2.0;
+  const double bearing = dist > 1e-6 ? std::atan2(re, rn) : track_of(a) - std::numbers::pi / 2.0;
   const double course = bearing + std::numbers::pi / 2.0;
   const double xt = radius - dist;
   const double l1 = std::max(cfg_.l1_min_m, cfg_.l1_damping * cfg_.l1_period_s * v / std::numbers::pi);
   const double eta1 = std::asin(std::clamp(-xt / l1, -std::numbers::sqrt2 / 2.0, std::numbers::sqrt2 / 2.0));
-  const double eta = std::clamp(wrap_pi(wrap_pi(course - a.heading_rad) + eta1), -std::numbers::pi / 2.0,
+  const double eta = std::clamp(wrap_pi(wrap_pi(course - track_of(a)) + eta1), -std::numbers::pi / 2.0,
                                 std::numbers::pi / 2.0);
   // Centripetal feed-forward for the circle plus the L1 correction.
   const double a_lat = v * v / radius + 2.0 * v * v / l1 * std::sin(eta);

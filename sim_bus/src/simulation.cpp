@@ -97,6 +97,10 @@ void apply_truth_options(SimConfig& cfg, const TruthOptions& truth) {
   if (truth.air_data) {
     cfg.air_data = *truth.air_data;
   }
+  if (truth.wind_en_mps) {
+    cfg.wind_east_mps = (*truth.wind_en_mps)[0];
+    cfg.wind_north_mps = (*truth.wind_en_mps)[1];
+  }
 }
 
 std::uint32_t expected_evidence(const FaultSpec& f) noexcept {
@@ -195,6 +199,10 @@ Simulation::Simulation(const SimConfig& cfg, hal::CanPort& port)
   s0.airspeed_mps = v0;
   s0.throttle = throttle0;
   require(aircraft_.configure(cfg.airframe, cfg.control, s0) == AircraftStatus::kOk, "airframe or control");
+  require(finite(cfg.wind_east_mps) && finite(cfg.wind_north_mps) && std::fabs(cfg.wind_east_mps) <= 30.0 &&
+              std::fabs(cfg.wind_north_mps) <= 30.0,
+          "wind (each component within +-30 m/s)");
+  aircraft_.set_wind(cfg.wind_east_mps, cfg.wind_north_mps);
   fuel_at_start_kg_ = aircraft_.state().fuel_kg;
 
   // Publishers in table order, staggered.
@@ -924,6 +932,8 @@ bool Simulation::build_frame(hn::MsgId m, std::uint8_t counter, hal::CanFrame& f
       hn::AirSpeed v;
       v.tas_mps = a.tas_mps;
       v.ias_mps = a.ias_mps;
+      v.wind_east_mps = cfg_.wind_east_mps;
+      v.wind_north_mps = cfg_.wind_north_mps;
       st = codec_.encode(v, counter, f);
       break;
     }
@@ -937,7 +947,7 @@ bool Simulation::build_frame(hn::MsgId m, std::uint8_t counter, hal::CanFrame& f
     case hn::MsgId::kNavAlt: {
       hn::NavAlt v;
       v.up_m = s.u_m;
-      double hdg = s.heading_rad * kRadToDeg;  // no wind: ground track = heading
+      double hdg = (std::isfinite(s.track_rad) ? s.track_rad : s.heading_rad) * kRadToDeg;  // ground track
       hdg = std::fmod(hdg, 360.0);
       if (hdg < 0.0) {
         hdg += 360.0;
@@ -950,8 +960,8 @@ bool Simulation::build_frame(hn::MsgId m, std::uint8_t counter, hal::CanFrame& f
     case hn::MsgId::kNavVel: {
       const double vh = s.airspeed_mps * std::cos(s.gamma_rad);
       hn::NavVel v;
-      v.vel_east_mps = vh * std::sin(s.heading_rad);
-      v.vel_north_mps = vh * std::cos(s.heading_rad);
+      v.vel_east_mps = vh * std::sin(s.heading_rad) + cfg_.wind_east_mps;
+      v.vel_north_mps = vh * std::cos(s.heading_rad) + cfg_.wind_north_mps;
       v.vel_up_mps = s.airspeed_mps * std::sin(s.gamma_rad);
       st = codec_.encode(v, counter, f);
       break;

@@ -243,6 +243,69 @@ TEST(Aircraft, EngineFailureGlidesWithSpeedProtection) {
   EXPECT_LT(r.s().gamma_rad, 0.0);
 }
 
+// A steady wind moves the aircraft with the air mass: the ground velocity is
+// the air velocity plus the wind, and the track is its direction.
+TEST(Aircraft, WindAddsToTheGroundVelocityAndSetsTheTrack) {
+  Rig r(0, 0, 1000.0, 0.0, 40.0);  // heading north
+  r.aircraft.set_wind(10.0, -5.0);
+  for (int i = 0; i < 3000; ++i) {  // 60 s
+    r.step(hold(r, 1000.0, 40.0));
+  }
+  EXPECT_NEAR(r.s().heading_rad, 0.0, 1e-6);
+  EXPECT_NEAR(r.s().e_m, 10.0 * 60.0, 1.0);
+  EXPECT_NEAR(r.s().n_m, (40.0 - 5.0) * 60.0, 3.0);
+  EXPECT_NEAR(r.s().track_rad, std::atan2(10.0, 35.0), 2e-3);
+  EXPECT_NEAR(r.aircraft.ground_east_mps(), 10.0, 1e-6);
+}
+
+// Gliding (no thrust, speed held by pitch) at the minimum-drag speed: the
+// glide angle is the polar's best, 1 / E_max = 2 sqrt(CD0 K); a gliding turn
+// at the glide bank limit sinks by D v / W with D = D0 + n^2 Dt.
+TEST(Aircraft, GlideAtMinimumDragSpeedHasThePolarsBestGlideRatio) {
+  Rig r(0, 0, 2500.0, 0.0, 30.0);
+  r.engine.fail();
+  const double m = r.s().mass_kg;
+  const auto v_md = [&](double u) {
+    const double rho = r.atmo.density_kgpm3(u);
+    return std::sqrt(2.0 * m * kG / (rho * 5.75)) * std::pow(0.075 / 0.033, 0.25);
+  };
+  sim_bus::AircraftCommand c;
+  c.glide = true;
+  for (int i = 0; i < 1500; ++i) {  // 30 s to settle
+    c.speed_mps = v_md(r.s().u_m);
+    r.step(c);
+  }
+  const double u0 = r.s().u_m;
+  const double n0 = r.s().n_m;
+  for (int i = 0; i < 3000; ++i) {  // 60 s
+    c.speed_mps = v_md(r.s().u_m);
+    r.step(c);
+  }
+  EXPECT_EQ(r.s().throttle, 0.0);
+  EXPECT_NEAR(r.s().airspeed_mps / v_md(r.s().u_m), 1.0, 0.01);
+  const double e_max = 1.0 / (2.0 * std::sqrt(0.033 * 0.075));
+  EXPECT_NEAR(e_max, 10.05, 0.01);
+  EXPECT_NEAR((r.s().n_m - n0) / (u0 - r.s().u_m), e_max, 0.05 * e_max);
+  // A gliding turn at 30 deg of bank.
+  c.bank_rad = 1.0;
+  c.glide_bank_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  for (int i = 0; i < 1000; ++i) {
+    c.speed_mps = v_md(r.s().u_m);
+    r.step(c);
+  }
+  EXPECT_NEAR(r.s().bank_rad, c.glide_bank_limit_rad, 1e-3);
+  const double u1 = r.s().u_m;
+  for (int i = 0; i < 500; ++i) {  // 10 s
+    c.speed_mps = v_md(r.s().u_m);
+    r.step(c);
+  }
+  const double v = r.s().airspeed_mps;
+  const double rho = r.atmo.density_kgpm3(r.s().u_m);
+  const double n = 1.0 / std::cos(c.glide_bank_limit_rad);
+  const double sink = polar_drag_n(rho, v, n, m) * v / (m * kG);
+  EXPECT_NEAR((u1 - r.s().u_m) / 10.0, sink, 0.05 * sink);
+}
+
 TEST(Aircraft, ADescentLendsTheTurnItsWeightComponent) {
   Rig level(0, 0, 1500.0, 0.0, 50.9);
   Rig descending(0, 0, 1500.0, 0.0, 50.9);

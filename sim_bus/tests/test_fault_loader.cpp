@@ -83,6 +83,7 @@ name = "all"
 seed = 42
 lapse = "density_ratio"
 sea_level_pressure_pa = 100000
+wind_mps = [-3.5, 7]
 [truth.inversion]
 base_m = 800
 top_m = 1000
@@ -128,6 +129,9 @@ duration_s = 1
   EXPECT_DOUBLE_EQ(s.truth.inversion->jump_k, 4.0);
   EXPECT_DOUBLE_EQ(s.truth.air_data->tas_noise_mps, 0.5);
   EXPECT_DOUBLE_EQ(s.truth.air_data->pressure_noise_pa, sim_bus::AirDataConfig{}.pressure_noise_pa);
+  ASSERT_TRUE(s.truth.wind_en_mps.has_value());
+  EXPECT_DOUBLE_EQ((*s.truth.wind_en_mps)[0], -3.5);
+  EXPECT_DOUBLE_EQ((*s.truth.wind_en_mps)[1], 7.0);
   ASSERT_EQ(s.faults.size(), 6U);
   EXPECT_EQ(s.faults[0].signal_mask, 0b11U);
   EXPECT_EQ(s.faults[0].start_ns, 1'500'000'000ULL);
@@ -162,6 +166,7 @@ TEST(FaultLoader, BadFilesNameTheFileAndTheKey) {
       {"[[fault]]\ntype = \"flood\"\nat_s = 1\n", "'fault[0].rate_hz'", "missing"},
       {"[[fault]]\ntype = \"error_frames\"\nkind = \"gremlins\"\nat_s = 1\n", "'fault[0].kind'", "unknown error-frame"},
       {"[truth]\nlapse = \"magic\"\n", "'truth.lapse'", "unknown lapse law"},
+      {"[truth]\nwind_mps = [0, 40]\n", "'truth.wind_mps'", "30 m/s"},
       {"[truth.inversion]\nbase_m = 1000\ntop_m = 900\njump_k = 3\n", "'truth.inversion.top_m'", "above base_m"},
       {"[schedule]\nnam = \"typo\"\n", "'schedule.nam'", "unknown key"},
       {"[[fault]]\ntype = \"hot_day\"\noffset_k = 20\nat_s = -3\n", "'fault[0].at_s'", "outside"},

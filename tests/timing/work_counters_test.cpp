@@ -43,7 +43,8 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // (TelemetryMonitor::work_units) of one full set of 11 native input frames
 // and of one ENG_FAST frame; the first plan of the application (start of
 // flight from the scripted nav state, 2000/1000/500 m heading 45 deg).
-constexpr std::uint64_t kStepTelemetryWork = 56;
+// 58 since the wind (AIR_SPEED.WindEast/North): one more offer and one more resolved quantity.
+constexpr std::uint64_t kStepTelemetryWork = 58;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
 constexpr std::uint64_t kAppFirstPlanOps = 36410;
 constexpr std::uint64_t kAppFirstPlanSteps = 4;

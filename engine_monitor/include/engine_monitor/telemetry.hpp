@@ -89,6 +89,7 @@ enum class Quantity : std::uint8_t {
   kVelocity,
   kHeading,
   kGoal,
+  kWind,  // air mass velocity over the ground (east, north); optional: never a degraded reason
   kCount
 };
 inline constexpr std::size_t kQuantityCount = static_cast<std::size_t>(Quantity::kCount);
@@ -118,6 +119,7 @@ inline constexpr std::size_t kQuantityCount = static_cast<std::size_t>(Quantity:
     case Quantity::kVelocity: return "velocity_enu_mps";
     case Quantity::kHeading: return "heading_rad";
     case Quantity::kGoal: return "goal_enu_m";
+    case Quantity::kWind: return "wind_en_mps";
     case Quantity::kCount: break;
   }
   return "unknown";
@@ -178,6 +180,9 @@ struct TelemetryState {
   double heading_rad = kNaN;  // ground-track heading, clockwise from north, 0..2 pi
   std::array<double, 3> goal_enu_m{kNaN, kNaN, kNaN};
   std::uint32_t goal_id = 0;  // 0 unless meta[kGoal] is fresh (a new id = a new goal)
+  // Wind: velocity of the air mass over the ground (east, north), from the
+  // air-data computer's estimate (AIR_SPEED.WindEast/North).
+  std::array<double, 2> wind_en_mps{kNaN, kNaN};
 
   std::array<QuantityMeta, kQuantityCount> meta{};
   std::uint64_t evaluated_ns = 0;  // now_ns of the update() that produced this state

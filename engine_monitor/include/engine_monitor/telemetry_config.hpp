@@ -154,6 +154,7 @@ struct QuantityRange {
   r[to_index(Quantity::kVelocity)] = {-200.0, 200.0};  // each component
   r[to_index(Quantity::kHeading)] = {0.0, 6.2832};  // 2 pi rounded up: 360 deg passes
   r[to_index(Quantity::kGoal)] = {-1.0e6, 1.0e6};
+  r[to_index(Quantity::kWind)] = {-31.75, 31.75};  // each component: the native signal's span
   return r;
 }
 

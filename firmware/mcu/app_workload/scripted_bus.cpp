@@ -116,6 +116,8 @@ void ScriptedPeer::publish() noexcept {
   as.tas_mps = t.tas_mps;
   as.ias_mps = t.tas_mps * std::sqrt(p_pa * engine_monitor::isa::kSeaLevelTemperatureK /
                                      (engine_monitor::isa::kSeaLevelPressurePa * temp_k));
+  as.wind_east_mps = t.wind_east_mps;
+  as.wind_north_mps = t.wind_north_mps;
   queue(codec_.encode(as, tx_counters_.next(MsgId::kAirSpeed), f), f);
 
   if (send_nav) {

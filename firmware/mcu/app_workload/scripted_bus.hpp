@@ -62,6 +62,8 @@ struct PeerTruth {
   double up_m = 500.0;
   double heading_deg = 45.0;  // clockwise from north: towards the goal
   double tas_mps = 50.0;
+  double wind_east_mps = 0.0;  // calm (AIR_SPEED.WindEast/North)
+  double wind_north_mps = 0.0;
   // Ground velocity along the heading in still air (50 m/s at 45 deg), given
   // as numbers: no libm sin/cos, whose last bit differs between targets.
   double vel_east_mps = 35.35533905932738;

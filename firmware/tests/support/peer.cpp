@@ -105,6 +105,8 @@ hal::CanFrame Peer::encode(MsgId m, std::uint8_t counter) const {
       v.tas_mps = t.tas_mps;
       // IAS ~ TAS sqrt(rho / rho0) (incompressible; only informational here).
       v.ias_mps = t.tas_mps * std::sqrt((p / (287.05287 * temp)) / 1.225);
+      v.wind_east_mps = t.wind_east_mps;
+      v.wind_north_mps = t.wind_north_mps;
       st = codec_.encode(v, counter, f);
       break;
     }

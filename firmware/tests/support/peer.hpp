@@ -54,6 +54,8 @@ struct Truth {
   // air (OAT = ISA + isa_offset_k at the current altitude)
   double isa_offset_k = 0.0;
   double tas_mps = 50.0;
+  double wind_east_mps = 0.0;  // calm (AIR_SPEED.WindEast/North)
+  double wind_north_mps = 0.0;
   // navigation (scenario frame: x east, y north, z up)
   double east_m = 2000.0;
   double north_m = 1000.0;

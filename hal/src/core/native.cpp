@@ -452,6 +452,8 @@ EncodeStatus Codec::encode(const AirSpeed& in, std::uint8_t counter, CanFrame& o
   return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
     v[slot(M, "TrueAirspeed")] = in.tas_mps;
     v[slot(M, "IndicatedAirspeed")] = in.ias_mps;
+    v[slot(M, "WindEast")] = in.wind_east_mps;
+    v[slot(M, "WindNorth")] = in.wind_north_mps;
   });
 }
 DecodeStatus Codec::decode(const CanFrame& f, AirSpeed& out, DecodeInfo& info) const noexcept {
@@ -461,6 +463,8 @@ DecodeStatus Codec::decode(const CanFrame& f, AirSpeed& out, DecodeInfo& info) c
   if (is_authentic(s)) {
     out.tas_mps = v[slot(M, "TrueAirspeed")];
     out.ias_mps = v[slot(M, "IndicatedAirspeed")];
+    out.wind_east_mps = v[slot(M, "WindEast")];
+    out.wind_north_mps = v[slot(M, "WindNorth")];
   }
   return s;
 }
@@ -707,6 +711,7 @@ EncodeStatus Codec::encode(const PlnRouteHdr& in, CanFrame& out) const noexcept 
     v[slot(M, "RouteLength")] = in.route_length_m;
     v[slot(M, "PlanTime")] = in.plan_time_s;
     v[slot(M, "CoordFrame")] = code(in.coord_frame);
+    v[slot(M, "EmergencyRoute")] = in.emergency ? 1.0 : 0.0;
   });
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteHdr& out, DecodeInfo& info) const noexcept {
@@ -721,6 +726,7 @@ DecodeStatus Codec::decode(const CanFrame& f, PlnRouteHdr& out, DecodeInfo& info
     out.route_length_m = v[slot(M, "RouteLength")];
     out.plan_time_s = v[slot(M, "PlanTime")];
     out.coord_frame = as_enum<CoordFrame>(v[slot(M, "CoordFrame")]);
+    out.emergency = v[slot(M, "EmergencyRoute")] != 0.0;
   }
   return s;
 }

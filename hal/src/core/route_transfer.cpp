@@ -101,8 +101,8 @@ RouteEncodeStatus encode_route(const Codec& codec, const RouteDescription& desc,
   const auto n = static_cast<std::uint8_t>(waypoints.size());
   std::size_t k = 0;
   std::uint16_t crc = 0xFFFFU;
-  const PlnRouteHdr hdr{desc.route_id,  n, desc.limits_epoch, desc.replan_reason, desc.route_length_m,
-                        plan_time,      desc.coord_frame};
+  const PlnRouteHdr hdr{desc.route_id, n,         desc.limits_epoch, desc.replan_reason, desc.route_length_m,
+                        plan_time,     desc.coord_frame, desc.emergency};
   if (codec.encode(hdr, out.frames[k]) != EncodeStatus::kOk) {
     return RouteEncodeStatus::kEncoderError;
   }

@@ -212,6 +212,14 @@ sim_bus::FaultSchedule read_fault_schedule(uavcfg::TableReader& root) {
       ad->finish();
       s.truth.air_data = c;
     }
+    if (auto w = t->optional_number_array("wind_mps", 2)) {
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (!(std::fabs((*w)[i]) <= 30.0)) {
+          t->fail("wind_mps", "each component must be within +-30 m/s (the bus carries +-31.75)");
+        }
+      }
+      s.truth.wind_en_mps = std::array<double, 2>{(*w)[0], (*w)[1]};
+    }
     t->finish();
   }
   auto faults = root.array_of_tables("fault");

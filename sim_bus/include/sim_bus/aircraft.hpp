@@ -4,11 +4,13 @@
 // engine allows at this moment. Host code, allocation-free per step.
 //
 // State (ENU, metres): position e/n/u, heading psi (from north, clockwise),
-// true airspeed V, flight-path angle gamma, bank phi, mass m. No wind.
+// true airspeed V, flight-path angle gamma, bank phi, mass m. A steady,
+// uniform wind (the air mass's velocity over the ground, set_wind()) adds
+// to the ground velocity; the track is the ground velocity's direction.
 //   dV/dt     = (T - D)/m - g sin(gamma)
 //   dgamma/dt = g (n cos(phi) - cos(gamma)) / V
 //   dpsi/dt   = g n sin(phi) / (V cos(gamma))
-//   de/dt = V cos(gamma) sin(psi), dn/dt = V cos(gamma) cos(psi), du/dt = V sin(gamma)
+//   de/dt = V cos(gamma) sin(psi) + w_e, dn/dt = V cos(gamma) cos(psi) + w_n, du/dt = V sin(gamma)
 //   T = eta P_shaft / max(V, v_floor)   (constant propeller efficiency)
 //   D = q S (CD0 + K CL^2), CL = n W / (q S): D = D0 + n^2 Dt,
 //   D0 = q S CD0, Dt = K W^2 / (q S)
@@ -38,6 +40,7 @@
 // >= v_climb = max(v_md, v_protect) whose steady climb angle covers the
 // demand (the larger of gamma_cmd and the guidance's climb preview) plus
 // climb_margin_deg (TECS-like: height before speed).
+#include <cmath>
 #include <cstdint>
 
 #include "sim_bus/atmosphere.hpp"
@@ -75,6 +78,9 @@ struct AircraftState {
   double n_m = 0.0;
   double u_m = 0.0;
   double heading_rad = 0.0;
+  // Ground track, clockwise from north (= heading in still air); NaN: take
+  // the heading (a state built by hand, without wind).
+  double track_rad = NAN;
   double airspeed_mps = 40.0;
   double gamma_rad = 0.0;
   double bank_rad = 0.0;
@@ -91,6 +97,11 @@ struct AircraftCommand {
   // Steepest climb coming up soon (guidance preview): the speed is chosen for
   // max(gamma_rad, climb_preview_rad) so a steep leg does not start too fast.
   double climb_preview_rad = -1.0;
+  // Engine out: no thrust asked; the speed is held by the flight-path angle
+  // (gamma follows the speed error: the aircraft glides at speed_mps) and the
+  // bank is limited to glide_bank_limit_rad (and lift and structure).
+  bool glide = false;
+  double glide_bank_limit_rad = 0.5235987755982988;  // 30 deg
 };
 
 struct PerformanceNow {
@@ -116,6 +127,16 @@ class Aircraft {
   AircraftStatus configure(const AirframeParams& airframe, const ControlConfig& control,
                            const AircraftState& initial) noexcept;
   void step(double dt_s, const AircraftCommand& cmd, PistonEngine& engine, const Atmosphere& atmosphere) noexcept;
+  // Steady wind: the air mass's velocity over the ground, east and north.
+  void set_wind(double east_mps, double north_mps) noexcept {
+    wind_e_mps_ = east_mps;
+    wind_n_mps_ = north_mps;
+  }
+  [[nodiscard]] double wind_east_mps() const noexcept { return wind_e_mps_; }
+  [[nodiscard]] double wind_north_mps() const noexcept { return wind_n_mps_; }
+  // Ground velocity (east, north) of the present state.
+  [[nodiscard]] double ground_east_mps() const noexcept;
+  [[nodiscard]] double ground_north_mps() const noexcept;
 
   [[nodiscard]] const AircraftState& state() const noexcept { return s_; }
   [[nodiscard]] const PerformanceNow& performance() const noexcept { return perf_; }
@@ -139,6 +160,8 @@ class Aircraft {
   double v_floor_mps_ = 5.0;
   double speed_ref_mps_ = 0.0;
   bool climb_speed_mode_ = false;
+  double wind_e_mps_ = 0.0;
+  double wind_n_mps_ = 0.0;
 };
 
 }  // namespace sim_bus

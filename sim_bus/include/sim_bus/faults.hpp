@@ -119,6 +119,8 @@ struct TruthOptions {
   std::optional<InversionLayer> inversion;
   std::optional<double> sea_level_pressure_pa;
   std::optional<AirDataConfig> air_data;
+  // Steady wind, the air mass's velocity over the ground [east, north] m/s.
+  std::optional<std::array<double, 2>> wind_en_mps;
 };
 
 struct FaultSchedule {

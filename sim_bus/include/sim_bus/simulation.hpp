@@ -103,6 +103,10 @@ struct SimConfig {
   std::vector<Peak> peaks;
   std::vector<NoFlyZone> zones;
   double clearance_m = 100.0;
+  // Steady, uniform wind: the air mass's velocity over the ground. The
+  // air-data computer reports it exactly (AIR_SPEED.WindEast/North).
+  double wind_east_mps = 0.0;
+  double wind_north_mps = 0.0;
   PublishConfig publish{};
   AutopilotConfig autopilot{};
   std::size_t history_capacity = 4096;  // records kept per history (limits, heartbeats, routes)

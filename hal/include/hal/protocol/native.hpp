@@ -29,6 +29,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -114,6 +115,7 @@ enum class ReplanReason : std::uint8_t {
   kNewGoal = 3,
   kFallbackEntered = 4,
   kOperatorRequest = 5,
+  kEngineOut = 6,  // an emergency glide route (PLN_ROUTE_HDR.EmergencyRoute = 1)
 };
 enum class CoordFrame : std::uint8_t { kScenarioLocal = 0, kEnuFromOrigin = 1 };
 enum class PlannerState : std::uint8_t {
@@ -123,6 +125,7 @@ enum class PlannerState : std::uint8_t {
   kDegraded = 3,
   kNoSolution = 4,
   kFault = 5,
+  kEngineOut = 6,  // engine failure detected: gliding on an emergency route
 };
 enum class NodeHealth : std::uint8_t { kOk = 0, kWarning = 1, kError = 2, kCritical = 3 };
 // Same order and values as hal::BusState.
@@ -182,6 +185,10 @@ struct AirData {
 struct AirSpeed {
   double tas_mps = 0.0;
   double ias_mps = 0.0;
+  // Wind: the air mass's velocity over the ground (east, north). NaN = the
+  // sender has no estimate (sent as NA).
+  double wind_east_mps = std::numeric_limits<double>::quiet_NaN();
+  double wind_north_mps = std::numeric_limits<double>::quiet_NaN();
 };
 struct NavPos {
   double east_m = 0.0;
@@ -242,6 +249,7 @@ struct PlnRouteHdr {
   double route_length_m = 0.0;
   double plan_time_s = 0.0;
   CoordFrame coord_frame = CoordFrame::kScenarioLocal;
+  bool emergency = false;  // EmergencyRoute: an engine-out glide route
 };
 struct PlnRouteOrigin {
   double latitude_deg = 0.0;

@@ -64,15 +64,21 @@ inline constexpr std::array<ValueName, 4> kVtFuelSource{
 inline constexpr std::array<ValueName, 4> kVtOatSource{
     {{0, "EXTERNAL_PROBE"}, {1, "SENSOR_DIE"}, {2, "ISA_ASSUMED"}, {3, "NOT_AVAILABLE"}}};
 inline constexpr std::array<ValueName, 3> kVtNavStatus{{{0, "INVALID"}, {1, "DEGRADED"}, {2, "VALID"}}};
-inline constexpr std::array<ValueName, 6> kVtReplanReason{{{0, "START_OF_FLIGHT"},
+inline constexpr std::array<ValueName, 7> kVtReplanReason{{{0, "START_OF_FLIGHT"},
                                                            {1, "LIMITS_CHANGED"},
                                                            {2, "ROUTE_VIOLATES_LIMITS"},
                                                            {3, "NEW_GOAL"},
                                                            {4, "FALLBACK_ENTERED"},
-                                                           {5, "OPERATOR_REQUEST"}}};
+                                                           {5, "OPERATOR_REQUEST"},
+                                                           {6, "ENGINE_OUT"}}};
 inline constexpr std::array<ValueName, 2> kVtCoordFrame{{{0, "SCENARIO_LOCAL"}, {1, "ENU_FROM_ORIGIN"}}};
-inline constexpr std::array<ValueName, 6> kVtPlannerState{
-    {{0, "INIT"}, {1, "NOMINAL"}, {2, "REPLANNING"}, {3, "DEGRADED"}, {4, "NO_SOLUTION"}, {5, "FAULT"}}};
+inline constexpr std::array<ValueName, 7> kVtPlannerState{{{0, "INIT"},
+                                                           {1, "NOMINAL"},
+                                                           {2, "REPLANNING"},
+                                                           {3, "DEGRADED"},
+                                                           {4, "NO_SOLUTION"},
+                                                           {5, "FAULT"},
+                                                           {6, "ENGINE_OUT"}}};
 inline constexpr std::array<ValueName, 4> kVtHealth{{{0, "OK"}, {1, "WARNING"}, {2, "ERROR"}, {3, "CRITICAL"}}};
 inline constexpr std::array<ValueName, 5> kVtCanErrorState{
     {{0, "ERROR_ACTIVE"}, {1, "ERROR_WARNING"}, {2, "ERROR_PASSIVE"}, {3, "BUS_OFF"}, {4, "LINK_DOWN"}}};
@@ -218,9 +224,13 @@ inline constexpr std::array<SignalDef, 5> kSigAirData{{
     counter(kToPln),
     crc8(kToPln),
 }};
-inline constexpr std::array<SignalDef, 4> kSigAirSpeed{{
+inline constexpr std::array<SignalDef, 6> kSigAirSpeed{{
     value("TrueAirspeed", 0, 16, false, 0.01, 0, 0, 300, "m/s", kToPln, "true airspeed"),
     value("IndicatedAirspeed", 16, 16, false, 0.01, 0, 0, 300, "m/s", kToPln, "indicated airspeed"),
+    value("WindEast", 32, 8, true, 0.25, 0, -31.75, 31.75, "m/s", kToPln,
+          "wind estimate (air data with navigation), east component of the air mass's velocity; NA when none"),
+    value("WindNorth", 40, 8, true, 0.25, 0, -31.75, 31.75, "m/s", kToPln,
+          "wind estimate, north component of the air mass's velocity; NA when none"),
     counter(kToPln),
     crc8(kToPln),
 }};
@@ -258,7 +268,7 @@ inline constexpr std::array<SignalDef, 4> kSigMsnGoalV{{
     counter(kToPln),
     crc8(kToPln),
 }};
-inline constexpr std::array<SignalDef, 7> kSigPlnRouteHdr{{
+inline constexpr std::array<SignalDef, 8> kSigPlnRouteHdr{{
     integer("RouteId", 0, 8, 0, 254, kToAp, "route identifier (255 is reserved: 'latest' in ROUTE_REQ)"),
     integer("NumWaypoints", 8, 8, 1, 255, kToAp, "number of PLN_ROUTE_WP frames that follow"),
     integer("LimitsEpoch", 16, 4, 0, 15, kToAp, "epoch of the limits the route was planned under"),
@@ -266,6 +276,9 @@ inline constexpr std::array<SignalDef, 7> kSigPlnRouteHdr{{
     value("RouteLength", 24, 20, false, 1, 0, 0, 1000000, "m", kToAp, "3-D length of the polyline"),
     value("PlanTime", 44, 12, false, 0.01, 0, 0, 40, "s", kToAp, "planning time spent"),
     enumeration("CoordFrame", 56, 2, kCoordFrameVt, kToAp, "coordinate frame of the waypoints"),
+    flag("EmergencyRoute", 58, kToAp,
+         "1 = engine-out glide route: fly it with no thrust at PLN_LIMITS_B.PlanningAirspeed (best glide); "
+         "the last waypoint is the approach gate of a landing site (or the off-field point)"),
 }};
 inline constexpr std::array<SignalDef, 2> kSigPlnRouteOrigin{{
     value("OriginLatitude", 0, 32, true, 1e-7, 0, -90, 90, "deg", kToAp, "WGS-84 latitude of the ENU origin"),

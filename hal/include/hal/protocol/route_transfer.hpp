@@ -49,6 +49,7 @@ struct RouteDescription {
   double plan_time_s = 0.0;  // clamped to 0..40 s
   CoordFrame coord_frame = CoordFrame::kScenarioLocal;
   PlnRouteOrigin origin{};  // used iff coord_frame == kEnuFromOrigin
+  bool emergency = false;   // PLN_ROUTE_HDR.EmergencyRoute (engine-out glide route)
 };
 
 enum class RouteEncodeStatus : std::uint8_t {
