@@ -2,6 +2,7 @@
 // health calibration, band table. Every loop is bounded by a constant from
 // config.hpp; nothing allocates.
 #include "engine_monitor/performance_model.hpp"
+#include "engine_monitor/glide_performance.hpp"
 
 #include <cmath>
 #include <limits>
@@ -631,6 +632,105 @@ const char* to_string(TurnLimit limit) noexcept {
     case TurnLimit::kTable: return "table";
   }
   return "unknown";
+}
+
+}  // namespace engine_monitor
+
+// ---------------------------------------------------------------- glide
+
+namespace engine_monitor {
+
+namespace {
+
+// cos on [0, pi/2] by its Taylor series (to x^20: below 2 ulp there), IEEE
+// operations only: the same bits on every target.
+double det_cos(double x) noexcept {
+  const double x2 = x * x;
+  double term = 1.0;
+  double sum = 1.0;
+  for (int k = 1; k <= 10; ++k) {  // fixed count
+    term *= -x2 / static_cast<double>((2 * k - 1) * (2 * k));
+    sum += term;
+  }
+  return sum;
+}
+
+}  // namespace
+
+const char* to_string(GlideStatus s) noexcept {
+  switch (s) {
+    case GlideStatus::kOk: return "ok";
+    case GlideStatus::kInvalidProfile: return "invalid_profile";
+    case GlideStatus::kInvalidInput: return "invalid_input";
+    case GlideStatus::kInvalidBank: return "invalid_bank";
+  }
+  return "unknown";
+}
+
+GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, double bank_limit_rad,
+                              GlidePerformance& out) noexcept {
+  using namespace model_core;
+  out = GlidePerformance{};
+  if (validate_fields(profile) != ProfileStatus::kOk) {
+    out.status = GlideStatus::kInvalidProfile;
+    return out.status;
+  }
+  if (!(bank_limit_rad > 0.0 && bank_limit_rad <= 75.0 * model_math::kDegToRad)) {
+    out.status = GlideStatus::kInvalidBank;
+    return out.status;
+  }
+  AirState air{};
+  InputFault fault = resolve_air(c, air);
+  double mass_kg = 0.0;
+  double fuel_kg = 0.0;
+  if (fault == InputFault::kNone) {
+    fault = resolve_mass(profile, c, mass_kg, fuel_kg);
+  }
+  if (fault != InputFault::kNone) {
+    out.status = GlideStatus::kInvalidInput;
+    out.input_fault = fault;
+    return out.status;
+  }
+  const Aircraft ac = make_aircraft(profile);
+  const double rho = air.density_kg_m3;
+  const double w = mass_kg * kG;
+  const double e = ac.e_max;
+  const double hyp = std::sqrt(1.0 + e * e);
+  const double sin_g = 1.0 / hyp;  // tan(gamma) = 1 / E
+  const double cos_g = e / hyp;
+  const double v = std::sqrt(2.0 * w * cos_g / (rho * ac.wing_area_m2 * ac.cl_md));
+  const double q = 0.5 * rho * v * v;
+  // The bank: the policy's, capped where lift (C_L,max at v_bg) or the
+  // structure cannot give its load factor.
+  double cos_b = det_cos(bank_limit_rad);
+  const double n_lift = q * ac.wing_area_m2 * ac.cl_max / w;
+  const double n_cap = min2(n_lift, ac.n_z_structural);
+  if (1.0 / cos_b > n_cap && n_cap > 1.0) {
+    cos_b = 1.0 / n_cap;
+  }
+  const double sin_b = std::sqrt(max2(0.0, 1.0 - cos_b * cos_b));
+  const double n = 1.0 / cos_b;
+  const double vh = v * cos_g;
+  const double d0 = q * ac.wing_area_m2 * ac.cd0;
+  const double dt = ac.k_induced * w * w / (q * ac.wing_area_m2);
+  const double turn_sink = (d0 + n * n * dt) * v / w;
+  const double radius = vh * vh * cos_b / (kG * sin_b);
+  out.status = GlideStatus::kOk;
+  out.mass_kg = mass_kg;
+  out.density_kg_m3 = rho;
+  out.glide_ratio = e;
+  out.glide_path_angle_rad = model_math::asin(sin_g);
+  out.best_glide_speed_mps = v;
+  out.horizontal_speed_mps = vh;
+  out.sink_rate_mps = v * sin_g;
+  out.stall_speed_mps = std::sqrt(2.0 * w / (rho * ac.wing_area_m2 * ac.cl_max));
+  out.bank_limit_rad = model_math::asin(sin_b);
+  out.turn_load_factor = n;
+  out.turn_radius_m = radius;
+  out.turn_sink_rate_mps = turn_sink;
+  out.height_per_rad_m = turn_sink * radius / vh;
+  out.height_per_deg_m = out.height_per_rad_m * model_math::kDegToRad;
+  return out.status;
 }
 
 }  // namespace engine_monitor

@@ -29,3 +29,6 @@ uav_add_gtest(NAME model_alloc_test SOURCES model_alloc_test.cpp LIBS engine_mon
 uav_add_gtest(NAME model_cli_test SOURCES model_cli_test.cpp LIBS uav_cli_runner LABELS unit)
 # uav-plan is defined later (tools/); add_dependencies resolves it at generate time.
 add_dependencies(model_cli_test uav-plan)
+
+# Engine-out glide performance: closed forms from the polar and the ICAO table.
+uav_add_gtest(NAME model_glide_test SOURCES model_glide_test.cpp LIBS engine_monitor uav_tools_common LABELS unit)
