@@ -1,5 +1,5 @@
 # Onboard engine-aware 3-D route planner for fixed-wing piston-engine UAVs.
-# Flight code (hal core, engine_monitor, planner, firmware loop) is built with
+# Flight code (hal core, engine_monitor, planner, glide, firmware loop) is built with
 # -fno-exceptions -fno-rtti and never allocates after init; host tools and tests
 # may use exceptions and the heap.
 cmake_minimum_required(VERSION 3.20)
@@ -41,6 +41,7 @@ endif()
 add_subdirectory(hal)
 add_subdirectory(engine_monitor)
 add_subdirectory(planner)
+add_subdirectory(glide)
 add_subdirectory(firmware)
 # Host-only components.
 add_subdirectory(sim_bus)

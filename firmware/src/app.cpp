@@ -6,6 +6,7 @@
 
 #include "engine_monitor/performance_model.hpp"
 #include "engine_monitor/profile.hpp"
+#include "engine_monitor/telemetry_limits.hpp"
 
 namespace firmware {
 
@@ -48,6 +49,7 @@ const char* to_string(InitStatus s) noexcept {
     case InitStatus::kBadGoal: return "default goal not finite";
     case InitStatus::kBadOrigin: return "route origin latitude/longitude out of range";
     case InitStatus::kBadRouteTx: return "route transmitter configuration out of range";
+    case InitStatus::kBadEngineOut: return "engine-out configuration out of range";
   }
   return "unknown";
 }
@@ -105,6 +107,9 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   if (cfg.route_tx.frames_per_pump == 0U || cfg.route_tx.backoff_initial_ns == 0U ||
       cfg.route_tx.backoff_max_ns < cfg.route_tx.backoff_initial_ns) {
     return InitStatus::kBadRouteTx;
+  }
+  if (!valid(cfg.engine_out)) {
+    return InitStatus::kBadEngineOut;
   }
   return InitStatus::kOk;
 }
@@ -167,6 +172,7 @@ void App::reset_runtime() noexcept {
   commands_.reset(cfg_, counters_, log_);
   bus_.reset(ports_, counters_, log_);
   publisher_.reset(cfg_, ports_, bus_, counters_, log_);
+  engine_out_.reset(cfg_, counters_, log_);
   state_ = hal::native::PlannerState::kInit;
   health_ = hal::native::NodeHealth::kOk;
   counters_ = AppCounters{};
@@ -220,7 +226,10 @@ StepResult App::step(std::uint64_t now_ns) noexcept {
   if (mission_.update(telemetry_, now)) {
     decision_.latch(replan_reason::kNewGoal);
   }
-  decide_and_plan(now);
+  engine_out_step(now);
+  if (!engine_out_.active()) {
+    decide_and_plan(now);
+  }
   update_state();
   publish(now);
   return StepResult::kOk;
@@ -317,6 +326,39 @@ void App::decide_and_plan(std::uint64_t now_ns) noexcept {
   }
 }
 
+// ---------------------------------------------------------------- engine out
+
+engine_monitor::FlightCondition App::glide_condition() const noexcept {
+  const engine_monitor::TelemetryState& s = telemetry_.state();
+  engine_monitor::FlightCondition c =
+      engine_monitor::make_flight_condition(s, telemetry_.config().full_throttle_fraction);
+  c.measured_power_w = engine_monitor::TelemetryState::kNaN;  // the glide needs no engine
+  c.tas_mps = engine_monitor::TelemetryState::kNaN;
+  if (c.fuel_kg != c.fuel_kg) {
+    c.fuel_kg = limits_.held_fuel_kg();
+  }
+  if (c.static_pressure_pa != c.static_pressure_pa && s.fresh(engine_monitor::Quantity::kPosition)) {
+    c.altitude_m = s.position_enu_m[2] - cfg_.z_minus_pressure_altitude_m;  // no air data: ISA at the nav altitude
+  }
+  return c;
+}
+
+void App::engine_out_step(std::uint64_t now_ns) noexcept {
+  const engine_monitor::TelemetryState& s = telemetry_.state();
+  if (engine_out_.active()) {
+    if (engine_out_.detect_restart(s, now_ns)) {
+      decision_.latch(replan_reason::kEngineRestored);
+      return;
+    }
+    engine_out_.plan(s, glide_condition(), session_, limits_.epoch(), false, now_ns);
+    return;
+  }
+  if (engine_out_.detect(s, now_ns)) {
+    // The glide route in this very step (issue 11: within one cycle).
+    engine_out_.plan(s, glide_condition(), session_, limits_.epoch(), true, now_ns);
+  }
+}
+
 // ---------------------------------------------------------------- state, publication
 
 std::uint64_t App::input_faults() const noexcept {
@@ -333,6 +375,12 @@ void App::update_state() noexcept {
   const hal::BusState worst_now = bus_.worst_now();
   const LimitsMode mode = limits_.mode();
   const bool nav_ok = mission_.nav_ok();
+  if (engine_out_.active()) {
+    // Gliding: the planner node works; what it can offer is a site or not.
+    state_ = PlannerState::kEngineOut;
+    health_ = !have_route ? NodeHealth::kCritical : (engine_out_.site_route() ? NodeHealth::kWarning : NodeHealth::kError);
+    return;
+  }
   const bool cannot_plan = session_.no_solution() || !limits_.usable();
   if (cannot_plan) {
     state_ = PlannerState::kNoSolution;
@@ -367,6 +415,9 @@ void App::publish(std::uint64_t now_ns) noexcept {
   hb.stale_mask = telemetry_.stale_mask();
   hb.input_faults = input_faults();
   hb.uptime_ns = now_ns - t0_ns_;
+  if (engine_out_.active()) {
+    hb.planning_airspeed_override_mps = engine_out_.glide_speed_mps();
+  }
   publisher_.publish(limits_, hb, now_ns);
   sender_.service(now_ns);
 }

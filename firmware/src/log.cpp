@@ -32,6 +32,7 @@ const char* to_string(LogEvent e) noexcept {
     case LogEvent::kRxBudget: return "rx-budget";
     case LogEvent::kTx: return "tx";
     case LogEvent::kClock: return "clock";
+    case LogEvent::kEngineOut: return "engine_out";
     case LogEvent::kCount: break;
   }
   return "unknown";

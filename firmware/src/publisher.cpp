@@ -99,14 +99,14 @@ void Publisher::send_limits_a(const LimitsTracker& limits, std::uint64_t now_ns)
   }
 }
 
-void Publisher::send_limits_b(const LimitsTracker& limits, std::uint64_t now_ns) noexcept {
+void Publisher::send_limits_b(const LimitsTracker& limits, double airspeed_override_mps, std::uint64_t now_ns) noexcept {
   const engine_monitor::FlightLimits& l = limits.flight_limits();
   hal::native::PlnLimitsB b;
   b.range_m = l.range_m;
   b.endurance_s = l.endurance_s;
   b.max_climb_rate_mps = l.climb_rate_max_mps;
   // NaN in a fallback set (no model evaluation): sent as "not available".
-  b.planning_airspeed_mps = l.cruise_speed_mps;
+  b.planning_airspeed_mps = airspeed_override_mps == airspeed_override_mps ? airspeed_override_mps : l.cruise_speed_mps;
   b.limits_epoch = limits.epoch();
   hal::CanFrame f;
   const hal::native::EncodeStatus es = codec_.encode(b, tx_counters_.next(hal::native::MsgId::kPlnLimitsB), f);
@@ -160,7 +160,7 @@ void Publisher::publish(const LimitsTracker& limits, const HeartbeatInputs& hb, 
   }
   const bool b_due = now_ns >= next_b_ns_;
   if (b_due || limits.epoch_changed()) {
-    send_limits_b(limits, now_ns);
+    send_limits_b(limits, hb.planning_airspeed_override_mps, now_ns);
     if (b_due) {
       next_b_ns_ = next_due(next_b_ns_, hal::native::period_ns(MsgId::kPlnLimitsB), now_ns);
     }

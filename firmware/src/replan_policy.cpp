@@ -80,6 +80,7 @@ const char* replan_reason_name(std::size_t bit_index) noexcept {
     case 5: return "fallback_left";
     case 6: return "operator_request";
     case 7: return "retry";
+    case 8: return "engine_restored";
     default: break;
   }
   return "unknown";
@@ -100,7 +101,7 @@ hal::native::ReplanReason to_bus_reason(std::uint16_t mask) noexcept {
   if ((mask & r::kFallbackEntered) != 0U) {
     return ReplanReason::kFallbackEntered;
   }
-  if ((mask & (r::kLimitsChanged | r::kFallbackLeft | r::kRetry)) != 0U) {
+  if ((mask & (r::kLimitsChanged | r::kFallbackLeft | r::kRetry | r::kEngineRestored)) != 0U) {
     return ReplanReason::kLimitsChanged;
   }
   if ((mask & r::kOperatorRequest) != 0U) {

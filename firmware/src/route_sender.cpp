@@ -37,6 +37,7 @@ bool RouteSender::load(const ActiveRoute& act) noexcept {
   desc.plan_time_s = act.plan_time_s > hal::native::kRoutePlanTimeMaxS ? hal::native::kRoutePlanTimeMaxS : act.plan_time_s;
   desc.coord_frame = cfg_->coord_frame;
   desc.origin = cfg_->origin;
+  desc.emergency = act.emergency;
   const hal::native::RouteEncodeStatus es = hal::native::encode_route(
       codec_, desc, std::span<const hal::native::RouteWaypoint>(wp_buf_.data(), act.route.count), route_frames_);
   loaded_ = es == hal::native::RouteEncodeStatus::kOk;

@@ -119,6 +119,45 @@ void RouteSession::abort(std::uint64_t now_ns) noexcept {
   }
 }
 
+void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch, std::uint64_t now_ns) noexcept {
+  planning_ = false;
+  check_ = CheckKind::kNone;
+  const std::size_t prev = active_;
+  const std::size_t next = 1U - active_;
+  ActiveRoute& r = routes_[next];
+  r.route = route;
+  r.cost_m = route.cost_m;
+  r.route_id = next_route_id_;
+  r.planned_limits = planner::Limits{};
+  r.planned_mode = LimitsMode::kLive;
+  r.limits_epoch = epoch;
+  r.reasons = 0;
+  r.bus_reason = hal::native::ReplanReason::kEngineOut;
+  r.has_start_heading = false;
+  r.start_heading_rad = 0.0;
+  r.goal_m = route.count > 0U ? route.points[route.count - 1U] : planner::Vec3{};
+  r.activated_ns = now_ns;
+  r.plan_time_s = 0.0;
+  r.plan_status = planner::PlanStatus::kOk;
+  r.refined = false;
+  r.plan_ops = 0;
+  r.emergency = true;
+  r.valid = route.count >= 2U;
+  active_ = next;
+  if (!r.valid || !sender_->load(r)) {
+    ++counters_->route_encode_failures;
+    r.valid = false;
+    active_ = prev;
+    (void)sender_->load(routes_[active_]);
+    return;
+  }
+  sender_->on_new_route();
+  next_route_id_ = static_cast<std::uint8_t>(next_route_id_ >= 254U ? 0U : next_route_id_ + 1U);
+  no_solution_ = false;
+  ++counters_->routes_activated;
+  sender_->start(now_ns);
+}
+
 void RouteSession::new_step(const planner::Vec3& position_m) noexcept {
   position_m_ = position_m;
   check_budget_ = cfg_->check_evals_per_step;
@@ -299,6 +338,7 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
   r.plan_status = planner_.result().status;
   r.refined = planner_.result().refined;
   r.plan_ops = planner_.result().work.ops;
+  r.emergency = false;
   r.valid = true;
   // The swap: one index flip once the standby copy is complete.
   active_ = next;

@@ -27,6 +27,7 @@
 #include "render/flight_picture.hpp"
 #include "sim_bus/candump_log.hpp"
 #include "sim_bus/summary_json.hpp"
+#include "sim_runner/engine_out_study.hpp"
 #include "sim_runner/flyability.hpp"
 #include "sim_runner/lockstep.hpp"
 #include "sim_runner/replay.hpp"
@@ -42,7 +43,8 @@ namespace uav_sim {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: uav-sim (--lockstep | --can IFACE | --replay LOG | --flyability) --scenario FILE --profile FILE [options]\n"
+    "usage: uav-sim (--lockstep | --can IFACE | --replay LOG | --flyability | --engine-out-study) --scenario FILE\n"
+    "               --profile FILE [options]\n"
     "\n"
     "The simulator on the other end of the planner's CAN bus: engine ECU, air data and\n"
     "autopilot over truth models (atmosphere, piston engine, aircraft), with fault\n"
@@ -58,6 +60,9 @@ constexpr const char* kUsage =
     "  --flyability         the flyability study: engine-model vs generic limits at 500 m and\n"
     "                       3000 m start altitude, ISA and ISA+20, plus an addendum with a start\n"
     "                       heading 80 deg off the goal (docs/flyability.md)\n"
+    "  --engine-out-study   the engine-out study: the engine fails at --study-times instants along\n"
+    "                       the mission, ISA and ISA+20, calm and 10 m/s from N, E, S, W; each glide\n"
+    "                       flown to its end (docs/engine-out.md; check with tests/glide/offline_check.py)\n"
     "\n"
     "options:\n"
     "  --scenario FILE      world, start, goal, planner settings (scenarios/*.toml)\n"
@@ -74,7 +79,9 @@ constexpr const char* kUsage =
     "  --svg FILE           flight picture: flown track vs every planned route, limits and\n"
     "                       available power over time with the fault events marked\n"
     "  --png FILE           the same picture as PNG (rsvg-convert, package librsvg2-bin)\n"
-    "  --markdown FILE      --flyability: the result table as Markdown (default: stdout)\n"
+    "  --markdown FILE      --flyability, --engine-out-study: the result table as Markdown (default: stdout)\n"
+    "  --study-times N      --engine-out-study: failure instants per day and wind, 1..1000 (default 52)\n"
+    "  --study-aircraft L   --engine-out-study: the aircraft's label in the output (default: profile name)\n"
     "  --seed N             simulator seed (air-data noise, fault generators); overrides the\n"
     "                       schedule's\n"
     "  --rate-hz N          lockstep / replay: the onboard application's loop rate, 1..1000\n"
@@ -98,8 +105,8 @@ Options parse(int argc, char** argv) {
   uavcli::Args a(argc - 1, argv + 1,
                  {"can", "replay", "scenario", "profile", "faults", "log", "app-log", "duration-s", "after-goal-s", "json", "svg",
                   "png", "markdown", "seed", "rate-hz", "time-scale", "replay-tolerance-m",
-                  "replay-start-tolerance-m", "sched-fifo"},
-                 {"lockstep", "flyability", "quiet"});
+                  "replay-start-tolerance-m", "sched-fifo", "study-times", "study-aircraft"},
+                 {"lockstep", "flyability", "engine-out-study", "quiet"});
   Options o;
   if (a.help_requested()) {
     o.help = true;
@@ -131,8 +138,13 @@ Options parse(int argc, char** argv) {
     o.mode = Mode::kFlyability;
     ++modes;
   }
+  if (a.flag("engine-out-study")) {
+    o.mode = Mode::kEngineOutStudy;
+    ++modes;
+  }
   if (modes != 1) {
-    throw uavcli::UsageError("give exactly one of --lockstep, --can IFACE, --replay LOG, --flyability");
+    throw uavcli::UsageError(
+        "give exactly one of --lockstep, --can IFACE, --replay LOG, --flyability, --engine-out-study");
   }
   const auto need = [&a](const char* name) {
     auto v = a.value(name);
@@ -226,18 +238,34 @@ Options parse(int argc, char** argv) {
     o.fifo_prio = static_cast<int>(*p);
   }
   o.quiet = a.flag("quiet");
-  if (o.mode == Mode::kReplay || o.mode == Mode::kFlyability) {
+  bool study_option = false;
+  if (auto n = a.integer("study-times")) {
+    if (*n < 1 || *n > 1000) {
+      throw uavcli::UsageError("--study-times must be 1..1000");
+    }
+    o.study_times = static_cast<std::size_t>(*n);
+    study_option = true;
+  }
+  if (auto v = a.value("study-aircraft")) {
+    o.study_aircraft = *v;
+    study_option = true;
+  }
+  if (study_option && o.mode != Mode::kEngineOutStudy) {
+    throw uavcli::UsageError("--study-times and --study-aircraft are for --engine-out-study");
+  }
+  if (o.mode == Mode::kReplay || o.mode == Mode::kFlyability || o.mode == Mode::kEngineOutStudy) {
     if (!o.faults.empty() || o.log || o.svg || o.png) {
-      throw uavcli::UsageError(std::string(o.mode == Mode::kReplay ? "--replay" : "--flyability") +
-                               " takes no --faults, --log, --svg or --png");
+      const char* name = o.mode == Mode::kReplay ? "--replay" : (o.mode == Mode::kFlyability ? "--flyability"
+                                                                                             : "--engine-out-study");
+      throw uavcli::UsageError(std::string(name) + " takes no --faults, --log, --svg or --png");
     }
   }
   if (o.app_log && (o.mode != Mode::kLockstep || *o.app_log == "-")) {
     throw uavcli::UsageError(o.mode != Mode::kLockstep ? "--app-log is for --lockstep (uav-planner logs to stderr)"
                                                        : "--app-log needs a file name ('-' is not supported)");
   }
-  if (o.markdown && o.mode != Mode::kFlyability) {
-    throw uavcli::UsageError("--markdown is for --flyability");
+  if (o.markdown && o.mode != Mode::kFlyability && o.mode != Mode::kEngineOutStudy) {
+    throw uavcli::UsageError("--markdown is for --flyability and --engine-out-study");
   }
   if (o.svg && o.png && *o.svg == *o.png) {
     throw uavcli::UsageError("--svg and --png name the same file");
@@ -425,6 +453,37 @@ int run_flyability(const Options& o) {
   return 0;
 }
 
+int run_engine_out_study(const Options& o) {
+  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
+  const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
+  sim_runner::EngineOutStudyOptions so;
+  so.times = o.study_times;
+  std::string label = o.study_aircraft;
+  if (label.empty()) {
+    label = o.profile.substr(o.profile.find_last_of('/') == std::string::npos ? 0 : o.profile.find_last_of('/') + 1);
+    label = label.substr(0, label.rfind('.'));
+  }
+  sim_runner::EngineOutStudy st = sim_runner::run_engine_out_study(profile, scenario, label, so);
+  st.profile_path = o.profile;
+  std::ostringstream md;
+  sim_runner::write_engine_out_study_markdown(st, md);
+  if (o.markdown) {
+    if (!write_text_file(*o.markdown, md.str())) {
+      return 2;
+    }
+  } else if (!o.quiet && !(o.json && *o.json == "-")) {
+    std::cout << md.str();
+  }
+  if (o.json) {
+    std::ostringstream js;
+    sim_runner::write_engine_out_study_json(st, js);
+    if (!write_text_file(*o.json, js.str())) {
+      return 2;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
@@ -480,6 +539,9 @@ int main(int argc, char** argv) {
     }
     if (o.mode == Mode::kFlyability) {
       return uav_sim::run_flyability(o);
+    }
+    if (o.mode == Mode::kEngineOutStudy) {
+      return uav_sim::run_engine_out_study(o);
     }
     const sim_runner::Mission mission =
         sim_runner::load_mission(sim_runner::MissionFiles{o.scenario, o.profile, o.faults}, o.seed);

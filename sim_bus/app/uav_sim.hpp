@@ -1,5 +1,6 @@
 #pragma once
 // uav-sim internals shared by its source files (host code).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,7 +11,7 @@
 
 namespace uav_sim {
 
-enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability };
+enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability, kEngineOutStudy };
 
 struct Options {
   bool help = false;
@@ -35,6 +36,8 @@ struct Options {
   double replay_start_tolerance_m = -1.0;  // < 0: = replay_tolerance_m
   std::optional<int> fifo_prio;  // --can: SCHED_FIFO priority
   bool quiet = false;
+  std::size_t study_times = 52;  // --engine-out-study
+  std::string study_aircraft;    // its label (default: the profile's file stem)
 };
 
 // --can IFACE: the simulator on a real SocketCAN interface (uav-planner runs

@@ -62,7 +62,7 @@ GuidanceStatus RouteFollower::configure(const GuidanceConfig& cfg) noexcept {
   return GuidanceStatus::kOk;
 }
 
-GuidanceStatus RouteFollower::set_route(const SimRoute& route, const AircraftState& a) noexcept {
+GuidanceStatus RouteFollower::set_route(const SimRoute& route, const AircraftState& a, bool from_first_leg) noexcept {
   if (route.count < 2 || route.count > kMaxRouteWaypoints) {
     return GuidanceStatus::kInvalidRoute;
   }
@@ -84,7 +84,7 @@ GuidanceStatus RouteFollower::set_route(const SimRoute& route, const AircraftSta
     const double s = (a.e_m - pa.e_m) * l.te + (a.n_m - pa.n_m) * l.tn;
     const bool ahead = s < l.len || k + 2 == route.count;
     const double d = distance_to_segment_m(a.e_m, a.n_m, pa, route.points[k + 1]);
-    if (ahead && d < best_d) {
+    if (ahead && d < best_d && (!from_first_leg || k == 0)) {
       best_d = d;
       best = k;
     }

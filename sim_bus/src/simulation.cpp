@@ -218,6 +218,8 @@ Simulation::Simulation(const SimConfig& cfg, hal::CanPort& port)
     ++k;
   }
 
+  require(cfg.autopilot.glide_bank_limit_deg > 5.0 && cfg.autopilot.glide_bank_limit_deg < 70.0,
+          "autopilot.glide_bank_limit_deg must be in (5, 70)");
   summary_.routes.reserve(cfg.history_capacity);
   summary_.limits.reserve(cfg.history_capacity);
   summary_.heartbeats.reserve(cfg.history_capacity);
@@ -382,6 +384,10 @@ void Simulation::physics_step() noexcept {
   }
   if (follower_.has_route()) {
     cmd = follower_.update(aircraft_.state(), bank_limit, speed_cmd_mps_);
+    if (glide_mode_) {
+      cmd.glide = true;  // no thrust; the speed by pitch; the path's height is what the glide gives
+      cmd.glide_bank_limit_rad = cfg_.autopilot.glide_bank_limit_deg / kRadToDeg;
+    }
     const TrackingErrors& e = follower_.errors();
     if (!summary_.goal_reached) {
       TrackingStats& t = summary_.tracking;
@@ -415,7 +421,8 @@ void Simulation::physics_step() noexcept {
   if (world_.no_fly_zone_at(s.e_m, s.n_m, s.u_m) >= 0) {
     summary_.time_in_no_fly_s += dt;
   }
-  if (!summary_.goal_reached && route_active_ &&
+  observe_glide(mission_s, clearance);
+  if (!summary_.goal_reached && route_active_ && !summary_.glide.engine_failed &&
       std::hypot(s.e_m - cfg_.goal.e_m, s.n_m - cfg_.goal.n_m) <= cfg_.guidance.goal_acceptance_m) {
     summary_.goal_reached = true;
     summary_.time_to_goal_s = mission_s;
@@ -441,7 +448,11 @@ void Simulation::apply_truth_faults(std::uint64_t mission_ns) noexcept {
       r.started_ns = mission_ns;
       switch (f.type) {
         case FaultType::kEnginePowerLoss: (void)engine_.apply_power_loss(f.fraction); break;
-        case FaultType::kEngineFailure: engine_.fail(); break;
+        case FaultType::kEngineFailure:
+          engine_.fail();
+          summary_.glide.engine_failed = true;
+          summary_.glide.failed_at_s = static_cast<double>(mission_ns) * 1e-9;
+          break;
         case FaultType::kChtOverheat: (void)engine_.set_cooling_loss(f.fraction); break;
         case FaultType::kOatStep: (void)atmosphere_.step_temperature_k(f.value_k); break;
         case FaultType::kHotDay: (void)atmosphere_.set_isa_offset_k(f.value_k); break;
@@ -580,6 +591,56 @@ void Simulation::emit_due(std::size_t i, std::uint64_t now_ns) noexcept {
   if (rt.next_emit_ns <= now_ns) {
     rt.next_emit_ns = now_ns + period_ns;  // budget hit: do not build up a backlog
   }
+}
+
+void Simulation::observe_glide(double mission_s, double clearance) noexcept {
+  GlideOutcome& g = summary_.glide;
+  if (!g.engine_failed || g.ended) {
+    return;
+  }
+  const AircraftState& s = aircraft_.state();
+  if (clearance < g.min_clearance_m) {
+    g.min_clearance_m = clearance;
+    g.min_clearance_at_s = mission_s;
+  }
+  if (clearance < 0.0) {
+    g.ground_contact = true;
+    g.ground_at_s = mission_s;
+    g.ground_e_m = s.e_m;
+    g.ground_n_m = s.n_m;
+    g.ended = true;
+    return;
+  }
+  if (!glide_mode_ || !follower_.has_route()) {
+    return;
+  }
+  // The gate plane: through the last waypoint, perpendicular to the last leg.
+  const SimRoute& r = follower_.route();
+  const RoutePoint& gate = r.points[r.count - 1U];
+  const RoutePoint& before = r.points[r.count - 2U];
+  const double le = gate.e_m - before.e_m;
+  const double ln = gate.n_m - before.n_m;
+  const double ll = std::hypot(le, ln);
+  if (!(ll > 0.0)) {
+    return;
+  }
+  const double along = ((s.e_m - gate.e_m) * le + (s.n_m - gate.n_m) * ln) / ll;
+  const double prev = glide_gate_along_prev_;
+  glide_gate_along_prev_ = along;
+  // Crossing from before the plane to beyond it on the route's last leg
+  // (the final), not a pass on the way to the pattern.
+  const double lateral = ((s.e_m - gate.e_m) * ln - (s.n_m - gate.n_m) * le) / ll;
+  if (!(prev < 0.0 && along >= 0.0) || follower_.errors().leg + 2U != r.count) {
+    return;
+  }
+  g.gate_crossed = true;
+  g.gate_crossed_at_s = mission_s;
+  g.gate_lateral_error_m = lateral;
+  g.gate_height_error_m = s.u_m - gate.u_m;
+  const GateConfig& gc = cfg_.autopilot.gate;
+  g.reached_gate = !g.site.empty() && std::fabs(lateral) <= gc.lateral_tolerance_m &&
+                   g.gate_height_error_m >= -gc.low_tolerance_m && g.gate_height_error_m <= gc.high_tolerance_m;
+  g.ended = true;
 }
 
 void Simulation::note_evidence(std::uint32_t bits, std::uint64_t mission_ns) noexcept {
@@ -823,14 +884,56 @@ void Simulation::on_route_decision(std::uint64_t now_ns) noexcept {
                          (b.u_m - a.u_m) * (b.u_m - a.u_m));
       }
       rec.length_m = len;
-      if (cfg_.autopilot.check_limits && route_breaks_limits(route_buf_)) {
+      if (cfg_.autopilot.check_limits && !hdr.emergency && route_breaks_limits(route_buf_)) {
         pending_ack_.ack_status = hn::RouteAckStatus::kRejectedLimits;
-      } else if (follower_.set_route(route_buf_, aircraft_.state()) != GuidanceStatus::kOk) {
+      } else if (follower_.set_route(route_buf_, aircraft_.state(), hdr.emergency) != GuidanceStatus::kOk) {
         pending_ack_.ack_status = hn::RouteAckStatus::kRejectedFormat;
       } else {
         rec.activated = true;
         if (route_active_) {
           ++summary_.replans;
+        }
+        if (hdr.emergency && !summary_.glide.ended) {
+          GlideOutcome& g = summary_.glide;
+          if (!g.emergency_route) {
+            g.emergency_route = true;
+            g.first_route_at_s = static_cast<double>(mission_ns) * 1e-9;
+          }
+          ++g.routes;
+          glide_mode_ = true;
+          const RoutePoint& gate = route_buf_.points[route_buf_.count - 1U];
+          g.gate_e_m = gate.e_m;
+          g.gate_n_m = gate.n_m;
+          g.gate_u_m = gate.u_m;
+          glide_gate_along_prev_ = NAN;
+          // The site: the one whose touchdown point is nearest to the gate's
+          // course line ahead of the gate (within 3 km).
+          const RoutePoint& before = route_buf_.points[route_buf_.count - 2U];
+          const double le = gate.e_m - before.e_m;
+          const double ln = gate.n_m - before.n_m;
+          const double ll = std::hypot(le, ln);
+          // The site: the nearest one whose touchdown point lies 300 m to
+          // 3 km from the gate, ahead of the last leg (within 30 deg of
+          // it); a runway's on its axis (either end, within 10 deg). No
+          // such site (an off-field route): no gate to reach.
+          double best = 3000.0;
+          g.site.clear();
+          for (const SiteTruth& st : cfg_.sites) {
+            const double se = st.e_m - gate.e_m;
+            const double sn = st.n_m - gate.n_m;
+            const double dist = std::hypot(se, sn);
+            if (!(ll > 0.0) || dist < 300.0 || dist > best || (se * le + sn * ln) < std::cos(std::numbers::pi / 6.0) * dist * ll) {
+              continue;
+            }
+            if (st.has_heading) {
+              const double off = std::fabs(std::remainder(std::atan2(se, sn) - st.heading_rad, std::numbers::pi));
+              if (off > 10.0 * std::numbers::pi / 180.0) {
+                continue;
+              }
+            }
+            best = dist;
+            g.site = st.name;
+          }
         }
         route_active_ = true;
         active_route_id_ = hdr.route_id;

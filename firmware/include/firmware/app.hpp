@@ -54,6 +54,7 @@
 #include "firmware/app_types.hpp"
 #include "firmware/bus_monitor.hpp"
 #include "firmware/config.hpp"
+#include "firmware/engine_out.hpp"
 #include "firmware/limits_tracker.hpp"
 #include "firmware/log.hpp"
 #include "firmware/logger.hpp"
@@ -81,7 +82,10 @@ namespace firmware {
 //   RouteCommands   PLN_ROUTE_REQ / _ACK decoding and de-duplication
 //   BusMonitor      controller states per port
 //   Publisher       LIMITS_A/_B and the heartbeat
+//   EngineOut       engine failure detection and the glide to a landing site
 // App owns them, runs the stages in order and computes state and health.
+// While the engine is out (EngineOut::active()) the replan decision is not
+// run: the glide routes replace the mission's.
 class App {
  public:
   App() noexcept = default;
@@ -145,8 +149,12 @@ class App {
   [[nodiscard]] const AppPlanner& route_planner() const noexcept { return session_.route_planner(); }
   [[nodiscard]] std::uint64_t log_suppressed() const noexcept { return log_.total_suppressed(); }
   [[nodiscard]] std::uint64_t uptime_ns() const noexcept { return last_now_ns_ - t0_ns_; }
+  // Engine out: detection state, the glide performance and the last glide plan.
+  [[nodiscard]] const EngineOut& engine_out() const noexcept { return engine_out_; }
 
  private:
+  void engine_out_step(std::uint64_t now_ns) noexcept;
+  [[nodiscard]] engine_monitor::FlightCondition glide_condition() const noexcept;
   void drain(std::uint64_t now_ns) noexcept;
   void on_command(const RouteCommand& cmd, std::uint64_t now_ns) noexcept;
   void decide_and_plan(std::uint64_t now_ns) noexcept;
@@ -170,6 +178,7 @@ class App {
   RouteCommands commands_{};
   BusMonitor bus_{};
   Publisher publisher_{};
+  EngineOut engine_out_{};
 
   // time
   bool started_ = false;

@@ -10,6 +10,7 @@
 #include "engine_monitor/telemetry_config.hpp"
 #include "firmware/config.hpp"
 #include "firmware/replan_policy.hpp"
+#include "glide/glide_planner.hpp"
 #include "hal/protocol/native.hpp"
 #include "hal/protocol/route_transfer.hpp"
 #include "planner/limits.hpp"
@@ -18,6 +19,25 @@ namespace firmware {
 
 inline constexpr std::uint64_t kMs = 1'000'000ULL;
 inline constexpr std::uint64_t kS = 1'000'000'000ULL;
+
+// Engine out (engine_out.hpp has the rules).
+struct EngineOutConfig {
+  bool enabled = true;
+  std::uint64_t confirm_ns = 500 * kMs;  // two indications without a break this long
+  std::uint64_t restart_ns = 3 * kS;     // running again this long: the mode ends
+  double out_rpm = 1500.0;               // below idle: the engine is not turning under power
+  double out_power_fraction = 0.05;      // available power below this share of the model's
+  double restart_power_fraction = 0.30;
+  double bank_limit_rad = 0.5235987755982988;  // 30 deg: the autopilot's glide bank limit
+  std::uint64_t replan_period_ns = 3 * kS;  // the route in force is judged this often (not in its first turn)
+  double replan_low_m = 10.0;            // ... and replanned when it would reach its gate this much low,
+  double replan_high_m = 60.0;           // ... or this much high,
+  double off_route_m = 250.0;            // ... or the aircraft is this far off the leg it flies
+  double hold_distance_m = 1500.0;       // on the final and this close to the gate the route is held
+  double keep_site_tolerance_m = 30.0;   // a site route in force is kept while it reaches its gate this low
+  glide::GlideConfig glide{};
+};
+[[nodiscard]] bool valid(const EngineOutConfig& c) noexcept;
 
 struct AppConfig {
   engine_monitor::Profile profile{};
@@ -84,6 +104,7 @@ struct AppConfig {
   hal::native::CoordFrame coord_frame = hal::native::CoordFrame::kScenarioLocal;
   hal::native::PlnRouteOrigin origin{};  // sent iff coord_frame == kEnuFromOrigin
   std::uint64_t log_min_interval_ns = 1 * kS;  // per log event kind
+  EngineOutConfig engine_out{};
 };
 
 enum class InitStatus : std::uint8_t {
@@ -104,6 +125,7 @@ enum class InitStatus : std::uint8_t {
   kBadGoal,            // default goal not finite
   kBadOrigin,
   kBadRouteTx,         // frames_per_pump 0 or backoff 0
+  kBadEngineOut,       // engine_out configuration out of range
 };
 [[nodiscard]] const char* to_string(InitStatus s) noexcept;
 
@@ -137,6 +159,7 @@ struct ActiveRoute {
   planner::PlanStatus plan_status = planner::PlanStatus::kNotStarted;  // kOk or kWorkBudgetExhausted
   bool refined = false;
   std::uint64_t plan_ops = 0;
+  bool emergency = false;  // an engine-out glide route (PLN_ROUTE_HDR.EmergencyRoute)
 };
 
 struct AppCounters {
@@ -181,6 +204,16 @@ struct AppCounters {
   std::uint64_t check_steps = 0;       // steps that ran a slice of a route check
   std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)
   std::uint64_t violations_found = 0;
+  // engine out
+  std::uint64_t engine_out_detections = 0;
+  std::uint64_t engine_out_restarts = 0;
+  std::uint64_t engine_out_evidence_rejected = 0;  // indications that did not last confirm_ns
+  std::uint64_t glide_plans = 0;
+  std::uint64_t glide_no_site_plans = 0;  // of those, no reachable site: off-field
+  std::uint64_t glide_plan_failures = 0;  // no glide performance or no nav: the last route held
+  std::uint64_t glide_site_routes_kept = 0;  // replans without a site while the site route in force still fits
+  std::uint64_t glide_routes_judged_fit = 0;  // periodic judgements that kept the route in force (no replan)
+  std::uint64_t glide_terrain_evals = 0;
   // limits
   std::uint64_t limits_computations = 0;
   std::uint64_t fallback_cycles = 0;

@@ -43,6 +43,8 @@ class LimitsTracker {
   // Since when the set of inputs behind the limits has been unchanged.
   [[nodiscard]] std::uint64_t inputs_since_ns() const noexcept { return inputs_since_ns_; }
   [[nodiscard]] double filtered_tas_mps() const noexcept;
+  // The last fresh FUEL_STATE value (NaN before one).
+  [[nodiscard]] double held_fuel_kg() const noexcept { return have_fuel_ ? fuel_kg_ : engine_monitor::TelemetryState::kNaN; }
 
  private:
   const AppConfig* cfg_ = nullptr;

@@ -41,6 +41,7 @@ enum class LogEvent : std::uint8_t {
   kRxBudget,       // receive budget hit
   kTx,             // periodic frame dropped or failed
   kClock,          // time went backwards
+  kEngineOut,      // engine failure confirmed / rejected / restarted, glide plans
   kCount
 };
 inline constexpr std::size_t kLogEventCount = static_cast<std::size_t>(LogEvent::kCount);

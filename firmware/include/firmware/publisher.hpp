@@ -6,6 +6,7 @@
 // latest-value data: a kRetryLater is dropped and counted (tx_dropped).
 // Cost: at most three frame encodes per step. No heap.
 #include <cstdint>
+#include <limits>
 
 #include "firmware/app_types.hpp"
 #include "firmware/bus_monitor.hpp"
@@ -24,6 +25,8 @@ struct HeartbeatInputs {
   std::uint32_t stale_mask = 0;     // TelemetryMonitor::stale_mask()
   std::uint64_t input_faults = 0;   // App::input_fault_count()
   std::uint64_t uptime_ns = 0;
+  // Engine out: PLN_LIMITS_B.PlanningAirspeed is the best-glide speed (NaN: the limits').
+  double planning_airspeed_override_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Publisher {
@@ -42,7 +45,7 @@ class Publisher {
 
  private:
   void send_limits_a(const LimitsTracker& limits, std::uint64_t now_ns) noexcept;
-  void send_limits_b(const LimitsTracker& limits, std::uint64_t now_ns) noexcept;
+  void send_limits_b(const LimitsTracker& limits, double airspeed_override_mps, std::uint64_t now_ns) noexcept;
   void send_heartbeat(const HeartbeatInputs& in, std::uint64_t now_ns) noexcept;
   hal::TxStatus send_periodic(const hal::CanFrame& f, hal::native::EncodeStatus es, std::uint64_t now_ns) noexcept;
 

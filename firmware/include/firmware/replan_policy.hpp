@@ -60,7 +60,8 @@ inline constexpr std::uint16_t kFallbackEntered = 1U << 4U;  // live -> fallback
 inline constexpr std::uint16_t kFallbackLeft = 1U << 5U;     // fallback -> live limits
 inline constexpr std::uint16_t kOperatorRequest = 1U << 6U;  // PLN_ROUTE_REQ REPLAN_NOW
 inline constexpr std::uint16_t kRetry = 1U << 7U;            // periodic retry while no route fits
-inline constexpr std::size_t kCount = 8;
+inline constexpr std::uint16_t kEngineRestored = 1U << 8U;   // the engine runs again after an engine out
+inline constexpr std::size_t kCount = 9;
 }  // namespace replan_reason
 
 [[nodiscard]] const char* replan_reason_name(std::size_t bit_index) noexcept;

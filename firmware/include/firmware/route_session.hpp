@@ -55,6 +55,12 @@ class RouteSession {
   void begin(std::uint16_t reasons, const PlanInputs& in, std::uint64_t now_ns) noexcept;
   // The plan in progress is dropped (its goal no longer holds).
   void abort(std::uint64_t now_ns) noexcept;
+  // An engine-out glide route (engine_out.hpp) replaces the route in force:
+  // any plan or check in progress is dropped, the route gets the next id and
+  // is sent as an emergency route (ReplanReason ENGINE_OUT). Not checked by
+  // the route checker: its climb and turn limits are those of powered flight;
+  // the glide planner checked the terrain. O(waypoints) to encode.
+  void activate_emergency(const AppRoute& route, std::uint8_t epoch, std::uint64_t now_ns) noexcept;
   // One planner slice, then route-check slices within this step's budget; a
   // checked route is activated, a failed plan kept, retried or NO_SOLUTION.
   void step(std::uint64_t now_ns) noexcept;

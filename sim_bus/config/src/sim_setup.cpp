@@ -48,6 +48,11 @@ void apply_scenario(const uavcfg::Scenario& scenario, sim_bus::SimConfig& cfg) {
     cfg.zones.push_back(nz);
   }
   cfg.clearance_m = scenario.world.clearance_m();
+  cfg.sites.clear();
+  for (const auto& site : scenario.world.sites()) {
+    cfg.sites.push_back(
+        sim_bus::SiteTruth{site.name.data(), site.x_m, site.y_m, site.elevation_m, site.has_heading, site.heading_rad});
+  }
   const auto& q = scenario.query;
   cfg.start.e_m = q.start_m.x();
   cfg.start.n_m = q.start_m.y();

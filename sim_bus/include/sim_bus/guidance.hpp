@@ -81,8 +81,11 @@ class RouteFollower {
  public:
   GuidanceStatus configure(const GuidanceConfig& cfg) noexcept;
   // A route needs 2..kMaxRouteWaypoints finite points and no zero-length leg.
-  // The active leg is chosen from the aircraft's position.
-  GuidanceStatus set_route(const SimRoute& route, const AircraftState& aircraft) noexcept;
+  // The active leg is chosen from the aircraft's position, or is the first
+  // one (`from_first_leg`: a glide route, planned from where the aircraft
+  // was; its orbits pass the same points again, so the nearest leg may be a
+  // later loop).
+  GuidanceStatus set_route(const SimRoute& route, const AircraftState& aircraft, bool from_first_leg = false) noexcept;
   void clear() noexcept { has_route_ = false; }
 
   // Computes the command for this step (switching legs as needed) and the

@@ -76,6 +76,31 @@ struct PublishConfig {
   double fuel_low_fraction = 0.15;  // FuelLow below this share of the take-off fuel
 };
 
+// A landing site as the simulator knows it (truth; the scenario's sites).
+struct SiteTruth {
+  std::string name;
+  double e_m = 0.0;
+  double n_m = 0.0;
+  double elevation_m = 0.0;
+  bool has_heading = false;  // a runway (either end); a field has none
+  double heading_rad = 0.0;
+};
+
+// How the end of an emergency (engine-out) route is judged: the gate is the
+// route's last waypoint (its height the one required there); the aircraft,
+// on the route's last leg (the final), crosses the gate's plane
+// (perpendicular to that leg) within
+// gate_lateral_tolerance_m of the final course line and between
+// gate_low_tolerance_m below and gate_high_tolerance_m above that height;
+// and a truth site lies ahead (its touchdown point 300 m to 3 km from the
+// gate, within 30 deg of the last leg's course; a runway's on its axis
+// within 10 deg): an off-field route has no gate to reach.
+struct GateConfig {
+  double lateral_tolerance_m = 150.0;
+  double low_tolerance_m = 30.0;
+  double high_tolerance_m = 150.0;
+};
+
 struct AutopilotConfig {
   std::uint64_t route_request_period_ns = 1'000'000'000;  // ROUTE_REQ while no route is active
   // Without a route the autopilot flies wings level at the start altitude;
@@ -83,7 +108,12 @@ struct AutopilotConfig {
   // guidance.loiter_radius_m entered from where it is (centre to its right),
   // at the start altitude. 0 = never hold (fly on).
   std::uint64_t hold_after_ns = 10'000'000'000;
-  bool check_limits = false;          // answer REJECTED_LIMITS to a route that breaks the fresh limits
+  bool check_limits = false;          // answer REJECTED_LIMITS to a route that breaks the fresh limits (not emergency routes)
+  // Emergency (engine-out) routes are flown gliding: no thrust, the speed
+  // (PLN_LIMITS_B.PlanningAirspeed, the best-glide speed) held by pitch, the
+  // bank limited to this.
+  double glide_bank_limit_deg = 30.0;
+  GateConfig gate{};
   double limits_tolerance_deg = 0.05;  // slack of that check (signal quantisation)
   std::size_t max_frames_per_step = 2048;  // receive budget per step() call
 };
@@ -102,6 +132,7 @@ struct SimConfig {
   GoalPoint goal{};
   std::vector<Peak> peaks;
   std::vector<NoFlyZone> zones;
+  std::vector<SiteTruth> sites;
   double clearance_m = 100.0;
   // Steady, uniform wind: the air mass's velocity over the ground. The
   // air-data computer reports it exactly (AIR_SPEED.WindEast/North).
@@ -176,6 +207,31 @@ struct TrackingStats {
   double tracked_s = 0.0;
 };
 
+// The engine-out glide as flown (engine_failure faults and emergency routes).
+struct GlideOutcome {
+  bool engine_failed = false;
+  double failed_at_s = NAN;
+  bool emergency_route = false;       // an emergency route was flown
+  double first_route_at_s = NAN;
+  std::uint64_t routes = 0;           // emergency routes activated (replans included)
+  bool gate_crossed = false;          // the aircraft crossed the last route's gate plane
+  bool reached_gate = false;          // ... within the GateConfig tolerances
+  double gate_crossed_at_s = NAN;
+  double gate_lateral_error_m = NAN;  // signed, right of the final course positive
+  double gate_height_error_m = NAN;   // above the gate's height positive
+  double gate_e_m = NAN;              // the gate of the last emergency route
+  double gate_n_m = NAN;
+  double gate_u_m = NAN;
+  std::string site;                   // the truth site nearest to the gate's course ("" when none within 3 km)
+  double min_clearance_m = INFINITY;  // from the failure to the gate (or the ground)
+  double min_clearance_at_s = NAN;
+  bool ground_contact = false;
+  double ground_at_s = NAN;
+  double ground_e_m = NAN;
+  double ground_n_m = NAN;
+  bool ended = false;                 // gate crossed or ground: the glide is over
+};
+
 struct Summary {
   double mission_time_s = 0.0;
   std::uint64_t physics_steps = 0;
@@ -217,6 +273,7 @@ struct Summary {
   std::vector<LimitsSample> limits;          // on every change of content
   std::vector<HeartbeatSample> heartbeats;   // on every change of state or flags
   std::vector<FaultRecord> faults;
+  GlideOutcome glide{};
 };
 
 // ---- the simulation ---------------------------------------------------------------
@@ -251,6 +308,8 @@ class Simulation final : private TxFaultHook {
   [[nodiscard]] bool goal_reached() const noexcept { return summary_.goal_reached; }
   // In the no-route hold (circling; see AutopilotConfig::hold_after_ns).
   [[nodiscard]] bool holding() const noexcept { return holding_ && !follower_.has_route(); }
+  // Flying an emergency (engine-out) route: gliding.
+  [[nodiscard]] bool gliding() const noexcept { return glide_mode_; }
   [[nodiscard]] std::uint64_t mission_time_ns() const noexcept { return started_ ? last_now_ns_ - t0_ns_ : 0; }
   [[nodiscard]] const hal::native::Codec& codec() const noexcept { return codec_; }
 
@@ -286,6 +345,7 @@ class Simulation final : private TxFaultHook {
   bool route_breaks_limits(const SimRoute& r) const noexcept;
   void note_evidence(std::uint32_t bits, std::uint64_t mission_ns) noexcept;
   void record_limits(std::uint64_t mission_ns) noexcept;
+  void observe_glide(double mission_s, double clearance) noexcept;
 
   SimConfig cfg_;
   hal::CanPort* port_;
@@ -313,6 +373,8 @@ class Simulation final : private TxFaultHook {
   std::uint64_t next_route_request_ns_ = 0;
   bool route_active_ = false;
   bool holding_ = false;
+  bool glide_mode_ = false;
+  double glide_gate_along_prev_ = NAN;  // along-track position relative to the gate, last step
   RoutePoint hold_centre_{};
   std::uint8_t active_route_id_ = 0;
   std::uint16_t active_route_crc_ = 0;

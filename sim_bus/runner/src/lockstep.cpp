@@ -36,6 +36,7 @@ const char* to_string(StopReason r) noexcept {
     case StopReason::kGoalReached: return "goal reached";
     case StopReason::kDuration: return "duration reached";
     case StopReason::kTerrainImpact: return "terrain impact";
+    case StopReason::kGlideEnded: return "glide ended";
   }
   return "unknown";
 }
@@ -120,6 +121,10 @@ double LockstepRunner::mission_time_s() const noexcept { return static_cast<doub
 void LockstepRunner::check_stop() noexcept {
   const std::uint64_t t = clock_.now_ns();
   const sim_bus::Summary& s = sim_->summary();
+  if (opt_.stop_at_glide_end && s.glide.ended && s.glide.gate_crossed) {
+    stop_ = StopReason::kGlideEnded;
+    return;
+  }
   if (opt_.stop_at_impact && s.terrain_impact) {
     stop_ = StopReason::kTerrainImpact;
     return;

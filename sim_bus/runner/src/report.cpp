@@ -307,7 +307,79 @@ MissionReport build_report(const ReportInputs& in) {
     r.firmware = fw;
   }
 
+  if (s.glide.engine_failed) {
+    const sim_bus::GlideOutcome& g = s.glide;
+    EngineOutReport e;
+    e.failed_at_s = g.failed_at_s;
+    e.detected_at_s = kNaN;
+    e.site = g.emergency_route ? g.site : std::string();
+    e.reached_gate = g.reached_gate;
+    e.gate_crossed = g.gate_crossed;
+    e.gate_lateral_error_m = g.gate_crossed ? g.gate_lateral_error_m : kNaN;
+    e.gate_height_error_m = g.gate_crossed ? g.gate_height_error_m : kNaN;
+    e.min_clearance_m = g.min_clearance_m;
+    e.glide_routes = g.routes;
+    e.ground_contact = g.ground_contact;
+    e.margin_m = kNaN;
+    e.status = !g.emergency_route ? "no_glide_route" : (e.site.empty() ? "no_reachable_site" : "site_route");
+    e.gate = {g.gate_e_m, g.gate_n_m, g.gate_u_m};
+    if (in.app != nullptr) {
+      const firmware::EngineOut& eo = in.app->engine_out();
+      if (eo.detected_ns() > 0U || eo.active()) {
+        e.detected_at_s = static_cast<double>(eo.detected_ns()) * 1e-9;
+      }
+      if (eo.has_plan()) {
+        e.status = glide::to_string(eo.last_plan().status);
+        if (eo.last_plan().status != glide::GlideStatus::kSiteRoute) {
+          e.site.clear();
+        }
+      }
+      if (eo.has_detection_plan()) {
+        const glide::GlidePlan& p0 = eo.detection_plan();
+        e.margin_m = p0.status == glide::GlideStatus::kSiteRoute ? p0.margin_m : kNaN;
+        for (std::size_t i = 0; i < glide::kFootprintDirections; ++i) {
+          e.footprint.push_back({p0.footprint.end_e_m[i], p0.footprint.end_n_m[i]});
+        }
+        for (std::size_t i = 0; i < p0.route.count; ++i) {
+          e.first_route.push_back({p0.route.points[i].x(), p0.route.points[i].y(), p0.route.points[i].z()});
+        }
+      }
+      if (eo.has_plan()) {
+        const glide::GlideRoute& lr = eo.last_plan().route;
+        for (std::size_t i = 0; i < lr.count; ++i) {
+          e.last_route.push_back({lr.points[i].x(), lr.points[i].y(), lr.points[i].z()});
+        }
+      }
+    } else {
+      for (const sim_bus::HeartbeatSample& h : s.heartbeats) {
+        if (h.hb.planner_state == hal::native::PlannerState::kEngineOut) {
+          e.detected_at_s = static_cast<double>(h.t_ns) * 1e-9;
+          break;
+        }
+      }
+    }
+    r.engine_out = e;
+  }
+
   r.clearance_kept = !s.terrain_impact && s.min_clearance_m >= m.sim.clearance_m;
+  if (r.engine_out) {
+    // An engine failure ends at a site's gate (or, with none in reach, where
+    // the onboard application said so): the goal is not the test.
+    const EngineOutReport& e = *r.engine_out;
+    const bool honest_off_field = e.status == "no_reachable_site";
+    r.clearance_kept = e.min_clearance_m >= m.sim.clearance_m;
+    if (!e.reached_gate && !honest_off_field) {
+      r.failures.push_back(e.gate_crossed ? "engine out: the gate was crossed outside its tolerance"
+                                          : "engine out: no site's gate reached");
+    }
+    if (!honest_off_field && !r.clearance_kept) {
+      r.failures.push_back("engine out: " + uavexport::fixed(e.min_clearance_m, 1) +
+                           " m above the terrain before the gate (required " + uavexport::fixed(m.sim.clearance_m, 0) +
+                           " m)");
+    }
+    r.passed = r.failures.empty();
+    return r;
+  }
   if (!s.goal_reached) {
     r.failures.push_back("goal not reached");
   }
@@ -422,6 +494,29 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
        << fw.routes_kept << " kept the route in force, " << fw.roadmap_reseeds << " new roadmaps, "
        << fw.limits_epochs
        << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
+  }
+  if (r.engine_out) {
+    const EngineOutReport& e = *r.engine_out;
+    os << "  engine out: failed at " << fx(e.failed_at_s, 1) << " s, detected at " << fx(e.detected_at_s, 2) << " s ("
+       << fx(e.detected_at_s - e.failed_at_s, 2) << " s later), " << e.glide_routes << " glide routes, " << e.status;
+    if (!e.site.empty()) {
+      os << " to " << e.site;
+      if (std::isfinite(e.margin_m)) {
+        os << " (margin " << fx(e.margin_m, 0) << " m at detection)";
+      }
+    }
+    os << "\n    ";
+    if (e.gate_crossed) {
+      os << "gate " << (e.reached_gate ? "reached" : "crossed outside its tolerance") << " at "
+         << fx(r.mission_time_s, 1) << " s: lateral error " << fx(e.gate_lateral_error_m, 1) << " m, height error "
+         << fx(e.gate_height_error_m, 1) << " m";
+    } else if (e.ground_contact) {
+      os << "on the ground";
+    } else {
+      os << "no gate crossed";
+    }
+    os << "; min clearance before the gate " << fx(e.min_clearance_m, 1) << " m (required "
+       << fx(r.required_clearance_m, 0) << " m)\n";
   }
   os << "  result: " << (r.passed ? "PASSED" : "FAILED");
   for (std::size_t i = 0; i < r.failures.size(); ++i) {
@@ -591,6 +686,18 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
   strings(j, r.heartbeat_flags_seen);
   j.key("worst_can_error_state").string(r.worst_can_error_state);
   j.end_object();
+  if (r.engine_out) {
+    const EngineOutReport& e = *r.engine_out;
+    j.key("engine_out").begin_object();
+    j.key("detected_at_s").number(e.detected_at_s, 3);
+    j.key("site").string(e.site);
+    j.key("reached_gate").boolean(e.reached_gate);
+    j.key("gate_lateral_error_m").number(e.gate_lateral_error_m, 2);
+    j.key("gate_height_error_m").number(e.gate_height_error_m, 2);
+    j.key("min_clearance_m").number(e.min_clearance_m, 2);
+    j.key("status").string(e.status);
+    j.end_object();
+  }
   if (r.firmware) {
     const FirmwareReport& fw = *r.firmware;
     j.key("firmware").begin_object();
@@ -651,8 +758,8 @@ render::FlightScene make_flight_scene(const MissionReport& r, const Mission& m, 
     sc.track.push_back({t.t_s, t.e_m, t.n_m, t.u_m});
   }
   for (const RouteReport& rt : r.routes) {
-    if (rt.points.size() < 2) {
-      continue;
+    if (rt.points.size() < 2 || (r.engine_out && rt.reason == "ENGINE_OUT")) {
+      continue;  // the glide routes are drawn as the glide's (first and last)
     }
     render::PlannedRoute pr;
     pr.time_s = rt.t_s;
@@ -672,6 +779,31 @@ render::FlightScene make_flight_scene(const MissionReport& r, const Mission& m, 
   }
   std::stable_sort(sc.events.begin(), sc.events.end(),
                    [](const render::FlightEvent& a, const render::FlightEvent& c) { return a.time_s < c.time_s; });
+  if (r.engine_out) {
+    const EngineOutReport& e = *r.engine_out;
+    render::GlideView& g = sc.glide;
+    g.present = true;
+    for (const auto& site : m.app.world.sites()) {
+      g.sites.push_back({site.name.data(), site.x_m, site.y_m, site.has_heading, site.heading_rad, site.length_m});
+    }
+    for (const auto& q : e.footprint) {
+      g.footprint.emplace_back(q[0], q[1]);
+    }
+    for (const auto& p : e.first_route) {
+      g.first_route.push_back({p[0], p[1], p[2]});
+    }
+    for (const auto& p : e.last_route) {
+      g.last_route.push_back({p[0], p[1], p[2]});
+    }
+    g.has_gate = std::isfinite(e.gate[0]) && std::isfinite(e.gate[1]);
+    g.gate = {e.gate[0], e.gate[1], e.gate[2]};
+    g.outcome = e.reached_gate ? "reached (" + e.site + "), height error " + fx(e.gate_height_error_m, 1) + " m"
+                               : (e.status == "no_reachable_site" ? std::string("no reachable site: off-field")
+                                                                  : std::string("not reached"));
+    sc.subtitle = "engine out at " + fx(e.failed_at_s, 1) + " s, detected " + fx(e.detected_at_s - e.failed_at_s, 2) +
+                  " s later; " + e.status + (e.site.empty() ? std::string() : " to " + e.site) + "; gate " +
+                  g.outcome + "; min clearance before the gate " + fx(e.min_clearance_m, 1) + " m";
+  }
   return sc;
 }
 

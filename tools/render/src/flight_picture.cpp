@@ -320,6 +320,74 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
                           {"stroke-width", "1.3"}});
     }
   }
+  if (s.glide.present) {
+    svg.open("g", {{"id", "glide"}});
+    if (s.glide.footprint.size() >= 3) {
+      std::vector<std::pair<double, double>> fp;
+      for (const auto& q : s.glide.footprint) {
+        fp.emplace_back(t.px(q.first), t.py(q.second));
+      }
+      svg.open("polygon", {{"class", "glide-footprint"},
+                           {"points", points_attr(fp)},
+                           {"fill", "#2e7d32"},
+                           {"fill-opacity", "0.10"},
+                           {"stroke", "#2e7d32"},
+                           {"stroke-width", "1.2"},
+                           {"stroke-dasharray", "3 3"}});
+      svg.text_element("title", {}, "glide footprint at the detection (the clearance kept)");
+      svg.close("polygon");
+    }
+    for (const GlideSite& site : s.glide.sites) {
+      const double cx = t.px(site.x_m);
+      const double cy = t.py(site.y_m);
+      svg.open("g", {{"class", "landing-site"}, {"uav:name", site.name}});
+      if (site.has_heading) {
+        // The runway as a thick line along its heading (clockwise from north).
+        const double hx = 0.5 * site.length_m * std::sin(site.heading_rad);
+        const double hy = 0.5 * site.length_m * std::cos(site.heading_rad);
+        svg.leaf("line", {{"x1", num(t.px(site.x_m - hx))},
+                          {"y1", num(t.py(site.y_m - hy))},
+                          {"x2", num(t.px(site.x_m + hx))},
+                          {"y2", num(t.py(site.y_m + hy))},
+                          {"stroke", "#212121"},
+                          {"stroke-width", "4"}});
+      } else {
+        svg.leaf("circle", {{"cx", num(cx)}, {"cy", num(cy)}, {"r", "5"}, {"fill", "none"}, {"stroke", "#212121"},
+                            {"stroke-width", "2"}});
+      }
+      svg.text_element("text", {{"x", num(cx + 7.0)}, {"y", num(cy - 6.0)}, {"font-size", "10"}}, site.name);
+      svg.close("g");
+    }
+    const auto route_line = [&](const uavexport::LocalRoute& r, const char* which, const char* colour,
+                                const char* dash) {
+      if (r.size() < 2) {
+        return;
+      }
+      std::vector<std::pair<double, double>> rp;
+      for (const Point3& p : r) {
+        rp.emplace_back(t.px(p.x_m), t.py(p.y_m));
+      }
+      svg.leaf("polyline", {{"class", "glide-route"},
+                            {"uav:which", which},
+                            {"points", points_attr(rp)},
+                            {"fill", "none"},
+                            {"stroke", colour},
+                            {"stroke-width", "2.4"},
+                            {"stroke-dasharray", dash}});
+    };
+    route_line(s.glide.first_route, "first", "#c62828", "6 3");
+    route_line(s.glide.last_route, "last", "#6a1b9a", "2 2");
+    if (s.glide.has_gate) {
+      const double gx = t.px(s.glide.gate.x_m);
+      const double gy = t.py(s.glide.gate.y_m);
+      svg.open("g", {{"class", "glide-gate"}});
+      svg.leaf("rect", {{"x", num(gx - 5.0)}, {"y", num(gy - 5.0)}, {"width", "10"}, {"height", "10"},
+                        {"fill", "#ffeb3b"}, {"stroke", "#212121"}, {"stroke-width", "1.5"}});
+      svg.text_element("text", {{"x", num(gx + 8.0)}, {"y", num(gy + 14.0)}, {"font-size", "10"}}, "gate: " + s.glide.outcome);
+      svg.close("g");
+    }
+    svg.close("g");
+  }
   if (!s.track.empty()) {
     std::vector<std::pair<double, double>> pts;
     pts.reserve(s.track.size());

@@ -45,6 +45,7 @@ struct LockstepOptions {
   bool stop_at_goal = true;       // end the run after_goal_s after the goal is reached
   double after_goal_s = 2.0;
   bool stop_at_impact = true;     // end the run at a terrain impact
+  bool stop_at_glide_end = true;  // end the run when an engine-out glide ends (at the gate or on the ground)
   std::string log_path;           // candump -L log of the whole bus; empty: none
   std::string* log_capture = nullptr;  // or: the log text into this string (tests)
   // The onboard application's own log (what uav-planner prints to stderr),
@@ -59,7 +60,7 @@ struct LockstepOptions {
 // native_block_filter): 11-bit data frames base .. base + 0x3F only.
 [[nodiscard]] sim_bus::RxFilter native_block_rx_filter(std::uint16_t base) noexcept;
 
-enum class StopReason : std::uint8_t { kRunning, kGoalReached, kDuration, kTerrainImpact };
+enum class StopReason : std::uint8_t { kRunning, kGoalReached, kDuration, kTerrainImpact, kGlideEnded };
 [[nodiscard]] const char* to_string(StopReason r) noexcept;
 
 // The App's log records in a file, in uav-planner's line format without its

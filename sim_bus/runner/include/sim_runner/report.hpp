@@ -8,6 +8,7 @@
 // Verdict: passed = goal reached, no terrain impact, and the minimum height
 // above the terrain never below the scenario's required clearance (the
 // planner's requirement; no tolerance is added for tracking error).
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -83,6 +84,29 @@ struct FaultReport {
   bool seen = false;
 };
 
+// The engine-out glide (an engine_failure fault): what uav-sim --json
+// writes as "engine_out" and the summary and picture show.
+struct EngineOutReport {
+  double failed_at_s = 0.0;
+  double detected_at_s = 0.0;     // NaN: never detected
+  std::string site;               // the site whose gate the last glide route leads to ("" off-field)
+  bool reached_gate = false;
+  bool gate_crossed = false;
+  double gate_lateral_error_m = 0.0;  // NaN: the gate was not crossed
+  double gate_height_error_m = 0.0;
+  double min_clearance_m = 0.0;   // from the failure to the gate (or the ground)
+  std::string status;             // "site_route" | "no_reachable_site" | "no_glide_route"
+  std::uint64_t glide_routes = 0;
+  bool ground_contact = false;
+  double margin_m = 0.0;          // the chosen site's margin at detection (lockstep; NaN otherwise)
+  // For the picture (lockstep): the footprint at detection, the first and
+  // the last glide route, the gate.
+  std::vector<std::array<double, 2>> footprint;
+  std::vector<std::array<double, 3>> first_route;
+  std::vector<std::array<double, 3>> last_route;
+  std::array<double, 3> gate{};
+};
+
 struct FirmwareReport {  // lockstep only
   std::uint64_t steps = 0;
   std::uint64_t replans_started = 0;
@@ -147,6 +171,7 @@ struct MissionReport {
   std::string worst_can_error_state;
 
   std::optional<FirmwareReport> firmware;
+  std::optional<EngineOutReport> engine_out;  // an engine failure was flown
 
   bool clearance_kept = false;
   bool passed = false;

@@ -12,6 +12,8 @@
 //                     each with polyline.limits-series (one per run of available samples),
 //                     line.fault-event[uav:time-s] (one per event and panel),
 //                     line.replan-tick[uav:time-s]
+//   <g id="glide"> (engine out only): polygon.glide-footprint, g.landing-site[uav:name],
+//                     polyline.glide-route[uav:which = first | last], g.glide-gate
 //   <g id="legend">
 #include <string>
 #include <vector>
@@ -46,8 +48,30 @@ struct FlightEvent {
   std::string label;  // e.g. "power loss 30 %"
 };
 
+// An engine-out glide: the landing sites, the footprint at detection, the
+// first and the last glide route, the gate and how it ended.
+struct GlideSite {
+  std::string name;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool has_heading = false;
+  double heading_rad = 0.0;  // clockwise from north
+  double length_m = 0.0;
+};
+struct GlideView {
+  bool present = false;
+  std::vector<GlideSite> sites;
+  std::vector<std::pair<double, double>> footprint;  // polygon (x, y), may be empty
+  uavexport::LocalRoute first_route;
+  uavexport::LocalRoute last_route;
+  Point3 gate{};
+  bool has_gate = false;
+  std::string outcome;  // e.g. "gate reached (start strip): height error +17 m"
+};
+
 struct FlightScene {
   WorldView world;
+  GlideView glide;
   std::string title;
   std::string subtitle;
   Point3 start;
