@@ -14,6 +14,7 @@ int cmd_limits(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
 int cmd_decode(int argc, char** argv);
 int cmd_sweep(int argc, char** argv);
+int cmd_family(int argc, char** argv);
 
 namespace {
 struct Subcommand {
@@ -26,6 +27,7 @@ constexpr Subcommand kSubcommands[] = {
     {"plan", cmd_plan, "plan a 3-D route for a scenario file"},
     {"decode", cmd_decode, "decode a candump -L log with the bus DBC"},
     {"sweep", cmd_sweep, "success rate and cost statistics over many seeds"},
+    {"family", cmd_family, "write the seeded random scenario family"},
 };
 
 void usage(std::ostream& os) {
