@@ -92,8 +92,8 @@ FamilyScenario make_family_scenario(std::uint64_t family_seed, std::size_t index
     const double lmin = round_to(rng.uniform(500.0, 1500.0), 1.0);
     const double r = rng.uniform();
     const FamilyClass kind = r < 0.4 ? FamilyClass::kFree : (r < 0.7 ? FamilyClass::kClimb : FamilyClass::kDescent);
-    const bool has_heading = rng.uniform() < 0.5;
-    const double heading_deg = round_to(rng.uniform(0.0, 360.0), 0.1);
+    bool has_heading = rng.uniform() < 0.5;
+    const double heading_draw = rng.uniform();
     const double steep = rng.uniform(1.05, 1.6);
     const double tan_theta = std::tan(theta_deg * std::numbers::pi / 180.0);
     const double top = Z - kTopMarginM;
@@ -148,6 +148,24 @@ FamilyScenario make_family_scenario(std::uint64_t family_seed, std::size_t index
         continue;
       }
       const double straight_deg = std::atan2(std::fabs(zg - zs), H) * 180.0 / std::numbers::pi;
+      // A start heading is drawn uniformly, then turned in steps of 15 deg
+      // until a straight flight of 2 l_min along it stays 200 m inside the
+      // box: a heading straight into a nearby side leaves no route at all
+      // when turns are tight, which says nothing about the planner.
+      double heading_deg = round_to(heading_draw * 360.0, 0.1);
+      if (has_heading) {
+        bool fits = false;
+        for (int k = 0; k < 24 && !fits; ++k) {
+          const double a = (heading_deg + 15.0 * k) * std::numbers::pi / 180.0;
+          const double ex = sx + 2.0 * lmin * std::cos(a);
+          const double ey = sy + 2.0 * lmin * std::sin(a);
+          fits = ex > 200.0 && ex < X - 200.0 && ey > 200.0 && ey < Y - 200.0;
+          if (fits) {
+            heading_deg = round_to(std::fmod(heading_deg + 15.0 * k, 360.0), 0.1);
+          }
+        }
+        has_heading = fits;
+      }
 
       std::array<char, 16> name{};
       std::snprintf(name.data(), name.size(), "f%03zu", index);
