@@ -78,7 +78,7 @@ void full_plan(benchmark::State& state, P& p, bool cycle_seeds) {
   const Limits l = uav(1);
   const Query q = seed_query();
   PlannerConfig c;
-  c.samples = static_cast<std::uint16_t>(state.range(0));
+  c.max_labels = static_cast<std::uint16_t>(state.range(0));
   std::uint64_t seed = 1;
   run_plans(state, "planning failed", [&]() -> const typename P::ResultType& {
     c.seed = seed;
@@ -92,22 +92,22 @@ void full_plan(benchmark::State& state, P& p, bool cycle_seeds) {
 }
 
 void BM_FullPlan(benchmark::State& state) {
-  if (state.range(0) <= 300) {
+  if (state.range(0) <= static_cast<std::int64_t>(DefaultPlanner::kMaxLabels)) {
     full_plan(state, g_planner, false);
   } else {
     full_plan(state, g_large, false);
   }
 }
-BENCHMARK(BM_FullPlan)->Arg(300)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FullPlan)->Arg(kDefaultLabels)->Arg(12000)->Unit(benchmark::kMicrosecond);
 
 void BM_FullPlanSeeds(benchmark::State& state) { full_plan(state, g_planner, true); }
-BENCHMARK(BM_FullPlanSeeds)->Arg(300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FullPlanSeeds)->Arg(kDefaultLabels)->Unit(benchmark::kMicrosecond);
 
 // Resets the planner on the seed world with range(0) samples and plans once
 // (query q, limits l); nullptr, with the benchmark marked failed, if that fails.
 const DefaultPlanner::ResultType* first_plan(benchmark::State& state, const Query& q, const Limits& l) {
   PlannerConfig c;
-  c.samples = static_cast<std::uint16_t>(state.range(0));
+  c.max_labels = static_cast<std::uint16_t>(state.range(0));
   (void)g_planner.reset(seed_world(), c);
   const auto& r = g_planner.plan(q, l);
   if (r.status != PlanStatus::kOk) {
@@ -134,7 +134,7 @@ void BM_ReplanLimits(benchmark::State& state) {
   }
   replan_alternately(state, {q, q}, {uav(2), uav(1)});  // UAV1 <-> UAV2: every plan follows a change
 }
-BENCHMARK(BM_ReplanLimits)->Arg(300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReplanLimits)->Arg(kDefaultLabels)->Unit(benchmark::kMicrosecond);
 
 void BM_ReplanStart(benchmark::State& state) {
   const Limits l = uav(1);
@@ -154,7 +154,7 @@ void BM_ReplanStart(benchmark::State& state) {
   }
   replan_alternately(state, q, {l, l});
 }
-BENCHMARK(BM_ReplanStart)->Arg(300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReplanStart)->Arg(kDefaultLabels)->Unit(benchmark::kMicrosecond);
 
 void BM_RouteCheck(benchmark::State& state) {
   const DefaultWorld w = seed_world();

@@ -65,7 +65,7 @@ TEST(UavPlannerCli, BadFilesExitTwoNamingTheFile) {
     f << "[world]\nx_m = [0, 60000]\ny_m = [0, 8000]\nz_m = [0, 3000]\nclearance_m = 100\n"
          "[mission]\nstart_m = [2000, 1000, 500]\ngoal_m = [7000, 7000, 800]\n"
          "[limits]\nmax_climb_deg = 20\nmax_turn_deg = 40\nmin_segment_m = 1200\nrange_m = 100000\n"
-         "[planner]\nsamples = 300\nseed = 1\n";
+         "[planner]\nseed = 1\n";
   }
   r = run("--can vcan0 --profile profiles/uav1.toml --scenario " + path);
   EXPECT_EQ(r.status, 2);

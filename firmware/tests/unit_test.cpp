@@ -345,7 +345,7 @@ TEST(Config, InitChecksThePortsAndStepRefusesUntilConfigured) {
   EXPECT_EQ(g_app.step(1), firmware::StepResult::kNotConfigured);
   EXPECT_EQ(g_app.service_rx(1), firmware::StepResult::kNotConfigured);
   firmware::AppConfig c = valid_config();
-  c.planner.samples = 5000;  // above the planner's node capacity
+  c.planner.max_labels = 60000;  // above the planner's label capacity
   EXPECT_EQ(g_app.init(c, one, nullptr), InitStatus::kBadPlannerConfig);
   c = valid_config();
   c.planner.clearance_margin_m = 0.1;

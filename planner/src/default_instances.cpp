@@ -5,8 +5,7 @@
 
 namespace planner {
 
-template class Planner<kDefaultSamples, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks,
-                       kDefaultMaxNoFly>;
-template class Planner<1000, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+template class Planner<kDefaultLabels, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+template class Planner<12000, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
 
 }  // namespace planner

@@ -1,6 +1,7 @@
 #include "planner/det_math.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace planner::det {
@@ -142,5 +143,62 @@ double cos(double x) noexcept {
 }
 
 double tan(double x) noexcept { return sin(x) / cos(x); }
+
+namespace {
+
+// atan on |t| <= tan(pi/8)/(1 + sqrt(1 + tan^2(pi/8))) ~ 0.199 after one
+// half-angle step (below): Taylor to degree 23, truncation < 2e-18.
+double atan_kernel(double t) noexcept {
+  const double t2 = t * t;
+  double p = -1.0 / 23.0;
+  p = p * t2 + 1.0 / 21.0;
+  p = p * t2 - 1.0 / 19.0;
+  p = p * t2 + 1.0 / 17.0;
+  p = p * t2 - 1.0 / 15.0;
+  p = p * t2 + 1.0 / 13.0;
+  p = p * t2 - 1.0 / 11.0;
+  p = p * t2 + 1.0 / 9.0;
+  p = p * t2 - 1.0 / 7.0;
+  p = p * t2 + 1.0 / 5.0;
+  p = p * t2 - 1.0 / 3.0;
+  return t + t * t2 * p;
+}
+
+// atan(a) for 0 <= a <= 1.
+double atan_unit(double a) noexcept {
+  constexpr double kTanPi8 = 0.41421356237309504880;
+  double base = 0.0;
+  if (a > kTanPi8) {
+    base = kPi / 4.0;
+    a = (a - 1.0) / (a + 1.0);  // |a| <= tan(pi/8)
+  }
+  // Half-angle: atan(a) = 2 atan(a / (1 + sqrt(1 + a^2))).
+  const double h = a / (1.0 + std::sqrt(1.0 + a * a));
+  return base + 2.0 * atan_kernel(h);
+}
+
+}  // namespace
+
+double atan2(double y, double x) noexcept {
+  if (y != y || x != x) {
+    return y + x;
+  }
+  const double ax = x < 0.0 ? -x : x;
+  const double ay = y < 0.0 ? -y : y;
+  if (ax == 0.0 && ay == 0.0) {
+    return 0.0;
+  }
+  if (ax - ax != 0.0 || ay - ay != 0.0) {
+    // An infinite argument: the limit directions.
+    const double r = (ay - ay != 0.0) ? ((ax - ax != 0.0) ? kPi / 4.0 : kPi / 2.0) : 0.0;
+    const double q = x < 0.0 ? kPi - r : r;
+    return y < 0.0 ? -q : q;
+  }
+  double r = ay <= ax ? atan_unit(ay / ax) : kPi / 2.0 - atan_unit(ax / ay);
+  if (x < 0.0) {
+    r = kPi - r;
+  }
+  return y < 0.0 ? -r : r;
+}
 
 }  // namespace planner::det

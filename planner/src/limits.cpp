@@ -25,10 +25,11 @@ double tan_with_margin(double theta) noexcept {
   const double t = theta - PreparedLimits::kAngleMarginRad;
   return t > 0.0 ? det::tan(t) : 0.0;
 }
-double cos_with_margin(double beta) noexcept {
+double beta_with_margin(double beta) noexcept {
   const double b = beta - PreparedLimits::kAngleMarginRad;
-  return det::cos(b > 0.0 ? b : 0.0);
+  return b > 0.0 ? b : 0.0;
 }
+double cos_with_margin(double beta) noexcept { return det::cos(beta_with_margin(beta)); }
 }  // namespace
 
 LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
@@ -61,6 +62,7 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
     band_count_ = 1;
     tan_theta_[0] = tan_with_margin(limits.theta_max_rad);
     cos_beta_[0] = cos_with_margin(limits.beta_max_rad);
+    beta_rad_[0] = beta_with_margin(limits.beta_max_rad);
     base_m_ = 0.0;
     inv_step_ = 0.0;
   } else {
@@ -68,9 +70,16 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
     for (std::size_t i = 0; i < band_count_; ++i) {
       tan_theta_[i] = tan_with_margin(limits.bands[i].theta_max_rad);
       cos_beta_[i] = cos_with_margin(limits.bands[i].beta_max_rad);
+      beta_rad_[i] = beta_with_margin(limits.bands[i].beta_max_rad);
     }
     base_m_ = limits.band_base_m;
     inv_step_ = 1.0 / limits.band_step_m;
+  }
+  tan_max_ = 0.0;
+  beta_max_ = 0.0;
+  for (std::size_t i = 0; i < band_count_; ++i) {
+    tan_max_ = tan_theta_[i] > tan_max_ ? tan_theta_[i] : tan_max_;
+    beta_max_ = beta_rad_[i] > beta_max_ ? beta_rad_[i] : beta_max_;
   }
   min_segment_m_ = limits.min_segment_m + kLengthMarginM;
   range_m_ = limits.range_m;

@@ -23,6 +23,16 @@ const char* to_string(PlanStatus s) noexcept {
   return "unknown";
 }
 
+const char* to_string(SearchOutcome o) noexcept {
+  switch (o) {
+    case SearchOutcome::kRunning: return "running";
+    case SearchOutcome::kFound: return "found";
+    case SearchOutcome::kExhausted: return "exhausted";
+    case SearchOutcome::kCapacity: return "capacity";
+  }
+  return "unknown";
+}
+
 const char* to_string(WorldStatus s) noexcept {
   switch (s) {
     case WorldStatus::kOk: return "ok";

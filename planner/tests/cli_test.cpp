@@ -2,6 +2,9 @@
 // shipped scenarios and checks JSON fields, exit codes and error messages.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <cmath>
 #include <string>
 
@@ -31,19 +34,19 @@ TEST(Cli, PlanWritesTheRequiredJsonFields) {
   EXPECT_GE(cost, ptest::kLowerBoundM);
   EXPECT_LE(cost, 8453.0);
   for (const char* k : {"waypoints", "length_m", "climb_deg", "turn_deg", "min_clearance_m", "plan_time_us",
-                        "samples", "seed", "work", "search_expansions", "terrain_evals", "refine_candidates"}) {
+                        "labels", "seed", "work", "labels_expanded", "terrain_evals", "refine_candidates",
+                        "last_search", "attempts"}) {
     EXPECT_NE(r.out.find(std::string("\"") + k + "\""), std::string::npos) << k;
   }
-  EXPECT_EQ(field(r.out, "samples"), 300.0);
+  EXPECT_EQ(field(r.out, "labels"), static_cast<double>(planner::DefaultPlanner::kMaxLabels));
   EXPECT_EQ(field(r.out, "seed"), 1.0);
   EXPECT_GE(field(r.out, "min_clearance_m"), 100.0);
   EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos);
   // Overrides.
-  const CliResult r2 = run("plan scenarios/paper-uav2.toml --seed 5 --samples 200 --sampler halton --json -");
+  const CliResult r2 = run("plan scenarios/paper-uav2.toml --seed 5 --labels 2000 --json -");
   ASSERT_EQ(r2.status, 0) << r2.out;
   EXPECT_EQ(field(r2.out, "seed"), 5.0);
-  EXPECT_EQ(field(r2.out, "samples"), 200.0);
-  EXPECT_EQ(text(r2.out, "sampler"), "halton");
+  EXPECT_EQ(field(r2.out, "labels"), 2000.0);
 }
 
 TEST(Cli, PlanIsDeterministic) {
@@ -66,9 +69,12 @@ TEST(Cli, PlanSummaryAndFailureExitCodes) {
   EXPECT_EQ(text(none.out, "status"), "no_route");
   const CliResult bad = run("plan /nonexistent.toml");
   EXPECT_EQ(bad.status, 2);
-  const CliResult usage = run("plan scenarios/paper-uav1.toml --samples 0");
+  const CliResult usage = run("plan scenarios/paper-uav1.toml --labels 0");
   EXPECT_EQ(usage.status, 2);
-  EXPECT_NE(usage.out.find("--samples"), std::string::npos);
+  EXPECT_NE(usage.out.find("--labels"), std::string::npos);
+  const CliResult tune = run("plan scenarios/paper-uav1.toml --tune nonsense=1");
+  EXPECT_EQ(tune.status, 2);
+  EXPECT_NE(tune.out.find("nonsense"), std::string::npos);
   const CliResult help = run("plan --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("usage: uav-plan plan"), std::string::npos);
@@ -94,4 +100,33 @@ TEST(Cli, SweepReportsStatistics) {
   EXPECT_EQ(run("sweep scenarios/paper-uav1.toml").status, 2);
   // No route at all: exit 1.
   EXPECT_EQ(run("sweep scenarios/goal-walled.toml --seeds 1..2").status, 1);
+}
+
+TEST(Cli, FamilySweepAgainstTheReferenceTable) {
+  // A two-scenario family and a reference table written here: the sweep
+  // counts success only where the reference found a route and divides costs
+  // by the reference's.
+  const std::string dir = ptest::binary_dir() + "/cli_family";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(ptest::source_dir() + "/scenarios/paper-uav1.toml", dir + "/a.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(ptest::source_dir() + "/scenarios/goal-walled.toml", dir + "/b.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ofstream f(dir + "/reference.csv");
+    f << "scenario,status,cost_m,lower_bound_m\na.toml,route,8369.46,8338.8\nb.toml,none,,7816.0\n";
+  }
+  const CliResult r = run("sweep --family " + dir + " --seeds 1..3 --json -");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(field(r.out, "runs"), 6.0);
+  EXPECT_EQ(field(r.out, "reference_found_runs"), 3.0);
+  EXPECT_EQ(field(r.out, "success_where_reference_found"), 3.0);
+  EXPECT_EQ(field(r.out, "reference_none_runs"), 3.0);
+  EXPECT_EQ(field(r.out, "routes_where_reference_found_none"), 0.0);
+  // The seed scenario's routes cost within 1 % of its best known route.
+  const std::size_t at = r.out.find("\"cost_ratio\"");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LE(field(r.out.substr(at), "max"), 1.01);
+  EXPECT_GE(field(r.out.substr(at), "median"), 0.99);
+  EXPECT_EQ(run("sweep --family /nonexistent --seeds 1..2").status, 2);
 }

@@ -20,13 +20,13 @@ using ptest::uav2_limits;
 namespace {
 
 bool same_work(const WorkCounters& a, const WorkCounters& b) {
-  return a.samples_drawn == b.samples_drawn && a.nodes_accepted == b.nodes_accepted &&
-         a.pairs_examined == b.pairs_examined && a.edges_stored == b.edges_stored && a.query_edges == b.query_edges &&
-         a.edges_checked == b.edges_checked && a.edges_blocked == b.edges_blocked && a.cache_hits == b.cache_hits &&
-         a.terrain_evals == b.terrain_evals && a.bound_evals == b.bound_evals && a.search_pushes == b.search_pushes &&
-         a.search_expansions == b.search_expansions && a.refine_candidates == b.refine_candidates &&
-         a.refine_certified == b.refine_certified && a.refine_accepted == b.refine_accepted &&
-         a.refine_removed == b.refine_removed && a.ops == b.ops;
+  return a.attempts == b.attempts && a.labels_pushed == b.labels_pushed && a.labels_improved == b.labels_improved &&
+         a.labels_expanded == b.labels_expanded && a.labels_blocked == b.labels_blocked &&
+         a.labels_evicted == b.labels_evicted && a.goal_links_tried == b.goal_links_tried &&
+         a.goal_links_found == b.goal_links_found && a.segments_certified == b.segments_certified &&
+         a.terrain_evals == b.terrain_evals && a.bound_evals == b.bound_evals &&
+         a.refine_candidates == b.refine_candidates && a.refine_certified == b.refine_certified &&
+         a.refine_accepted == b.refine_accepted && a.refine_removed == b.refine_removed && a.ops == b.ops;
 }
 
 // No constructor runs at start-up for a planner with static storage.
@@ -45,11 +45,10 @@ TEST(Plan, SeedScenarioBothUavs) {
     EXPECT_TRUE(r.refined);
     EXPECT_GE(r.route.cost_m, ptest::kLowerBoundM);
     EXPECT_LE(r.route.cost_m, ptest::kBestKnownM * 1.01);
-    EXPECT_EQ(r.work.nodes_accepted, 300U);
-    EXPECT_GE(r.work.samples_drawn, 300U);
-    EXPECT_GT(r.work.edges_checked, 0U);
-    EXPECT_GT(r.work.search_expansions, 0U);
-    EXPECT_GT(r.work.refine_accepted, 0U);
+    EXPECT_EQ(r.work.attempts, 1U);
+    EXPECT_GT(r.work.labels_expanded, 0U);
+    EXPECT_GT(r.work.goal_links_found, 0U);
+    EXPECT_GT(r.work.segments_certified, 0U);
   }
 }
 
@@ -78,7 +77,7 @@ TEST(Plan, SameSeedGivesBitIdenticalRoutesAndWork) {
     const auto& rc = a->plan(seed_query(), uav1_limits());
     EXPECT_TRUE(ptest::same_route(ra.route, rc.route)) << seed;
   }
-  // Different seeds give different roadmaps and (here) different routes.
+  // Different seeds give different lattices and (here) different routes.
   ASSERT_EQ(a->reset(w, config(5)), PlanStatus::kNotStarted);
   const auto r5 = a->plan(seed_query(), uav1_limits());
   ASSERT_EQ(a->reset(w, config(6)), PlanStatus::kNotStarted);
@@ -122,11 +121,12 @@ TEST(Plan, TimeSlicedResultIsBitIdentical) {
   EXPECT_TRUE(ptest::same_route(sliced_replan.route, whole_replan.route));
 }
 
-TEST(Plan, HaltonSampler) {
+TEST(Plan, UnjitteredLattice) {
+  // jitter = 0: the lattice's lengths are exactly len_short/len_long l_min.
   auto p = ptest::make_planner();
   const auto w = seed_world();
   PlannerConfig c = config(4);
-  c.sampler = SamplerKind::kHalton;
+  c.jitter = 0.0;
   ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
   const auto& r = p->plan(seed_query(), uav1_limits());
   ASSERT_EQ(r.status, PlanStatus::kOk);
@@ -190,20 +190,47 @@ TEST(Plan, GoalWalledOffByNoFlyZones) {
   const auto& r = p->plan(q, uav1_limits());
   EXPECT_EQ(r.status, PlanStatus::kNoRoute);
   EXPECT_TRUE(r.route.empty());
-  EXPECT_GT(r.work.search_expansions, 0U);
+  // Every attempt was used; the result says how far the last one got.
+  EXPECT_EQ(r.work.attempts, PlannerConfig{}.attempts);
+  EXPECT_GT(r.work.labels_expanded, 0U);
+  EXPECT_TRUE(r.last_search == SearchOutcome::kExhausted || r.last_search == SearchOutcome::kCapacity);
+  EXPECT_TRUE(r.last_search != SearchOutcome::kCapacity || r.work.labels_evicted > 0U);
 }
 
 TEST(Plan, CapacityExhausted) {
   const auto w = seed_world();
   auto p = ptest::make_planner();
-  EXPECT_EQ(p->reset(w, config(1, 301)), PlanStatus::kCapacityExhausted);
-  // A planner whose routes may hold only 3 waypoints: the roadmap route
-  // of the seed scenario needs more.
-  auto small = std::make_unique<Planner<300, 24, 3, 8, 8>>();
+  PlannerConfig over = config(1);
+  over.max_labels = static_cast<std::uint16_t>(DefaultPlanner::kMaxLabels + 1);
+  EXPECT_EQ(p->reset(w, over), PlanStatus::kCapacityExhausted);
+  // A planner whose routes may hold only 2 waypoints: the straight line is
+  // blocked by the mountain, every route needs more.
+  auto small = std::make_unique<Planner<kDefaultLabels, 2, 8, 8>>();
   ASSERT_EQ(small->reset(w, config(1)), PlanStatus::kNotStarted);
   const auto& r = small->plan(seed_query(), uav1_limits());
   EXPECT_EQ(r.status, PlanStatus::kCapacityExhausted);
   EXPECT_TRUE(r.route.empty());
+  // Few labels on a problem that needs many (a start heading away from the
+  // goal, tight turns): the search fills its capacity, evicts, and ends
+  // with a named status or a valid route, never a bad one.
+  PlannerConfig tiny = config(1);
+  tiny.max_labels = 64;
+  tiny.escalate_after = 0;
+  ASSERT_EQ(p->reset(w, tiny), PlanStatus::kNotStarted);
+  Query q = seed_query();
+  q.has_start_heading = true;
+  q.start_heading_rad = det::kPi;
+  Limits l = uav1_limits();
+  l.beta_max_rad = 30.0 * ptest::kDeg;
+  const auto& rt = p->plan(q, l);
+  EXPECT_GT(rt.work.labels_evicted, 0U);
+  if (rt.status == PlanStatus::kOk) {
+    EXPECT_TRUE(checked_route(w, rt, l, q));
+  } else {
+    EXPECT_TRUE(rt.status == PlanStatus::kCapacityExhausted || rt.status == PlanStatus::kNoRoute)
+        << to_string(rt.status);
+    EXPECT_TRUE(rt.route.empty());
+  }
   // World capacity: a ninth peak does not fit the default world.
   DefaultWorld full = w;
   for (int i = 0; i < 6; ++i) {
@@ -218,7 +245,7 @@ TEST(Plan, WorkBudgetExhausted) {
   ASSERT_EQ(p->reset(w, config(2)), PlanStatus::kNotStarted);
   const auto full = p->plan(seed_query(), uav1_limits());
   ASSERT_EQ(full.status, PlanStatus::kOk);
-  // Runs out while building the roadmap: no route.
+  // Runs out during the search: no route.
   PlannerConfig c = config(2);
   c.work_budget_ops = 1000;
   ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
@@ -246,10 +273,10 @@ TEST(Plan, InvalidInputsAreNamed) {
   EXPECT_EQ(p->result().world_status, WorldStatus::kInvalidBox);
   EXPECT_EQ(p->plan(seed_query(), uav1_limits()).status, PlanStatus::kInvalidConfig);
   PlannerConfig bad = config(1);
-  bad.connect_max_factor = 0.5;
+  bad.len_short = 0.5;  // segments shorter than l_min
   EXPECT_EQ(p->reset(w, bad), PlanStatus::kInvalidConfig);
   bad = config(1);
-  bad.samples = 0;
+  bad.attempts = 0;
   EXPECT_EQ(p->reset(w, bad), PlanStatus::kInvalidConfig);
   ASSERT_EQ(p->reset(w, config(1)), PlanStatus::kNotStarted);
   Limits l = uav1_limits();
@@ -260,7 +287,7 @@ TEST(Plan, InvalidInputsAreNamed) {
   // Every rejection was counted, by cause, and the counters survive reset().
   const PlannerFaults& f = p->faults();
   EXPECT_EQ(f.invalid_world, 1U);
-  EXPECT_EQ(f.invalid_config, 3U);  // the plan without configuration, factor 0.5, samples 0
+  EXPECT_EQ(f.invalid_config, 3U);  // the plan without configuration, len_short 0.5, attempts 0
   EXPECT_EQ(f.invalid_limits, 1U);
   // A bad world update keeps the old world: planning still works.
   EXPECT_EQ(p->update_world(empty), PlanStatus::kInvalidWorld);
@@ -285,21 +312,18 @@ TEST(Plan, StartHeadingAwayFromTheGoalForcesATurningDetour) {
   ASSERT_EQ(r.status, PlanStatus::kOk);
   EXPECT_TRUE(checked_route(w, r, uav1_limits(), q));
   EXPECT_GT(r.route.cost_m, free_cost + 500.0);
-  // Due west: harder still; most roadmaps hold a way round.
-  q.start_heading_rad = det::kPi;
-  int found = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& rw = p->plan(q, uav1_limits());
-    if (rw.status == PlanStatus::kOk) {
-      ++found;
+  // Due west, and into the nearby corner (225 deg, which the earlier
+  // roadmap planner never solved): every seed finds a way round.
+  for (const double heading_deg : {180.0, 225.0}) {
+    q.start_heading_rad = heading_deg * ptest::kDeg;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
+      const auto& rw = p->plan(q, uav1_limits());
+      ASSERT_EQ(rw.status, PlanStatus::kOk) << heading_deg << " " << seed;
       EXPECT_TRUE(checked_route(w, rw, uav1_limits(), q));
       EXPECT_GT(rw.route.cost_m, free_cost + 500.0);
-    } else {
-      EXPECT_EQ(rw.status, PlanStatus::kNoRoute);
     }
   }
-  EXPECT_GE(found, 3);
 }
 
 TEST(Plan, TightClimbLimitForcesALongerRoute) {
@@ -314,19 +338,57 @@ TEST(Plan, TightClimbLimitForcesALongerRoute) {
   q.goal_m = Vec3(7000, 7000, 2800);
   const double bound = 2300.0 / std::sin(15.0 * ptest::kDeg);
   ASSERT_GT(bound, ptest::kBestKnownM);
-  int found = 0;
+  ASSERT_NEAR(bound, ptest::climb_lower_bound(q.start_m, q.goal_m, l.theta_max_rad), 1e-6);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
     const auto& r = p->plan(q, l);
-    if (r.status != PlanStatus::kOk) {
-      EXPECT_EQ(r.status, PlanStatus::kNoRoute);
-      continue;
-    }
-    ++found;
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
     EXPECT_TRUE(checked_route(w, r, l, q));
     EXPECT_GE(r.route.cost_m, bound);
+    // The route climbs at the limit nearly all the way: within 1 % of the
+    // geometric bound (the earlier roadmap planner needed about 20 km).
+    EXPECT_LE(r.route.cost_m, bound * 1.01) << seed;
   }
-  EXPECT_GE(found, 4);
+}
+
+TEST(Plan, DescentLimitedFromAHighStart) {
+  // 2900 m down to 300 m at 14 deg: at least 2600 sqrt(1 + 1/tan^2 14deg) =
+  // 10 747 m, longer than the direct line; the route loses height on a
+  // longer horizontal path.
+  auto w = ptest::seed_world();
+  auto p = ptest::make_planner();
+  Limits l = uav1_limits();
+  l.theta_max_rad = 14.0 * ptest::kDeg;
+  Query q;
+  q.start_m = Vec3(6500, 1500, 2900);
+  q.goal_m = Vec3(1500, 6500, 300);
+  const double bound = ptest::climb_lower_bound(q.start_m, q.goal_m, l.theta_max_rad);
+  ASSERT_GT(bound, (q.goal_m - q.start_m).norm() * 1.3);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
+    const auto& r = p->plan(q, l);
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
+    EXPECT_TRUE(checked_route(w, r, l, q));
+    EXPECT_GE(r.route.cost_m, bound);
+    EXPECT_LE(r.route.cost_m, bound * 1.01) << seed;
+  }
+}
+
+TEST(Plan, ShortSegmentsAndTightTurns) {
+  // l_min 600 m and 30 deg of turn round the seed's mountains: every seed
+  // finds a route within 1 % of the clearance-only lower bound.
+  const auto w = seed_world();
+  auto p = ptest::make_planner();
+  Limits l = uav1_limits();
+  l.min_segment_m = 600.0;
+  l.beta_max_rad = 30.0 * ptest::kDeg;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
+    const auto& r = p->plan(seed_query(), l);
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
+    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
+    EXPECT_LE(r.route.cost_m, ptest::kLowerBoundM * 1.01) << seed;
+  }
 }
 
 TEST(Plan, TightTurnLimit) {
@@ -335,18 +397,20 @@ TEST(Plan, TightTurnLimit) {
   auto p = ptest::make_planner();
   Limits l = uav1_limits();
   l.beta_max_rad = 30.0 * ptest::kDeg;
-  int found = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
     const auto& r = p->plan(seed_query(), l);
-    if (r.status == PlanStatus::kOk) {
-      ++found;
-      EXPECT_TRUE(checked_route(w, r, l, seed_query()));
-    } else {
-      EXPECT_EQ(r.status, PlanStatus::kNoRoute);
-    }
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
+    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
   }
-  EXPECT_GE(found, 4);
+  // 20 deg (the earlier roadmap planner: 1 roadmap in 40): still found.
+  l.beta_max_rad = 20.0 * ptest::kDeg;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
+    const auto& r = p->plan(seed_query(), l);
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
+    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
+  }
 }
 
 TEST(Plan, ImpossibleLimitsGiveNoRouteNotABadRoute) {
@@ -383,29 +447,22 @@ TEST(Plan, AltitudeBandLimits) {
   EXPECT_TRUE(checked_route(w, r, l, seed_query()));
 }
 
-TEST(Plan, ReplanAfterLimitsChangeReusesRoadmapAndMatchesFreshPlan) {
+TEST(Plan, ReplanAfterLimitsChangeMatchesFreshPlan) {
+  // The lattice keeps nothing between plans: a replan with new limits is
+  // exactly the plan a fresh planner makes with them.
   const auto w = seed_world();
   auto p = ptest::make_planner();
   auto fresh = ptest::make_planner();
   ASSERT_EQ(p->reset(w, config(11)), PlanStatus::kNotStarted);
   const auto first = p->plan(seed_query(), uav1_limits());
   ASSERT_EQ(first.status, PlanStatus::kOk);
-  const auto& re = p->plan(seed_query(), uav2_limits());
+  const auto re = p->plan(seed_query(), uav2_limits());
   ASSERT_EQ(re.status, PlanStatus::kOk);
   EXPECT_TRUE(checked_route(w, re, uav2_limits(), seed_query()));
-  // No rebuild: nothing sampled or connected; only start and goal are
-  // reconnected for the new limits (one scan of the nodes each).
-  EXPECT_EQ(re.work.samples_drawn, 0U);
-  EXPECT_EQ(re.work.edges_stored, 0U);
-  EXPECT_EQ(re.work.pairs_examined, 2U * p->node_count());
-  EXPECT_GT(re.work.cache_hits, 0U);
-  EXPECT_LT(re.work.ops, first.work.ops / 2);
-  // Both UAVs share l_min, so the roadmap is the one a fresh plan builds and
-  // the cache only saves work: the replan is bit-identical to a fresh plan.
   ASSERT_EQ(fresh->reset(w, config(11)), PlanStatus::kNotStarted);
   const auto& f = fresh->plan(seed_query(), uav2_limits());
   EXPECT_TRUE(ptest::same_route(f.route, re.route));
-  EXPECT_LE(re.work.edges_checked, f.work.edges_checked);
+  EXPECT_TRUE(same_work(f.work, re.work));
 }
 
 TEST(Plan, ReplanFromANewStartInFlight) {
@@ -425,12 +482,12 @@ TEST(Plan, ReplanFromANewStartInFlight) {
   const auto& r = p->plan(q, uav1_limits());
   ASSERT_EQ(r.status, PlanStatus::kOk);
   EXPECT_TRUE(checked_route(w, r, uav1_limits(), q));
-  EXPECT_EQ(r.work.samples_drawn, 0U);
-  EXPECT_EQ(r.work.pairs_examined, p->node_count() + 0U);  // only the start's scan
-  EXPECT_GT(r.work.query_edges, 0U);
+  // Flying on along the old route is possible, so the new one is no longer
+  // than the rest of the old one (plus what refinement may leave, 1 %).
+  EXPECT_LE(r.route.cost_m, (first.route.cost_m - 800.0) * 1.01);
 }
 
-TEST(Plan, WorldUpdateInvalidatesOnlyWhatItTouches) {
+TEST(Plan, WorldUpdate) {
   const auto w = seed_world();
   auto p = ptest::make_planner();
   ASSERT_EQ(p->reset(w, config(13)), PlanStatus::kNotStarted);
@@ -444,44 +501,46 @@ TEST(Plan, WorldUpdateInvalidatesOnlyWhatItTouches) {
   const auto& r = p->plan(seed_query(), uav1_limits());
   ASSERT_EQ(r.status, PlanStatus::kOk);
   EXPECT_TRUE(checked_route(w2, r, uav1_limits(), seed_query()));
-  EXPECT_EQ(r.work.samples_drawn, 0U);  // roadmap kept
-  EXPECT_GT(r.work.cache_hits, 0U);     // verdicts away from the zone kept
+  // The old route breaks the new zone; the new one does not (checked above).
+  {
+    planner::RouteCheck<kDefaultMaxWaypoints> chk{};
+    EXPECT_FALSE(planner::check_route(w2, first.route, uav1_limits(), planner::CheckOptions{}, chk));
+    EXPECT_NE(chk.violations & kViolationNoFly, 0U);
+  }
   // Taking the zone away again restores the first result exactly.
   ASSERT_EQ(p->update_world(w), PlanStatus::kOk);
   const auto& back = p->plan(seed_query(), uav1_limits());
   EXPECT_TRUE(ptest::same_route(back.route, first.route));
-  // Changed terrain rebuilds the roadmap.
+  // Changed terrain.
   DefaultWorld w3 = w;
   ASSERT_EQ(w3.add_peak({7000, 2000, 500, 600}), WorldStatus::kOk);
   ASSERT_EQ(p->update_world(w3), PlanStatus::kOk);
-  const auto& rebuilt = p->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(rebuilt.status, PlanStatus::kOk);
-  EXPECT_GT(rebuilt.work.samples_drawn, 0U);
-  EXPECT_TRUE(checked_route(w3, rebuilt, uav1_limits(), seed_query()));
+  const auto& moved = p->plan(seed_query(), uav1_limits());
+  ASSERT_EQ(moved.status, PlanStatus::kOk);
+  EXPECT_TRUE(checked_route(w3, moved, uav1_limits(), seed_query()));
 }
 
-TEST(Plan, SmallAndLargeRoadmaps) {
+TEST(Plan, FewAndManyLabels) {
   const auto w = seed_world();
   auto small = ptest::make_planner();
-  ASSERT_EQ(small->reset(w, config(1, 60)), PlanStatus::kNotStarted);
+  PlannerConfig c = config(1);
+  c.max_labels = 200;
+  ASSERT_EQ(small->reset(w, c), PlanStatus::kNotStarted);
   const auto& rs = small->plan(seed_query(), uav1_limits());
   if (rs.status == PlanStatus::kOk) {
     EXPECT_TRUE(checked_route(w, rs, uav1_limits(), seed_query()));
   } else {
-    EXPECT_EQ(rs.status, PlanStatus::kNoRoute);
+    EXPECT_TRUE(rs.status == PlanStatus::kNoRoute || rs.status == PlanStatus::kCapacityExhausted);
   }
   auto large = std::make_unique<LargePlanner>();
-  PlannerConfig c = config(1);
-  c.samples = 1000;
-  ASSERT_EQ(large->reset(w, c), PlanStatus::kNotStarted);
+  ASSERT_EQ(large->reset(w, config(1)), PlanStatus::kNotStarted);
   const auto& rl = large->plan(seed_query(), uav1_limits());
   ASSERT_EQ(rl.status, PlanStatus::kOk);
   EXPECT_TRUE(checked_route(w, rl, uav1_limits(), seed_query()));
-  EXPECT_EQ(rl.work.nodes_accepted, 1000U);
 }
 
 TEST(Plan, RefinementVariantsKeepEveryLimit) {
-  // Without refinement the route is the roadmap's own; each refinement
+  // Without refinement the route is the lattice's own; each refinement
   // setting only ever shortens it and every route passes the checker.
   const auto w = seed_world();
   auto p = ptest::make_planner();

@@ -37,7 +37,6 @@ max_turn_deg = 47.34
 min_segment_m = 1200
 range_m = 285000
 [planner]
-samples = 300
 seed = 1
 )";
 
@@ -85,7 +84,7 @@ TEST(Scenario, ShippedPaperScenarios) {
   EXPECT_NEAR(s1.limits.beta_max_rad, 47.34 * ptest::kDeg, 1e-15);
   EXPECT_EQ(s1.limits.min_segment_m, 1200.0);
   EXPECT_EQ(s1.limits.range_m, 285000.0);
-  EXPECT_EQ(s1.config.samples, 300U);
+  EXPECT_TRUE(s1.ignored_keys.empty());
   EXPECT_EQ(s1.config.seed, 1U);
   const auto s2 = uavcfg::load_scenario(ptest::source_dir() + "/scenarios/paper-uav2.toml");
   EXPECT_NEAR(s2.limits.theta_max_rad, 35.24 * ptest::kDeg, 1e-15);
@@ -101,7 +100,7 @@ TEST(Scenario, OptionalKeys) {
   std::string t = replace(kValid, "goal_m = [7000, 7000, 800]\n",
                           "goal_m = [7000, 7000, 800]\nstart_heading_deg = 30\nisa_offset_k = 10\n"
                           "origin_lat_deg = 47.1\norigin_lon_deg = 8.5\norigin_alt_m = 400\n");
-  t = replace(t, "seed = 1\n", "seed = 7\nsampler = \"halton\"\n");
+  t = replace(t, "seed = 1\n", "seed = 7\nlabels = 1000\n");
   t += "[[world.no_fly]]\nx_m = 1\ny_m = 2\nradius_m = 300\ntop_m = 900\n";
   const auto s = uavcfg::load_scenario(write_temp("optional.toml", t));
   EXPECT_TRUE(s.query.has_start_heading);
@@ -110,10 +109,20 @@ TEST(Scenario, OptionalKeys) {
   ASSERT_TRUE(s.origin.has_value());
   EXPECT_EQ(s.origin->lat_deg, 47.1);
   EXPECT_EQ(s.origin->alt_amsl_m, 400.0);
-  EXPECT_EQ(s.config.sampler, planner::SamplerKind::kHalton);
+  EXPECT_EQ(s.config.max_labels, 1000U);
   EXPECT_EQ(s.config.seed, 7U);
   ASSERT_EQ(s.world.no_fly().size(), 1U);
   EXPECT_EQ(s.world.no_fly()[0].top_m, 900.0);
+}
+
+TEST(Scenario, RoadmapPlannerKeysAreCheckedThenIgnored) {
+  // Files written for the earlier roadmap planner carry its node count and
+  // sampler; they still load, and the keys are listed as without effect.
+  const auto s = uavcfg::load_scenario(
+      write_temp("legacy.toml", replace(kValid, "seed = 1\n", "samples = 300\nseed = 1\nsampler = \"halton\"\n")));
+  ASSERT_EQ(s.ignored_keys.size(), 2U);
+  EXPECT_EQ(s.ignored_keys[0], "planner.samples");
+  EXPECT_EQ(s.ignored_keys[1], "planner.sampler");
 }
 
 TEST(Scenario, BadInputIsNamedByFileAndKey) {
@@ -137,8 +146,9 @@ TEST(Scenario, BadInputIsNamedByFileAndKey) {
       {"climb.toml", replace(kValid, "max_climb_deg = 26.87", "max_climb_deg = 95"), "limits.max_climb_deg"},
       {"turn.toml", replace(kValid, "max_turn_deg = 47.34", "max_turn_deg = 0"), "limits.max_turn_deg"},
       {"segment.toml", replace(kValid, "min_segment_m = 1200", "min_segment_m = -1"), "limits.min_segment_m"},
-      {"samples.toml", replace(kValid, "samples = 300", "samples = 301"), "planner.samples"},
+      {"samples.toml", replace(kValid, "seed = 1\n", "seed = 1\nsamples = 0\n"), "planner.samples"},
       {"sampler.toml", replace(kValid, "seed = 1\n", "seed = 1\nsampler = \"sobol\"\n"), "planner.sampler"},
+      {"labels.toml", replace(kValid, "seed = 1\n", "seed = 1\nlabels = 10\n"), "planner.labels"},
       {"heading.toml", replace(kValid, "goal_m = [7000, 7000, 800]", "goal_m = [7000, 7000, 800]\nstart_heading_deg = 400"),
        "mission.start_heading_deg"},
       {"origin.toml", replace(kValid, "goal_m = [7000, 7000, 800]", "goal_m = [7000, 7000, 800]\norigin_lat_deg = 47"),

@@ -1,8 +1,8 @@
-// Issue 3's figure, in-process: the seed scenario with N = 300 samples,
-// seeds 1..100, for UAV1 and UAV2. Every returned route must pass the
-// independent checker and at least 95 of 100 must cost <= 8453 m (1 % above
-// the best known route, 8369.46 m); no route may beat the 8338.8 m lower
-// bound (which would mean a broken cost or checker).
+// The seed scenario's figure, in-process: seeds 1..100 for UAV1 and UAV2.
+// Every seed must give a route that passes the independent checker and costs
+// <= 8453 m (1 % above the best known route, 8369.46 m), with a median of at
+// most 8390 m; no route may beat the 8338.8 m lower bound (which would mean
+// a broken cost or checker).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -45,7 +45,10 @@ void sweep(const Limits& limits, const char* name) {
               name, routes, within, threshold, checker_failures, costs.empty() ? 0.0 : costs.front(),
               costs.empty() ? 0.0 : costs[costs.size() / 2], costs.empty() ? 0.0 : costs.back());
   EXPECT_EQ(checker_failures, 0);
-  EXPECT_GE(within, 95);
+  EXPECT_EQ(routes, 100);
+  EXPECT_EQ(within, 100);
+  ASSERT_FALSE(costs.empty());
+  EXPECT_LE(costs[costs.size() / 2], 8390.0);
 }
 
 }  // namespace

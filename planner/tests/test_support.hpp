@@ -4,6 +4,7 @@
 // every test applies to every route the planner returns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -57,11 +58,19 @@ inline Query seed_query() {
   return q;
 }
 
-inline planner::PlannerConfig config(std::uint64_t seed, std::uint16_t samples = 300) {
+inline planner::PlannerConfig config(std::uint64_t seed) {
   planner::PlannerConfig c;
   c.seed = seed;
-  c.samples = samples;
   return c;
+}
+
+// max(|d|, |dz| sqrt(1 + 1/tan^2 theta)): no route that keeps the climb limit
+// theta can be shorter (its horizontal length is at least |dz| / tan theta).
+// Geometry only, independent of the planner.
+inline double climb_lower_bound(const Vec3& a, const Vec3& b, double theta_rad) {
+  const Vec3 d = b - a;
+  const double t = std::tan(theta_rad);
+  return std::max(d.norm(), std::fabs(d.z()) * std::sqrt(1.0 + 1.0 / (t * t)));
 }
 
 // The planner is ~120 KB: tests keep it on the heap (outside any probe).

@@ -96,14 +96,22 @@ TEST(SeedInputs, SeedScenarioEqualsScenarioFile) {
   EXPECT_EQ(l.band_count, f.limits.band_count);
 
   const planner::PlannerConfig& c = uavw::seed_config();
-  EXPECT_EQ(c.samples, f.config.samples);
   EXPECT_EQ(c.seed, f.config.seed);
-  EXPECT_EQ(c.sampler, f.config.sampler);
-  EXPECT_EQ(c.attempts_per_sample, f.config.attempts_per_sample);
-  EXPECT_SAME_BITS(c.connect_min_m, f.config.connect_min_m);
-  EXPECT_SAME_BITS(c.connect_max_m, f.config.connect_max_m);
-  EXPECT_SAME_BITS(c.connect_max_factor, f.config.connect_max_factor);
-  EXPECT_SAME_BITS(c.connect_climb_weight, f.config.connect_climb_weight);
+  EXPECT_EQ(c.max_labels, f.config.max_labels);
+  EXPECT_SAME_BITS(c.len_short, f.config.len_short);
+  EXPECT_SAME_BITS(c.len_long, f.config.len_long);
+  EXPECT_SAME_BITS(c.jitter, f.config.jitter);
+  EXPECT_SAME_BITS(c.bin_xy_lmin, f.config.bin_xy_lmin);
+  EXPECT_SAME_BITS(c.bin_z_m, f.config.bin_z_m);
+  EXPECT_EQ(c.heading_bins, f.config.heading_bins);
+  EXPECT_EQ(c.turn_steps, f.config.turn_steps);
+  EXPECT_EQ(c.start_fan, f.config.start_fan);
+  EXPECT_EQ(c.altitude_set, f.config.altitude_set);
+  EXPECT_SAME_BITS(c.weight, f.config.weight);
+  EXPECT_EQ(c.escalate_after, f.config.escalate_after);
+  EXPECT_SAME_BITS(c.escalate_factor, f.config.escalate_factor);
+  EXPECT_EQ(c.max_escalations, f.config.max_escalations);
+  EXPECT_EQ(c.attempts, f.config.attempts);
   EXPECT_SAME_BITS(c.clearance_margin_m, f.config.clearance_margin_m);
   EXPECT_EQ(c.refine, f.config.refine);
   EXPECT_SAME_BITS(c.refine_initial_step_m, f.config.refine_initial_step_m);
@@ -128,7 +136,7 @@ TEST(SeedInputs, AppConfigEqualsUavPlannersConfig) {
   EXPECT_SAME_BITS(b.profile.engine.power_sl_w, f.profile.engine.power_sl_w);
   EXPECT_EQ(b.world.peaks().size(), f.world.peaks().size());
   EXPECT_SAME_BITS(b.world.clearance_m(), f.world.clearance_m());
-  EXPECT_EQ(b.planner.samples, f.planner.samples);
+  EXPECT_EQ(b.planner.max_labels, f.planner.max_labels);
   EXPECT_EQ(b.planner.seed, f.planner.seed);
   EXPECT_EQ(b.planner.work_budget_ops, f.planner.work_budget_ops);
   // What make_app_config decides.

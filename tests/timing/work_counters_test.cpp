@@ -24,16 +24,16 @@
 namespace {
 
 struct PlanPins {
-  std::uint32_t samples_drawn, nodes_accepted, pairs_examined, edges_stored, query_edges, edges_checked,
-      edges_blocked, cache_hits, terrain_evals, bound_evals, search_pushes, search_expansions, refine_candidates,
+  std::uint32_t attempts, labels_pushed, labels_improved, labels_expanded, labels_blocked, labels_evicted,
+      goal_links_tried, goal_links_found, segments_certified, terrain_evals, bound_evals, refine_candidates,
       refine_certified, refine_accepted, refine_removed;
   std::uint64_t ops;
 };
 
-// Seed scenario, N = 300, seed 1, Table 2 limits (uavw_plan_full).
-constexpr PlanPins kSeedPlan{377, 300, 25891, 7137, 58, 25, 2, 0, 1472, 456, 119, 22, 301, 266, 19, 1, 34074};
+// Seed scenario, seed 1, Table 2 limits (uavw_plan_full).
+constexpr PlanPins kSeedPlan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
 // Replan with the degraded engine's limits (uavw_replan_limits).
-constexpr PlanPins kReplan{0, 0, 600, 0, 30, 6, 0, 0, 1234, 931, 31, 5, 321, 236, 15, 1, 8514};
+constexpr PlanPins kReplan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
 // compute_limits at the design point: 17 bands; every point solves v_max
 // (UAV1 cruises at a fraction of v_max), theta_best needs no bisection there.
 constexpr std::uint32_t kLimitsPointEvaluations = 20;
@@ -52,9 +52,9 @@ constexpr std::size_t kAppRouteWaypoints = 4;
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {
   std::ostringstream o;
-  o << "{" << w.samples_drawn << ", " << w.nodes_accepted << ", " << w.pairs_examined << ", " << w.edges_stored
-    << ", " << w.query_edges << ", " << w.edges_checked << ", " << w.edges_blocked << ", " << w.cache_hits << ", "
-    << w.terrain_evals << ", " << w.bound_evals << ", " << w.search_pushes << ", " << w.search_expansions << ", "
+  o << "{" << w.attempts << ", " << w.labels_pushed << ", " << w.labels_improved << ", " << w.labels_expanded << ", "
+    << w.labels_blocked << ", " << w.labels_evicted << ", " << w.goal_links_tried << ", " << w.goal_links_found
+    << ", " << w.segments_certified << ", " << w.terrain_evals << ", " << w.bound_evals << ", "
     << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", " << w.refine_removed
     << ", " << w.ops << "}";
   return o.str();
@@ -62,18 +62,17 @@ std::string as_pins(const planner::WorkCounters& w) {
 
 void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
   SCOPED_TRACE("counters now: " + as_pins(w));
-  EXPECT_EQ(w.samples_drawn, p.samples_drawn);
-  EXPECT_EQ(w.nodes_accepted, p.nodes_accepted);
-  EXPECT_EQ(w.pairs_examined, p.pairs_examined);
-  EXPECT_EQ(w.edges_stored, p.edges_stored);
-  EXPECT_EQ(w.query_edges, p.query_edges);
-  EXPECT_EQ(w.edges_checked, p.edges_checked);
-  EXPECT_EQ(w.edges_blocked, p.edges_blocked);
-  EXPECT_EQ(w.cache_hits, p.cache_hits);
+  EXPECT_EQ(w.attempts, p.attempts);
+  EXPECT_EQ(w.labels_pushed, p.labels_pushed);
+  EXPECT_EQ(w.labels_improved, p.labels_improved);
+  EXPECT_EQ(w.labels_expanded, p.labels_expanded);
+  EXPECT_EQ(w.labels_blocked, p.labels_blocked);
+  EXPECT_EQ(w.labels_evicted, p.labels_evicted);
+  EXPECT_EQ(w.goal_links_tried, p.goal_links_tried);
+  EXPECT_EQ(w.goal_links_found, p.goal_links_found);
+  EXPECT_EQ(w.segments_certified, p.segments_certified);
   EXPECT_EQ(w.terrain_evals, p.terrain_evals);
   EXPECT_EQ(w.bound_evals, p.bound_evals);
-  EXPECT_EQ(w.search_pushes, p.search_pushes);
-  EXPECT_EQ(w.search_expansions, p.search_expansions);
   EXPECT_EQ(w.refine_candidates, p.refine_candidates);
   EXPECT_EQ(w.refine_certified, p.refine_certified);
   EXPECT_EQ(w.refine_accepted, p.refine_accepted);
@@ -83,15 +82,12 @@ void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
 
 // Bounds that hold for any correct run, from the configuration alone.
 void expect_consistent(const planner::WorkCounters& w, const planner::PlannerConfig& c) {
-  const std::uint64_t n = c.samples;
-  const std::uint64_t k = planner::kDefaultEdgesPerNode;
-  EXPECT_LE(w.nodes_accepted, n);
-  EXPECT_LE(w.samples_drawn, n * c.attempts_per_sample);
-  EXPECT_GE(w.samples_drawn, w.nodes_accepted);
-  EXPECT_LE(w.edges_stored, n * k);
-  EXPECT_LE(w.query_edges, 4 * k);  // start + goal slots (kQueryEdges each)
-  EXPECT_LE(w.edges_blocked, w.edges_checked);
-  EXPECT_LE(w.search_expansions, w.search_pushes);
+  EXPECT_GE(w.attempts, 1U);
+  EXPECT_LE(w.attempts, c.attempts);
+  // Every expanded or blocked label was pushed first (the start label is not a push).
+  EXPECT_LE(w.labels_expanded + w.labels_blocked, w.labels_pushed + w.attempts);
+  EXPECT_LE(w.labels_evicted, w.labels_pushed);
+  EXPECT_LE(w.goal_links_found, w.goal_links_tried);
   EXPECT_LE(w.refine_certified, w.refine_candidates);
   EXPECT_LE(w.refine_accepted, w.refine_candidates);
   EXPECT_LE(w.refine_candidates, c.refine_max_candidates);
@@ -108,7 +104,7 @@ TEST_F(WorkCounters, SeedPlanIsPinned) {
   uavw_plan_full();
   const auto& r = uavw::plan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  EXPECT_EQ(r.work.nodes_accepted, uavw::seed_config().samples);  // the roadmap holds N = 300 nodes
+  EXPECT_EQ(r.work.attempts, 1U);  // the first lattice holds a route
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kSeedPlan);
 }
@@ -118,10 +114,6 @@ TEST_F(WorkCounters, ReplanAfterLimitsChangeIsPinned) {
   uavw_replan_limits();
   const auto& r = uavw::replan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  // The replan reuses the roadmap: no sampling, no connection work.
-  EXPECT_EQ(r.work.samples_drawn, 0U);
-  EXPECT_EQ(r.work.nodes_accepted, 0U);
-  EXPECT_EQ(r.work.edges_stored, 0U);
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kReplan);
 }

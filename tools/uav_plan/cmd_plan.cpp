@@ -24,16 +24,17 @@ namespace {
 constexpr double kRadToDeg = 180.0 / planner::det::kPi;
 
 constexpr const char* kHelpHead =
-    "usage: uav-plan plan SCENARIO [--samples N] [--seed S] [--sampler random|halton]\n"
-    "                     [--json OUT|-] [picture and export options]\n"
+    "usage: uav-plan plan SCENARIO [--seed S] [--labels N] [--json OUT|-]\n"
+    "                     [picture and export options]\n"
     "\n"
-    "Plans a 3-D route for the scenario (fixed-memory PRM: roadmap, edge-state A*,\n"
-    "refinement) and checks it with the independent route checker.\n"
+    "Plans a 3-D route for the scenario with the onboard planner (fixed memory: lattice\n"
+    "A* with heading and altitude, its retry attempts, refinement; the same policy the\n"
+    "aircraft runs) and checks it with the independent route checker.\n"
     "\n"
     "  SCENARIO           scenario file (TOML), e.g. scenarios/paper-uav1.toml\n"
-    "  --samples N        roadmap nodes (overrides [planner] samples; 1..300)\n"
-    "  --seed S           sampling seed (overrides [planner] seed)\n"
-    "  --sampler KIND     random | halton (overrides [planner] sampler)\n"
+    "  --seed S           lattice seed (overrides [planner] seed)\n"
+    "  --labels N         search labels to use (64..capacity; default: the capacity)\n"
+    "  --tune K=V,...     planner settings for experiments (see uav-plan sweep --help)\n"
     "  --json OUT         write the result as JSON to OUT ('-' = stdout, then no text summary)\n";
 
 constexpr const char* kHelpTail =
@@ -58,18 +59,17 @@ std::string violations_text(std::uint32_t v) {
 
 void work_json(uavexport::JsonWriter& w, const planner::WorkCounters& c) {
   w.key("work").begin_object();
-  w.key("samples_drawn").unsigned_integer(c.samples_drawn);
-  w.key("nodes_accepted").unsigned_integer(c.nodes_accepted);
-  w.key("pairs_examined").unsigned_integer(c.pairs_examined);
-  w.key("edges_stored").unsigned_integer(c.edges_stored);
-  w.key("query_edges").unsigned_integer(c.query_edges);
-  w.key("edges_checked").unsigned_integer(c.edges_checked);
-  w.key("edges_blocked").unsigned_integer(c.edges_blocked);
-  w.key("cache_hits").unsigned_integer(c.cache_hits);
+  w.key("attempts").unsigned_integer(c.attempts);
+  w.key("labels_pushed").unsigned_integer(c.labels_pushed);
+  w.key("labels_improved").unsigned_integer(c.labels_improved);
+  w.key("labels_expanded").unsigned_integer(c.labels_expanded);
+  w.key("labels_blocked").unsigned_integer(c.labels_blocked);
+  w.key("labels_evicted").unsigned_integer(c.labels_evicted);
+  w.key("goal_links_tried").unsigned_integer(c.goal_links_tried);
+  w.key("goal_links_found").unsigned_integer(c.goal_links_found);
+  w.key("segments_certified").unsigned_integer(c.segments_certified);
   w.key("terrain_evals").unsigned_integer(c.terrain_evals);
   w.key("bound_evals").unsigned_integer(c.bound_evals);
-  w.key("search_pushes").unsigned_integer(c.search_pushes);
-  w.key("search_expansions").unsigned_integer(c.search_expansions);
   w.key("refine_candidates").unsigned_integer(c.refine_candidates);
   w.key("refine_certified").unsigned_integer(c.refine_certified);
   w.key("refine_accepted").unsigned_integer(c.refine_accepted);
@@ -124,16 +124,15 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
   }
   scene.subtitle = sub.str();
   if (with_roadmap) {
-    for (std::size_t i = 0; i < p.node_count(); ++i) {
-      const planner::Vec3 n = p.node(i);
-      scene.roadmap.nodes.push_back({n.x(), n.y(), n.z()});
-    }
-    for (std::size_t i = 0; i < p.node_count(); ++i) {
-      for (std::size_t k = 0; k < p.out_degree(i); ++k) {
-        const std::size_t j = p.neighbor(i, k);
-        if (i < j) {
-          scene.roadmap.edges.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        }
+    // The search's explored segments (closed labels and their parents).
+    planner::Vec3 a;
+    planner::Vec3 b2;
+    for (std::size_t i = 0; i < p.explored_capacity(); ++i) {
+      if (p.explored_segment(i, a, b2)) {
+        const auto k = static_cast<std::uint32_t>(scene.roadmap.nodes.size());
+        scene.roadmap.nodes.push_back({a.x(), a.y(), a.z()});
+        scene.roadmap.nodes.push_back({b2.x(), b2.y(), b2.z()});
+        scene.roadmap.edges.emplace_back(k, k + 1U);
       }
     }
   }
@@ -143,7 +142,7 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
 }  // namespace
 
 int cmd_plan(int argc, char** argv) {
-  std::set<std::string> values = {"samples", "seed", "sampler", "json"};
+  std::set<std::string> values = {"seed", "labels", "json", "tune"};
   std::set<std::string> flags;
   render::add_plan_output_options(values, flags);
   const uavcli::Args args(argc, argv, values, flags);
@@ -194,9 +193,9 @@ int cmd_plan(int argc, char** argv) {
     if (res.status == planner::PlanStatus::kGoalInvalid) {
       w.key("goal_fault").string(planner::to_string(res.goal_fault));
     }
-    w.key("samples").unsigned_integer(s.config.samples);
     w.key("seed").unsigned_integer(s.config.seed);
-    w.key("sampler").string(planner::to_string(s.config.sampler));
+    w.key("labels").unsigned_integer(s.config.max_labels == 0 ? Planner::kMaxLabels : s.config.max_labels);
+    w.key("last_search").string(planner::to_string(res.last_search));
     w.key("plan_time_us").number(plan_us, 1);
     w.key("refined").boolean(res.refined);
     if (res.route.empty()) {
@@ -263,8 +262,9 @@ int cmd_plan(int argc, char** argv) {
       os << " (" << planner::to_string(res.goal_fault) << ")";
     }
     os << "\n";
-    os << "planner    samples " << s.config.samples << ", seed " << s.config.seed << ", "
-       << planner::to_string(s.config.sampler) << " sampler, " << std::setprecision(0) << plan_us << " us\n";
+    os << "planner    seed " << s.config.seed << ", labels "
+       << (s.config.max_labels == 0 ? Planner::kMaxLabels : s.config.max_labels) << ", " << std::setprecision(0)
+       << plan_us << " us\n";
     if (!res.route.empty()) {
       os << "cost       " << std::setprecision(2) << res.route.cost_m << " m, " << res.route.count
          << " waypoints, min clearance " << chk.min_clearance_m << " m\n";
@@ -283,10 +283,14 @@ int cmd_plan(int argc, char** argv) {
       os << "checker    " << (checked_ok ? "ok" : "REJECTED: " + violations_text(chk.violations)) << "\n";
     }
     const planner::WorkCounters& c = res.work;
-    os << "work       samples " << c.samples_drawn << ", nodes " << c.nodes_accepted << ", edges " << c.edges_stored
-       << ", checked " << c.edges_checked << " (" << c.edges_blocked << " blocked), expansions "
-       << c.search_expansions << ", refinement " << c.refine_accepted << "/" << c.refine_candidates << ", ops "
+    os << "work       attempts " << c.attempts << " (last search " << planner::to_string(res.last_search)
+       << "), labels " << c.labels_pushed << " pushed, " << c.labels_expanded << " expanded, " << c.labels_blocked
+       << " blocked, " << c.labels_evicted << " evicted; goal links " << c.goal_links_found << "/"
+       << c.goal_links_tried << "; refinement " << c.refine_accepted << "/" << c.refine_candidates << "; ops "
        << c.ops << "\n";
+    for (const std::string& k : s.ignored_keys) {
+      os << "note       " << k << " is ignored (the lattice planner samples no roadmap)\n";
+    }
     for (const auto& f : written.written) {
       os << "wrote      " << f.kind << " " << f.path << "\n";
     }

@@ -15,6 +15,7 @@
 #include "export/json_writer.hpp"
 #include "export/progress.hpp"
 #include "plan_common.hpp"
+#include "sweep_family.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
@@ -22,8 +23,8 @@
 namespace {
 
 constexpr const char* kHelp =
-    "usage: uav-plan sweep SCENARIO --seeds A..B [--samples N] [--sampler random|halton]\n"
-    "                      [--best-known M] [--json OUT|-]\n"
+    "usage: uav-plan sweep SCENARIO --seeds A..B [--labels N] [--best-known M] [--json OUT|-]\n"
+    "       uav-plan sweep --family DIR --seeds A..B [--reference FILE] [--labels N] [--json OUT|-]\n"
     "\n"
     "Plans the scenario once per seed (fresh roadmap each time), checks every route with\n"
     "the independent route checker and reports success rate, cost statistics\n"
@@ -32,11 +33,19 @@ constexpr const char* kHelp =
     "\n"
     "  SCENARIO           scenario file (TOML)\n"
     "  --seeds A..B       inclusive seed range, e.g. 1..100 (or a single seed)\n"
-    "  --samples N        roadmap nodes (overrides [planner] samples; 1..300)\n"
-    "  --sampler KIND     random | halton (overrides [planner] sampler)\n"
+    "  --labels N         search labels (64..capacity; default: the capacity)\n"
+    "  --tune K=V,...     planner settings for experiments (weight, turn_steps, len_short,\n"
+    "                     len_long, bin_xy_lmin, bin_z_m, heading_bins, start_fan, attempts,\n"
+    "                     jitter, refine, refine_min_step_m, refine_step_factor,\n"
+    "                     refine_insert_rounds, refine_max_candidates, work_budget_ops)\n"
     "  --best-known M     reference cost [m] for the 1 % count (default: the sweep's best);\n"
     "                     the seed scenario's best known route is 8369.46 m\n"
     "  --json OUT         write per-seed results and the summary as JSON ('-' = stdout)\n"
+    "  --family DIR       every DIR/*.toml with every seed; with the reference table\n"
+    "                     (default DIR/reference.csv, from uav-ref table): success rate where\n"
+    "                     the reference found a route, cost / reference (median, p95, max),\n"
+    "                     cost / lower bound, plan time (median, p95, p99, max)\n"
+    "  --reference FILE   the reference table (CSV with scenario, status, cost_m)\n"
     "\n"
     "Exit status: 0 every returned route passed the checker and at least one route was\n"
     "found, 1 otherwise, 2 bad usage or bad scenario file.\n";
@@ -101,12 +110,13 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 int cmd_sweep(int argc, char** argv) {
-  const uavcli::Args args(argc, argv, {"seeds", "samples", "sampler", "best-known", "json"}, {});
+  const uavcli::Args args(argc, argv, {"seeds", "labels", "best-known", "json", "family", "reference", "tune"}, {});
   if (args.help_requested()) {
     std::cout << kHelp;
     return 0;
   }
-  args.expect_positional(1, 1, "one SCENARIO file");
+  const std::optional<std::string> family = args.value("family");
+  args.expect_positional(family ? 0 : 1, family ? 0 : 1, family ? "no SCENARIO with --family" : "one SCENARIO file");
   const std::optional<std::string> seeds_text = args.value("seeds");
   if (!seeds_text) {
     throw uavcli::UsageError("--seeds A..B is required");
@@ -114,8 +124,14 @@ int cmd_sweep(int argc, char** argv) {
   std::uint64_t seed_lo = 0;
   std::uint64_t seed_hi = 0;
   parse_seeds(*seeds_text, seed_lo, seed_hi);
+  if (family) {
+    return uavplan::sweep_family(*family, seed_lo, seed_hi, args.value("reference"), args.value("json"), args);
+  }
+  if (args.value("reference")) {
+    throw uavcli::UsageError("--reference needs --family");
+  }
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
-  uavplan::apply_planner_options(args, s);  // --samples, --sampler (the seed comes from --seeds)
+  uavplan::apply_planner_options(args, s);  // --labels (the seed comes from --seeds)
   const std::optional<double> best_known = args.number("best-known");
   if (best_known && !(*best_known > 0.0)) {
     throw uavcli::UsageError("--best-known must be > 0");
@@ -183,8 +199,7 @@ int cmd_sweep(int argc, char** argv) {
     uavexport::JsonWriter w;
     w.begin_object();
     w.key("scenario").string(s.path);
-    w.key("samples").unsigned_integer(s.config.samples);
-    w.key("sampler").string(planner::to_string(s.config.sampler));
+    w.key("labels").unsigned_integer(s.config.max_labels == 0 ? planner::DefaultPlanner::kMaxLabels : s.config.max_labels);
     w.key("seeds").begin_array(true).unsigned_integer(seed_lo).unsigned_integer(seed_hi).end_array();
     w.key("runs").unsigned_integer(results.size());
     w.key("routes").unsigned_integer(costs.size());
@@ -234,8 +249,7 @@ int cmd_sweep(int argc, char** argv) {
     std::ostream& os = std::cout;
     os << std::fixed << std::setprecision(1);
     os << "scenario         " << s.path << "\n";
-    os << "seeds            " << seed_lo << ".." << seed_hi << " (" << results.size() << " runs), samples "
-       << s.config.samples << ", " << planner::to_string(s.config.sampler) << " sampler\n";
+    os << "seeds            " << seed_lo << ".." << seed_hi << " (" << results.size() << " runs)\n";
     os << "success          " << costs.size() << "/" << results.size();
     for (const auto& [k, n] : statuses) {
       os << "  " << k << " " << n;

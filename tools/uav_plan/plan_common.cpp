@@ -7,27 +7,88 @@
 
 namespace uavplan {
 
-void apply_planner_options(const uavcli::Args& args, uavcfg::Scenario& s) {
-  if (auto n = args.integer("samples")) {
-    if (*n < 1 || *n > static_cast<std::int64_t>(planner::kDefaultSamples)) {
-      throw uavcli::UsageError("--samples must be in 1.." + std::to_string(planner::kDefaultSamples));
+void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    pos = comma == std::string::npos ? text.size() + 1 : comma + 1;
+    if (item.empty()) {
+      continue;
     }
-    s.config.samples = static_cast<std::uint16_t>(*n);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      throw uavcli::UsageError("--tune expects KEY=VALUE[,KEY=VALUE...], not '" + item + "'");
+    }
+    const std::string k = item.substr(0, eq);
+    const double v = uavcli::parse_number(item.substr(eq + 1), "--tune " + k);
+    auto u8 = [&](double x) {
+      if (!(x >= 0.0 && x <= 255.0)) {
+        throw uavcli::UsageError("--tune " + k + ": out of range");
+      }
+      return static_cast<std::uint8_t>(x);
+    };
+    if (k == "len_short") {
+      c.len_short = v;
+    } else if (k == "len_long") {
+      c.len_long = v;
+    } else if (k == "jitter") {
+      c.jitter = v;
+    } else if (k == "bin_xy_lmin") {
+      c.bin_xy_lmin = v;
+    } else if (k == "bin_z_m") {
+      c.bin_z_m = v;
+    } else if (k == "heading_bins") {
+      c.heading_bins = u8(v);
+    } else if (k == "turn_steps") {
+      c.turn_steps = u8(v);
+    } else if (k == "start_fan") {
+      c.start_fan = u8(v);
+    } else if (k == "altitude_set") {
+      c.altitude_set = u8(v);
+    } else if (k == "escalate_after") {
+      c.escalate_after = static_cast<std::uint16_t>(v);
+    } else if (k == "escalate_factor") {
+      c.escalate_factor = v;
+    } else if (k == "max_escalations") {
+      c.max_escalations = u8(v);
+    } else if (k == "weight") {
+      c.weight = v;
+    } else if (k == "attempts") {
+      c.attempts = u8(v);
+    } else if (k == "refine") {
+      c.refine = v != 0.0;
+    } else if (k == "refine_min_step_m") {
+      c.refine_min_step_m = v;
+    } else if (k == "refine_step_factor") {
+      c.refine_step_factor = v;
+    } else if (k == "refine_insert_rounds") {
+      c.refine_insert_rounds = u8(v);
+    } else if (k == "refine_max_candidates") {
+      c.refine_max_candidates = static_cast<std::uint32_t>(v);
+    } else if (k == "work_budget_ops") {
+      c.work_budget_ops = static_cast<std::uint64_t>(v);
+    } else {
+      throw uavcli::UsageError("--tune: unknown planner setting '" + k + "'");
+    }
+  }
+}
+
+void apply_planner_options(const uavcli::Args& args, uavcfg::Scenario& s) {
+  if (auto n = args.integer("labels")) {
+    if (*n < 64 || *n > static_cast<std::int64_t>(planner::DefaultPlanner::kMaxLabels)) {
+      throw uavcli::UsageError("--labels must be in 64.." + std::to_string(planner::DefaultPlanner::kMaxLabels));
+    }
+    s.config.max_labels = static_cast<std::uint16_t>(*n);
+  }
+  if (auto t = args.value("tune")) {
+    apply_tuning(*t, s.config);
   }
   if (auto seed = args.integer("seed")) {
     if (*seed < 0) {
       throw uavcli::UsageError("--seed must be >= 0");
     }
     s.config.seed = static_cast<std::uint64_t>(*seed);
-  }
-  if (auto k = args.value("sampler")) {
-    if (*k == "random") {
-      s.config.sampler = planner::SamplerKind::kRandom;
-    } else if (*k == "halton") {
-      s.config.sampler = planner::SamplerKind::kHalton;
-    } else {
-      throw uavcli::UsageError("--sampler must be random or halton, not '" + *k + "'");
-    }
   }
 }
 

@@ -10,10 +10,14 @@
 
 namespace uavplan {
 
-// --samples N (1..kDefaultSamples), --seed S (>= 0) and --sampler random|halton
-// onto the scenario's planner config; an option the command does not accept is
+// --labels N (64..capacity) and --seed S (>= 0) onto the scenario's planner
+// config; an option the command does not accept is
 // never set, so each applies only where it is declared. UsageError when bad.
 void apply_planner_options(const uavcli::Args& args, uavcfg::Scenario& s);
+
+// --tune KEY=VALUE[,KEY=VALUE...]: planner settings for experiments (the
+// sweeps in docs/planner.md); UsageError on an unknown key or bad number.
+void apply_tuning(const std::string& text, planner::PlannerConfig& c);
 
 // Checks a route planned for the scenario's query: its endpoints and, when the
 // query has one, the start heading.

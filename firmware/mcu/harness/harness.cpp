@@ -108,19 +108,18 @@ void section_frames(Text& t, Checks& c) noexcept {
 // ---- planner ---------------------------------------------------------------
 void put_work(Text& t, const char* label, const planner::WorkCounters& w) noexcept {
   t.str(label).str(" work");
-  kv(t, "samples_drawn", w.samples_drawn);
-  kv(t, "nodes_accepted", w.nodes_accepted);
-  kv(t, "pairs_examined", w.pairs_examined);
-  kv(t, "edges_stored", w.edges_stored);
-  kv(t, "query_edges", w.query_edges);
-  kv(t, "edges_checked", w.edges_checked);
-  kv(t, "edges_blocked", w.edges_blocked);
-  kv(t, "cache_hits", w.cache_hits).nl();
+  kv(t, "attempts", w.attempts);
+  kv(t, "labels_pushed", w.labels_pushed);
+  kv(t, "labels_improved", w.labels_improved);
+  kv(t, "labels_expanded", w.labels_expanded);
+  kv(t, "labels_blocked", w.labels_blocked);
+  kv(t, "labels_evicted", w.labels_evicted);
+  kv(t, "goal_links_tried", w.goal_links_tried);
+  kv(t, "goal_links_found", w.goal_links_found).nl();
   t.str(label).str(" work");
+  kv(t, "segments_certified", w.segments_certified);
   kv(t, "terrain_evals", w.terrain_evals);
   kv(t, "bound_evals", w.bound_evals);
-  kv(t, "search_pushes", w.search_pushes);
-  kv(t, "search_expansions", w.search_expansions);
   kv(t, "refine_candidates", w.refine_candidates);
   kv(t, "refine_certified", w.refine_certified);
   kv(t, "refine_accepted", w.refine_accepted);
@@ -169,7 +168,8 @@ void section_plan(Text& t, Checks& c) noexcept {
   measure(t, "plan_full", [] { uavw_plan_full(); });
   const planner::DefaultPlanner::ResultType& r = uavw::plan_result();
   put_route(t, c, "plan:", r, uavw::table2_limits());
-  check(t, c, r.work.nodes_accepted == uavw::seed_config().samples, "roadmap of N = 300 nodes");
+  check(t, c, r.work.attempts == 1U && r.work.labels_expanded > 0U && r.work.goal_links_found > 0U,
+        "one search attempt reached the goal");
 
   const planner::Limits& l2 = uavw::replan_limits();
   put_limits(t, "degraded:", uavw::degraded_engine_limits());
@@ -192,7 +192,7 @@ void section_plan(Text& t, Checks& c) noexcept {
   measure(t, "replan_limits", [] { uavw_replan_limits(); });
   const planner::DefaultPlanner::ResultType& rr = uavw::replan_result();
   put_route(t, c, "replan:", rr, l2);
-  check(t, c, rr.work.samples_drawn == 0U && rr.work.edges_stored == 0U, "the replan reuses the roadmap");
+  check(t, c, rr.work.attempts >= 1U && rr.work.labels_expanded > 0U, "the replan searched afresh under the new limits");
 }
 
 }  // namespace

@@ -92,8 +92,7 @@ const planner::Query& seed_query() noexcept {
 
 const planner::PlannerConfig& seed_config() noexcept {
   static const planner::PlannerConfig config = [] {
-    planner::PlannerConfig c;  // the planner's defaults, with the seed's N and our seed
-    c.samples = 300;
+    planner::PlannerConfig c;  // the planner's defaults with seed 1
     c.seed = 1;
     return c;
   }();

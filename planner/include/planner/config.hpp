@@ -9,18 +9,16 @@
 
 namespace planner {
 
-inline constexpr std::size_t kDefaultSamples = 300;    // roadmap nodes (the seed's 300 samples)
-inline constexpr std::size_t kDefaultEdgesPerNode = 24;
+inline constexpr std::size_t kDefaultLabels = 2700;   // search labels (lattice_search.hpp)
 inline constexpr std::size_t kDefaultMaxWaypoints = 64;
 inline constexpr std::size_t kDefaultMaxPeaks = 8;
 inline constexpr std::size_t kDefaultMaxNoFly = 8;
 
 using DefaultWorld = World<kDefaultMaxPeaks, kDefaultMaxNoFly>;
 using DefaultRoute = Route<kDefaultMaxWaypoints>;
-using DefaultPlanner =
-    Planner<kDefaultSamples, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
-// Larger roadmap for benchmarks and offline use.
-using LargePlanner = Planner<1000, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+using DefaultPlanner = Planner<kDefaultLabels, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+// More labels, for benchmarks and offline use.
+using LargePlanner = Planner<12000, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
 
 // Static memory of the default planner: 120 352 bytes (117.5 KiB) on x86-64,
 // 120 280 bytes on the Cortex-M7 (32-bit size_t); the budget is 128 KiB.
@@ -29,8 +27,7 @@ using LargePlanner = Planner<1000, kDefaultEdgesPerNode, kDefaultMaxWaypoints, k
 static_assert(sizeof(DefaultPlanner) <= std::size_t{128} * 1024U, "default planner exceeds its 128 KiB budget");
 
 // Instantiated once in src/default_instances.cpp.
-extern template class Planner<kDefaultSamples, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks,
-                              kDefaultMaxNoFly>;
-extern template class Planner<1000, kDefaultEdgesPerNode, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+extern template class Planner<kDefaultLabels, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
+extern template class Planner<12000, kDefaultMaxWaypoints, kDefaultMaxPeaks, kDefaultMaxNoFly>;
 
 }  // namespace planner

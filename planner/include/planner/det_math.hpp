@@ -23,5 +23,7 @@ inline constexpr double kDegPerRad = 180.0 / kPi;
 [[nodiscard]] double sin(double x) noexcept;
 [[nodiscard]] double cos(double x) noexcept;
 [[nodiscard]] double tan(double x) noexcept;
+// Angle of (x, y) in (-pi, pi]; atan2(0, 0) = 0. Uses IEEE sqrt.
+[[nodiscard]] double atan2(double y, double x) noexcept;
 
 }  // namespace planner::det

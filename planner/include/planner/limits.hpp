@@ -97,6 +97,12 @@ class PreparedLimits {
     return t;
   }
   [[nodiscard]] double cos_turn(double z_m) const noexcept { return cos_beta_[band_of(z_m)]; }
+  // The band's turn limit in radians, less the margin (what the search turns by).
+  [[nodiscard]] double turn_rad(double z_m) const noexcept { return beta_rad_[band_of(z_m)]; }
+  // The largest tan(theta_max) of any band (admissible climb heuristics).
+  [[nodiscard]] double max_tan_climb() const noexcept { return tan_max_; }
+  // The largest turn limit of any band, radians less the margin.
+  [[nodiscard]] double max_turn_rad() const noexcept { return beta_max_; }
   [[nodiscard]] double min_segment_m() const noexcept { return min_segment_m_; }
   [[nodiscard]] double range_m() const noexcept { return range_m_; }
   [[nodiscard]] const Limits& source() const noexcept { return source_; }
@@ -104,6 +110,9 @@ class PreparedLimits {
  private:
   std::array<double, kMaxLimitBands> tan_theta_{};
   std::array<double, kMaxLimitBands> cos_beta_{};
+  std::array<double, kMaxLimitBands> beta_rad_{};
+  double tan_max_ = 0.0;
+  double beta_max_ = 0.0;
   std::size_t band_count_ = 0;  // set by prepare(); 0 only before the first prepare()
   double base_m_ = 0.0;
   double inv_step_ = 0.0;

@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "planner/sampler.hpp"
 #include "planner/world.hpp"
 
 namespace planner {
@@ -16,8 +15,9 @@ enum class PlanStatus : std::uint8_t {
   kRunning,              // begin() called, step() not finished yet
   kStartInvalid,         // start outside the box, below clearance, in a no-fly zone, or not finite
   kGoalInvalid,          // same for the goal
-  kNoRoute,              // the roadmap holds no route that keeps every limit
-  kCapacityExhausted,    // samples > node capacity, or the route needs more waypoints than the capacity
+  kNoRoute,              // no attempt found a route that keeps every limit (PlanResult::last_search
+                         // says whether the last lattice was explored whole)
+  kCapacityExhausted,    // max_labels above the capacity, or the route needs more waypoints than the capacity
   kWorkBudgetExhausted,  // the plan's work budget (operations) ran out; see PlanResult::route
   kInvalidLimits,        // limits failed validation (see PlanResult::limits_status)
   kInvalidWorld,         // world failed validation (see PlanResult::world_status)
@@ -28,26 +28,34 @@ enum class PlanStatus : std::uint8_t {
 
 enum class StepStatus : std::uint8_t { kRunning = 0, kDone };
 
-// Deterministic work counters of one plan() (or begin()+step()s). Counters of
-// the roadmap build are non-zero only in the plan that built it.
+// How the last search attempt of a plan ended (lattice_search.hpp).
+enum class SearchOutcome : std::uint8_t {
+  kRunning = 0,
+  kFound,      // the goal label was popped: path() is the route
+  kExhausted,  // no open label left: the lattice holds no route
+  kCapacity,   // every label slot holds a closed label
+};
+
+[[nodiscard]] const char* to_string(SearchOutcome o) noexcept;
+
+// Deterministic work counters of one plan() (or begin()+step()s).
 struct WorkCounters {
-  std::uint32_t samples_drawn = 0;     // sampling attempts
-  std::uint32_t nodes_accepted = 0;    // free samples kept as roadmap nodes
-  std::uint32_t pairs_examined = 0;    // node pairs looked at for connection
-  std::uint32_t edges_stored = 0;      // roadmap edges stored (directed slots)
-  std::uint32_t query_edges = 0;       // start/goal connections made
-  std::uint32_t edges_checked = 0;     // edge clearance certifications (lazy, cached)
-  std::uint32_t edges_blocked = 0;     // of those, found blocked or uncertifiable
-  std::uint32_t cache_hits = 0;        // edge verdicts taken from the cache
-  std::uint32_t terrain_evals = 0;     // exact terrain evaluations (one exp per peak each)
-  std::uint32_t bound_evals = 0;       // clearance bound evaluations
-  std::uint32_t search_pushes = 0;     // A* states opened or improved
-  std::uint32_t search_expansions = 0; // A* states expanded
-  std::uint32_t refine_candidates = 0; // refinement moves evaluated
-  std::uint32_t refine_certified = 0;  // of those, that needed a clearance certification
-  std::uint32_t refine_accepted = 0;   // moves accepted (route got shorter, every limit kept)
-  std::uint32_t refine_removed = 0;    // waypoints removed by shortcutting
-  std::uint64_t ops = 0;               // total work in operations (the budget's unit)
+  std::uint32_t attempts = 0;            // search attempts (lattices) this plan used
+  std::uint32_t labels_pushed = 0;       // labels created (lattice_search.hpp)
+  std::uint32_t labels_improved = 0;     // open labels replaced by a cheaper one in their bin
+  std::uint32_t labels_expanded = 0;     // labels popped, certified and expanded
+  std::uint32_t labels_blocked = 0;      // labels popped whose segment failed its clearance
+  std::uint32_t labels_evicted = 0;      // open labels dropped to make room (capacity)
+  std::uint32_t goal_links_tried = 0;    // direct segments to the goal certified
+  std::uint32_t goal_links_found = 0;    // of those, clear and cheaper than the best so far
+  std::uint32_t segments_certified = 0;  // clearance certifications (search and refinement)
+  std::uint32_t terrain_evals = 0;       // exact terrain evaluations (one exp per peak each)
+  std::uint32_t bound_evals = 0;         // clearance bound evaluations
+  std::uint32_t refine_candidates = 0;   // refinement moves evaluated
+  std::uint32_t refine_certified = 0;    // of those, that needed a clearance certification
+  std::uint32_t refine_accepted = 0;     // moves accepted (route got shorter, every limit kept)
+  std::uint32_t refine_removed = 0;      // waypoints removed by shortcutting
+  std::uint64_t ops = 0;                 // total work in operations (the budget's unit)
 };
 
 // Cumulative fault counters of one planner object (only ever increase; the
@@ -65,23 +73,44 @@ struct PlannerFaults {
 };
 
 struct PlannerConfig {
-  std::uint16_t samples = 300;                 // roadmap nodes to sample (<= node capacity)
+  // Seeds the lattice's offsets (bin grid, heading bins, start fan, segment
+  // lengths): another seed gives another, equally valid lattice.
   std::uint64_t seed = 1;
-  SamplerKind sampler = SamplerKind::kRandom;
-  std::uint16_t attempts_per_sample = 8;       // sampling attempts = samples * this
-  // Connection annulus [connect_min_m, connect_max_m]. 0 = derive: the inner
-  // radius from the first plan's min_segment_m, the outer from
-  // connect_max_factor * inner.
-  double connect_min_m = 0.0;
-  double connect_max_m = 0.0;
-  double connect_max_factor = 2.0;
-  // Edges are ranked by sqrt(dx^2 + dy^2 + (w dz)^2) when choosing each
-  // node's EdgesPerNode nearest: w > 1 favours gentle climbs.
-  double connect_climb_weight = 3.0;
+  // Labels the search may hold (<= the planner's capacity; 0 = the capacity).
+  std::uint16_t max_labels = 0;
+  // Lattice of the first attempt (lattice_search.hpp). Horizontal segment
+  // lengths are len_short / len_long times l_min (jittered by the seed up to
+  // `jitter` of that); bins are bin_xy_lmin * l_min wide, heading_bins per
+  // turn and bin_z_m high; turn_steps headings per side of the turn cone; a
+  // start without a heading fans out in start_fan directions.
+  double len_short = 1.0;
+  double len_long = 1.7;
+  double jitter = 0.1;
+  double bin_xy_lmin = 0.5;
+  double bin_z_m = 50.0;
+  std::uint8_t heading_bins = 24;
+  std::uint8_t turn_steps = 3;
+  std::uint8_t start_fan = 24;
+  // Altitudes tried at each segment's end (kAlt* bits of lattice_search.hpp:
+  // 1 steepest climb, 2 steepest dive, 4 level, 8 the line to the goal's
+  // altitude, 16 steepest toward the goal's altitude).
+  std::uint8_t altitude_set = 0x09;
+  double weight = 1.0;  // A*: f = g + weight * h (1 = cheapest route of the lattice)
+  // After every escalate_after expansions without the goal (0: never), the
+  // weight is multiplied by escalate_factor, at most max_escalations times:
+  // a search that cannot prove its optimum cheaply settles for a route the
+  // refinement then shortens.
+  std::uint16_t escalate_after = 200;
+  double escalate_factor = 1.3;
+  std::uint8_t max_escalations = 4;
+  // Attempts per plan (planner.hpp, "Attempts"): when a lattice holds no
+  // route, or fills the label capacity, the next attempt uses a finer or a
+  // greedier lattice with a new seed offset. 1..kMaxAttempts.
+  std::uint8_t attempts = 4;
   // Added to the world's clearance and no-fly zones for everything the planner
   // certifies, so that an independent checker can certify the route too.
   double clearance_margin_m = 0.1;
-  // Refinement (pattern search on the waypoints).
+  // Refinement (refine.hpp).
   bool refine = true;
   double refine_initial_step_m = 256.0;
   double refine_min_step_m = 5.0;
@@ -92,15 +121,14 @@ struct PlannerConfig {
   std::uint32_t refine_max_candidates = 6000;
   // Perturbation rounds after convergence (iterated local search): split one
   // corner into two points a minimum segment apart, search again from
-  // refine_insert_step_m, keep the result only if shorter. Off by default: on
-  // the seed scenario (seeds 1..100, N = 300, UAV1) one round gains ~1.2 m
-  // median for ~30 % more refinement candidates.
+  // refine_insert_step_m, keep the result only if shorter.
   std::uint8_t refine_insert_rounds = 0;
   double refine_insert_step_m = 64.0;
-  // Total work budget of one plan, in operations (see WorkCounters::ops; a
-  // full plan of the seed scenario takes about 35 000).
+  // Total work budget of one plan, in operations (see WorkCounters::ops).
   std::uint64_t work_budget_ops = 2000000;
 };
+
+inline constexpr std::uint8_t kMaxAttempts = 8;
 
 struct Query {
   Vec3 start_m = Vec3::Zero();
@@ -133,6 +161,7 @@ struct PlanResult {
   PointFault goal_fault = PointFault::kNone;
   WorldStatus world_status = WorldStatus::kOk;
   std::uint8_t limits_status = 0;  // LimitsStatus value when status == kInvalidLimits
+  SearchOutcome last_search = SearchOutcome::kRunning;  // how the last attempt's search ended
 
   // Resets everything but the route's point storage (cheap; no copy of it).
   constexpr void clear() noexcept {
@@ -145,6 +174,7 @@ struct PlanResult {
     goal_fault = PointFault::kNone;
     world_status = WorldStatus::kOk;
     limits_status = 0;
+    last_search = SearchOutcome::kRunning;
   }
 };
 
@@ -153,14 +183,22 @@ struct PlanResult {
 // 100 KB initialised-data image on the MCU). Not a usable configuration.
 [[nodiscard]] constexpr PlannerConfig zeroed_config() noexcept {
   PlannerConfig c;
-  c.samples = 0;
   c.seed = 0;
-  c.sampler = SamplerKind::kRandom;
-  c.attempts_per_sample = 0;
-  c.connect_min_m = 0.0;
-  c.connect_max_m = 0.0;
-  c.connect_max_factor = 0.0;
-  c.connect_climb_weight = 0.0;
+  c.max_labels = 0;
+  c.len_short = 0.0;
+  c.len_long = 0.0;
+  c.jitter = 0.0;
+  c.bin_xy_lmin = 0.0;
+  c.bin_z_m = 0.0;
+  c.heading_bins = 0;
+  c.turn_steps = 0;
+  c.start_fan = 0;
+  c.altitude_set = 0;
+  c.weight = 0.0;
+  c.escalate_after = 0;
+  c.escalate_factor = 0.0;
+  c.max_escalations = 0;
+  c.attempts = 0;
   c.clearance_margin_m = 0.0;
   c.refine = false;
   c.refine_initial_step_m = 0.0;

@@ -263,9 +263,6 @@ FlyabilityStudy run_flyability(const engine_monitor::Profile& profile, const uav
         opt.generic_beta_deg <= 180.0)) {
     throw std::invalid_argument("flyability: generic limits out of range");
   }
-  if (opt.samples < 2 || opt.samples > planner::LargePlanner::kMaxNodes) {
-    throw std::invalid_argument("flyability: samples must be 2..1000");
-  }
   if (opt.addendum && !(std::fabs(opt.addendum_heading_off_goal_deg) <= 180.0)) {
     throw std::invalid_argument("flyability: the addendum's heading offset must be -180..180 deg");
   }
@@ -285,7 +282,6 @@ FlyabilityStudy run_flyability(const engine_monitor::Profile& profile, const uav
 
       // The planner as the firmware sets it up (clearance margin floor).
       planner::PlannerConfig pc = m.app.planner;
-      pc.samples = opt.samples;
       pc.clearance_margin_m = std::max(pc.clearance_margin_m, m.app.min_clearance_margin_m);
       planner::Query q;
       q.start_m = sc.query.start_m;

@@ -188,16 +188,21 @@ void read_limits(TableReader& l, Scenario& s, const std::string& file) {
 }
 
 void read_planner(TableReader& p, Scenario& s) {
-  s.config.samples = static_cast<std::uint16_t>(p.integer_in("samples", 1, planner::kDefaultSamples));
-  s.config.seed = static_cast<std::uint64_t>(p.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max()));
+  // Scenario files written for the earlier roadmap planner name its node
+  // count and sampler. The lattice planner samples no roadmap: the keys are
+  // still checked, and reported as ignored (Scenario::ignored_keys).
+  if (p.optional_integer_in("samples", 1, 65535)) {
+    s.ignored_keys.emplace_back("planner.samples");
+  }
   if (auto sampler = p.optional_string("sampler")) {
-    if (*sampler == "random") {
-      s.config.sampler = planner::SamplerKind::kRandom;
-    } else if (*sampler == "halton") {
-      s.config.sampler = planner::SamplerKind::kHalton;
-    } else {
+    if (*sampler != "random" && *sampler != "halton") {
       p.fail("sampler", "must be \"random\" or \"halton\", found \"" + *sampler + "\"");
     }
+    s.ignored_keys.emplace_back("planner.sampler");
+  }
+  s.config.seed = static_cast<std::uint64_t>(p.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max()));
+  if (auto n = p.optional_integer_in("labels", 64, static_cast<std::int64_t>(planner::DefaultPlanner::kMaxLabels))) {
+    s.config.max_labels = static_cast<std::uint16_t>(*n);
   }
   p.finish();
 }

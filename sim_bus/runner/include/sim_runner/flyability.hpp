@@ -144,9 +144,6 @@ struct FlyabilityOptions {
   double generic_theta_deg = 45.0;
   double generic_beta_deg = 90.0;
   bool closed_loop = true;          // also fly each condition with the onboard application
-  // Roadmap nodes of the study's planner (planner::LargePlanner, <= 1000):
-  // the onboard 300-node roadmap finds no route from the 3000 m starts.
-  std::uint16_t samples = 1000;
   std::uint64_t seed = 1;
   // Addendum: the same conditions with a start heading this far to the
   // right (clockwise) of the bearing from the start to the goal; the

@@ -19,13 +19,16 @@
 //               or the working directory): limits from engine_monitor at the
 //               mission's start (start altitude, ISA + isa_offset_k), with the
 //               profile's altitude-band table
-//   [planner]   samples seed  sampler = "random" | "halton" (optional)
+//   [planner]   seed  labels (optional: search labels, 64..capacity)
+//               samples, sampler (optional, from the earlier roadmap planner:
+//               checked, then ignored and listed in ignored_keys)
 //
 // Unknown keys, missing keys and impossible values (empty box, start outside
 // the box, negative clearance, out-of-range angles, ...) are ConfigErrors that
 // name the file and the dotted key.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine_monitor/flight_limits.hpp"
 #include "export/geodetic.hpp"
@@ -46,6 +49,8 @@ struct Scenario {
   // Set when [limits] names a profile.
   std::string profile_path;  // resolved path; empty for fixed limits
   std::optional<engine_monitor::FlightLimits> engine_limits;
+  // Keys accepted for compatibility but without effect (dotted names).
+  std::vector<std::string> ignored_keys;
 };
 
 // Reads and validates a scenario file. Throws ConfigError.
