@@ -56,6 +56,10 @@ void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
       c.weight = v;
     } else if (k == "attempts") {
       c.attempts = u8(v);
+    } else if (k == "improve_rounds") {
+      c.improve_rounds = u8(v);
+    } else if (k == "improve_budget_ops") {
+      c.improve_budget_ops = static_cast<std::uint64_t>(v);
     } else if (k == "refine") {
       c.refine = v != 0.0;
     } else if (k == "refine_min_step_m") {
@@ -64,6 +68,10 @@ void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
       c.refine_step_factor = v;
     } else if (k == "refine_insert_rounds") {
       c.refine_insert_rounds = u8(v);
+    } else if (k == "refine_split_rounds") {
+      c.refine_split_rounds = u8(v);
+    } else if (k == "refine_split_step_m") {
+      c.refine_split_step_m = v;
     } else if (k == "refine_max_candidates") {
       c.refine_max_candidates = static_cast<std::uint32_t>(v);
     } else if (k == "work_budget_ops") {

@@ -147,6 +147,7 @@ class LatticeSearch {
     goal_closed_ = false;
     capacity_hit_ = false;
     evicted_any_ = false;
+    prune_f_ = 3.0e38F;
     goal_has_via_ = false;
     weight_ = p.weight;
     expanded_ = 0;
@@ -538,6 +539,7 @@ class LatticeSearch {
     next_escalation_ = expanded_ + params_.escalate_after;
     const double w_old = weight_;
     weight_ *= params_.escalate_factor;
+    prune_f_ = 3.0e38F;  // f values change scale
     for (std::size_t k = 0; k < heap_size_; ++k) {
       const std::uint16_t i = heap_[k];
       if (i == kGoalIndex) {
@@ -592,6 +594,10 @@ class LatticeSearch {
     if (take == 0) {
       return false;
     }
+    // Labels at or above the cut are what an eviction drops: later pushes
+    // there would only be dropped again, so they are refused at once.
+    const float cut_f = lo + span * static_cast<float>(cut) / static_cast<float>(kBins - 1);
+    prune_f_ = cut_f < prune_f_ ? cut_f : prune_f_;
     std::size_t keep = 0;
     for (std::size_t k = 0; k < heap_size_; ++k) {
       const std::uint16_t i = heap_[k];
@@ -638,6 +644,10 @@ class LatticeSearch {
       return;
     }
     const double f = g + weight_ * h;
+    if (!(static_cast<float>(f) < prune_f_)) {
+      ++rules.work().labels_pruned;
+      return;
+    }
     const std::uint32_t key = key_of(q.x(), q.y(), q.z(), dx, dy);
     ++rules.work().ops;
     std::uint16_t i = hash_find(key);
@@ -883,16 +893,34 @@ class LatticeSearch {
         if (qx < box_.x_min_m || qx > box_.x_max_m || qy < box_.y_min_m || qy > box_.y_max_m) {
           continue;
         }
-        const double fl = rules.floor_at(qx, qy);
-        if (fl > z_top) {
-          continue;
-        }
         const double t0 = lim.tan_climb(z, z) * (1.0 - kInside);
         std::array<double, 5> zc{};
         std::size_t nz = 0;
         const double up = z + t0 * h;
         const double dn = z - t0 * h;
         const std::uint32_t set = params_.altitude_set;
+        // The floor at the end point: when every candidate lies above the
+        // bounds grid's floor, that bound serves (slacks become lower
+        // bounds, which certification accepts) and no terrain is evaluated.
+        double lowest = up;
+        if ((set & kAltDown) != 0U || (set & kAltTowardGoal) != 0U) {
+          lowest = dn;
+        } else {
+          if ((set & kAltLevel) != 0U) {
+            lowest = z < lowest ? z : lowest;
+          }
+          if ((set & kAltGoalLine) != 0U) {
+            const double rest = gh > h ? gh : h;
+            double zl = z + (goal_.z() - z) * h / rest;
+            zl = zl > up ? up : (zl < dn ? dn : zl);
+            lowest = zl < lowest ? zl : lowest;
+          }
+        }
+        const double fu = rules.floor_bound_at(qx, qy);
+        const double fl = lowest >= fu ? fu : rules.floor_at(qx, qy);
+        if (fl > z_top) {
+          continue;
+        }
         if ((set & kAltUp) != 0U) {
           zc[nz++] = up < z_top ? up : z_top;
         }
@@ -972,6 +1000,7 @@ class LatticeSearch {
   bool goal_closed_ = false;
   bool capacity_hit_ = false;
   bool evicted_any_ = false;
+  float prune_f_ = 3.0e38F;  // pushes with f at or above are refused (set by evictions)
   std::uint32_t hbins_ = 0;
   SearchOutcome outcome_ = SearchOutcome::kRunning;
   std::size_t cap_ = 0;

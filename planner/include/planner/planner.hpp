@@ -69,7 +69,9 @@ class Planner {
   // storage, never put it on a task stack.
   constexpr Planner() noexcept = default;
 
-  // Validates and stores world and configuration. O(1) plus the world copy.
+  // Validates and stores world and configuration, and builds the terrain
+  // bounds grid (terrain_bounds.hpp: 32 x 32 cells x peaks det::exp, about
+  // 8000 exps for 8 peaks).
   PlanStatus reset(const WorldType& world, const PlannerConfig& config) noexcept {
     phase_ = Phase::kIdle;
     result_.clear();
@@ -94,6 +96,7 @@ class Planner {
       return result_.status;
     }
     world_ = world;
+    bounds_.build(world_);
     config_ = config;
     configured_ = true;
     result_.status = PlanStatus::kNotStarted;
@@ -102,7 +105,8 @@ class Planner {
 
   // World update (no-fly zones in flight, or new terrain): the next plan uses
   // it; a plan in progress is abandoned. The old world stays in force when
-  // the new one is invalid. O(1) plus the copy.
+  // the new one is invalid. O(1) plus the copy; changed terrain rebuilds the
+  // bounds grid (as reset()).
   PlanStatus update_world(const WorldType& world) noexcept {
     if (!configured_) {
       return PlanStatus::kInvalidConfig;
@@ -116,7 +120,11 @@ class Planner {
       return result_.status;
     }
     phase_ = Phase::kIdle;
+    const bool same_terrain = world_.same_terrain(world);
     world_ = world;
+    if (!same_terrain) {
+      bounds_.build(world_);
+    }
     result_.clear();
     result_.status = PlanStatus::kNotStarted;
     return PlanStatus::kOk;
@@ -151,12 +159,14 @@ class Planner {
       return finish(PlanStatus::kGoalInvalid);
     }
     query_ = query;
-    rules_.bind(&world_, &limits_, &query_, m, &work_);
+    rules_.bind(&world_, &limits_, &query_, m, &work_, &bounds_);
     start_slack_ = rules_.slack_at(query.start_m);
     goal_slack_ = rules_.slack_at(query.goal_m);
     attempt_ = 0;
     finer_ = 0;
     greedier_ = 0;
+    improve_done_ = 0;
+    improving_ = false;
     start_attempt();
     result_.status = PlanStatus::kRunning;
     phase_ = Phase::kSearch;
@@ -215,11 +225,12 @@ class Planner {
            in(c.bin_xy_lmin, 0.05, 4.0) && in(c.bin_z_m, 1.0, 1000.0) && c.heading_bins >= 4 &&
            c.heading_bins <= Search::kMaxHeadingBins && c.turn_steps >= 1 && c.turn_steps <= Search::kMaxTurnSteps &&
            c.start_fan >= 4 && c.start_fan <= Search::kMaxStartFan && c.altitude_set != 0 && c.altitude_set < 32 && in(c.weight, 1.0, 10.0) && in(c.escalate_factor, 1.0, 10.0) && c.max_escalations <= 8 && c.attempts >= 1 &&
-           c.attempts <= kMaxAttempts && in(c.clearance_margin_m, 0.0, 100.0) &&
+           c.attempts <= kMaxAttempts && c.improve_rounds <= kMaxAttempts && in(c.clearance_margin_m, 0.0, 100.0) &&
            in(c.refine_initial_step_m, 1e-3, 1e5) && in(c.refine_min_step_m, 1e-3, c.refine_initial_step_m) &&
            (c.refine_directions == 0 || c.refine_directions == 6 || c.refine_directions == 14 ||
             c.refine_directions == 26) &&
-           in(c.refine_step_factor, 0.1, 0.9) && in(c.refine_insert_step_m, 1e-3, 1e5) && c.work_budget_ops > 0;
+           in(c.refine_step_factor, 0.1, 0.9) && in(c.refine_insert_step_m, 1e-3, 1e5) && c.refine_split_rounds <= 8 &&
+           in(c.refine_split_step_m, 1e-3, 1e5) && c.work_budget_ops > 0;
   }
 
   PlanStatus finish(PlanStatus s) noexcept {
@@ -248,6 +259,10 @@ class Planner {
   }
 
   void budget_exhausted() noexcept {
+    if (improving_) {
+      finish(PlanStatus::kOk);  // an improvement round is optional: the route found stands
+      return;
+    }
     if (phase_ == Phase::kRefine) {
       refiner_.publish(result_.route);
       result_.refined = false;
@@ -310,6 +325,14 @@ class Planner {
       if (o == SearchOutcome::kRunning) {
         return;
       }
+      if (improving_) {
+        if (o == SearchOutcome::kFound) {
+          found_route();
+        } else if (!start_improvement()) {
+          finish(PlanStatus::kOk);  // the route from the earlier round stands
+        }
+        return;
+      }
       result_.last_search = o;
       if (o == SearchOutcome::kFound) {
         found_route();
@@ -332,11 +355,34 @@ class Planner {
     }
     if (phase_ == Phase::kRefine) {
       if (refiner_.unit()) {
-        refiner_.publish(result_.route);
-        result_.refined = true;
-        finish(PlanStatus::kOk);
+        if (!improving_ || refiner_.total_m() < result_.route.cost_m - 1e-6) {
+          refiner_.publish(result_.route);
+          result_.refined = true;
+        }
+        if (!start_improvement()) {
+          finish(PlanStatus::kOk);
+        }
       }
     }
+  }
+
+  // Improvement rounds: while the plan has used less than improve_budget_ops,
+  // up to improve_rounds more searches on lattices with other seeded offsets,
+  // each refined; the shortest route is kept (result_.route holds it, so no
+  // memory is needed). Routes from different lattices fall into different
+  // local optima of the refinement, so this buys cost where it is cheap and
+  // nothing where the first plan was already expensive.
+  bool start_improvement() noexcept {
+    if (improve_done_ >= config_.improve_rounds || work_.ops >= config_.improve_budget_ops) {
+      return false;
+    }
+    ++improve_done_;
+    improving_ = true;
+    finer_ = 0;
+    greedier_ = 0;
+    start_attempt();
+    phase_ = Phase::kSearch;
+    return true;
   }
 
   void found_route() noexcept {
@@ -346,6 +392,12 @@ class Planner {
       return;
     }
     if (!config_.refine) {
+      // (Improvement rounds need refinement: without it only the first
+      // attempt's route is kept.)
+      if (improving_) {
+        finish(PlanStatus::kOk);
+        return;
+      }
       RouteType& r = result_.route;
       r.count = n;
       double total = 0.0;
@@ -368,6 +420,7 @@ class Planner {
   PreparedLimits limits_{};
   Query query_{};
   RouteRules<WorldType> rules_{};
+  PlannerTerrainBounds bounds_{};
   double start_slack_ = 0.0;
   double goal_slack_ = 0.0;
   bool configured_ = false;
@@ -375,6 +428,8 @@ class Planner {
   std::uint32_t attempt_ = 0;
   std::uint32_t finer_ = 0;
   std::uint32_t greedier_ = 0;
+  std::uint32_t improve_done_ = 0;
+  bool improving_ = false;
   ResultType result_{};
   WorkCounters work_{};
   PlannerFaults faults_{};

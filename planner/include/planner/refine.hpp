@@ -113,6 +113,7 @@ class Refiner {
     sc_j_ = wp_count_ - 1;
     refine_candidates_ = 0;
     insert_rounds_done_ = 0;
+    split_rounds_done_ = 0;
     perturb_active_ = false;
     perturb_saved_ = false;
     start_pattern(cfg_->refine_initial_step_m);
@@ -553,7 +554,20 @@ class Refiner {
       start_pattern(next);
       return;
     }
-    // Converged at the finest step. Perturbation rounds (iterated local
+    // Converged at the finest step. Split rounds: every segment at least
+    // 2 l_min long gets its midpoint as a new waypoint (a straight-through
+    // point: no limit changes), and the pattern search runs again from
+    // refine_split_step_m. A route that wraps a terrain shoulder with a few
+    // long segments can then bend closer to it; the length never grows
+    // (only shortening moves are accepted; useless points are removed).
+    if (split_rounds_done_ < cfg_->refine_split_rounds) {
+      ++split_rounds_done_;
+      if (split_long_segments()) {
+        start_pattern(cfg_->refine_split_step_m);
+        return;
+      }
+    }
+    // Perturbation rounds (iterated local
     // search): keep the best route, split one corner into two points a
     // minimum segment apart (a cut, or pushed outward until feasible), search
     // again from a moderate step and keep the result only if it is shorter.
@@ -591,6 +605,35 @@ class Refiner {
     finish_refinement();
   }
   static constexpr std::size_t kCutLevels = 5;
+
+  // Inserts the midpoint of every segment of at least 2 l_min (capacity
+  // permitting). Returns true when any was inserted. O(count), one terrain
+  // evaluation per new point.
+  bool split_long_segments() noexcept {
+    const double two_lmin = 2.0 * rules_->limits().min_segment_m() * (1.0 + 1e-9);
+    bool any = false;
+    for (std::size_t i = 0; i + 1 < wp_count_ && wp_count_ < MaxWaypoints; ++i) {
+      if (!(seglen_[i] >= two_lmin)) {
+        continue;
+      }
+      const Vec3 m = (wp_[i] + wp_[i + 1]) * 0.5;
+      const double sm = rules_->slack_at(m);
+      if (!(sm >= 0.0)) {
+        continue;  // cannot happen on a certified segment; kept for safety
+      }
+      for (std::size_t k = wp_count_; k > i + 1; --k) {
+        wp_[k] = wp_[k - 1];
+        wslack_[k] = wslack_[k - 1];
+      }
+      wp_[i + 1] = m;
+      wslack_[i + 1] = sm;
+      ++wp_count_;
+      recompute_lengths();
+      any = true;
+      ++i;  // skip the new second half
+    }
+    return any;
+  }
 
   void save_best() noexcept {
     best_count_ = wp_count_;
@@ -630,6 +673,7 @@ class Refiner {
   bool pat_removal_tried_ = false;
   std::size_t pat_scan_ = 0;
   std::uint32_t insert_rounds_done_ = 0;
+  std::uint32_t split_rounds_done_ = 0;
   bool perturb_active_ = false;
   bool perturb_saved_ = false;
   std::size_t best_count_ = 0;

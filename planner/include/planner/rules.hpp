@@ -17,10 +17,15 @@
 
 #include "planner/clearance.hpp"
 #include "planner/limits.hpp"
+#include "planner/terrain_bounds.hpp"
 #include "planner/types.hpp"
 #include "planner/world.hpp"
 
 namespace planner {
+
+// Grid of the terrain bounds the planner keeps per world (terrain_bounds.hpp).
+inline constexpr std::size_t kTerrainBoundCells = 32;
+using PlannerTerrainBounds = TerrainBounds<kTerrainBoundCells>;
 
 template <class WorldT>
 class RouteRules {
@@ -30,8 +35,9 @@ class RouteRules {
   // Binds the rules to one plan's inputs (all owned by the planner object,
   // which outlives the plan). Cost O(1).
   void bind(const WorldT* world, const PreparedLimits* limits, const Query* query, double margin_m,
-            WorkCounters* work) noexcept {
+            WorkCounters* work, const PlannerTerrainBounds* bounds = nullptr) noexcept {
     world_ = world;
+    bounds_ = bounds != nullptr && bounds->valid() ? bounds : nullptr;
     limits_ = limits;
     query_ = query;
     margin_m_ = margin_m;
@@ -66,6 +72,15 @@ class RouteRules {
     ++work_->terrain_evals;
     work_->ops += 1 + world_->peaks().size();
     return world_->terrain_m(x, y) + world_->clearance_m() + margin_m_;
+  }
+
+  // An upper bound of floor_at(x, y) without evaluating the terrain (the
+  // bounds grid), or +inf when there is none. O(1).
+  [[nodiscard]] double floor_bound_at(double x, double y) const noexcept {
+    if (bounds_ == nullptr) {
+      return 1e300;
+    }
+    return bounds_->at(x, y) + world_->clearance_m() + margin_m_;
   }
 
   // Minimum length and climb (no terrain).
@@ -115,8 +130,20 @@ class RouteRules {
   // slack_at(). probe_t: see certify_segment(); updated to the tightest point.
   SegmentVerdict certify(const Vec3& a, const Vec3& b, double slack_a, double slack_b,
                          double* probe_t = nullptr) const noexcept {
-    CertifyStats st;
     const double c = world_->clearance_m() + margin_m_;
+    ++work_->segments_certified;
+    // Clearly above the terrain (the bounds grid) and clear of every zone:
+    // proven without a terrain evaluation.
+    if (bounds_ != nullptr && slack_a >= 0.0 && slack_b >= 0.0) {
+      const double low = a.z() < b.z() ? a.z() : b.z();
+      work_->ops += 1 + world_->no_fly().size();
+      if (low >= bounds_->along(a.x(), a.y(), b.x(), b.y()) + c &&
+          !segment_hits_no_fly(*world_, a, b, margin_m_)) {
+        ++work_->segments_bounded;
+        return SegmentVerdict::kClear;
+      }
+    }
+    CertifyStats st;
     const SegmentVerdict v =
         certify_segment(*world_, a, b, slack_a, slack_b, c, margin_m_, st, probe_t != nullptr ? *probe_t : -1.0);
     if (probe_t != nullptr) {
@@ -124,7 +151,6 @@ class RouteRules {
     }
     work_->terrain_evals += st.terrain_evals;
     work_->bound_evals += st.bound_evals;
-    ++work_->segments_certified;
     const std::size_t np = world_->peaks().size();
     work_->ops += 1 + world_->no_fly().size() + st.intervals + (st.terrain_evals + st.bound_evals) * np;
     return v;
@@ -134,6 +160,7 @@ class RouteRules {
   const WorldT* world_ = nullptr;
   const PreparedLimits* limits_ = nullptr;
   const Query* query_ = nullptr;
+  const PlannerTerrainBounds* bounds_ = nullptr;
   WorkCounters* work_ = nullptr;
   double margin_m_ = 0.0;
   double heading_x_ = 0.0;

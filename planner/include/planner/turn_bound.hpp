@@ -23,6 +23,39 @@
 namespace planner {
 
 namespace turn_detail {
+
+// atan2 for the bound only: atan on [0, 1] by the polynomial of Abramowitz &
+// Stegun 4.4.49 (|error| <= 1e-7 rad), octant reduction with exact
+// operations. Deterministic (no libm); about 20 flops, a tenth of
+// det::atan2. The bound subtracts kAngleSlack * rho for the error.
+inline double fast_atan2(double y, double x) noexcept {
+  const double ax = x < 0.0 ? -x : x;
+  const double ay = y < 0.0 ? -y : y;
+  const double mx = ax > ay ? ax : ay;
+  if (!(mx > 0.0)) {
+    return 0.0;
+  }
+  const double t = (ax > ay ? ay : ax) / mx;  // in [0, 1]
+  const double t2 = t * t;
+  double p = -0.0040540580;
+  p = p * t2 + 0.0218612288;
+  p = p * t2 - 0.0559098861;
+  p = p * t2 + 0.0964200441;
+  p = p * t2 - 0.1390853351;
+  p = p * t2 + 0.1994653599;
+  p = p * t2 - 0.3332985605;
+  p = p * t2 + 0.9999993329;
+  double r = t * p;
+  if (ay > ax) {
+    r = det::kPi / 2.0 - r;
+  }
+  if (x < 0.0) {
+    r = det::kPi - r;
+  }
+  return y < 0.0 ? -r : r;
+}
+inline constexpr double kAngleSlack = 1e-6;  // rad: ten times the polynomial's error, per angle used
+
 inline double wrap_2pi(double a) noexcept {
   constexpr double k2Pi = 2.0 * det::kPi;
   // |a| stays within a few turns here; bounded loops.
@@ -37,6 +70,8 @@ inline double wrap_2pi(double a) noexcept {
 }  // namespace turn_detail
 
 [[nodiscard]] inline double dubins_to_point(double rho, double x, double y) noexcept {
+  using turn_detail::fast_atan2;
+  using turn_detail::kAngleSlack;
   using turn_detail::wrap_2pi;
   const double euclid = std::sqrt(x * x + y * y);
   if (!(rho > 0.0)) {
@@ -45,37 +80,42 @@ inline double wrap_2pi(double a) noexcept {
   if (y < 0.0) {
     y = -y;  // mirror: the target is on the left
   }
-  double best = 1e300;
-  // L S: counter-clockwise on the left circle (centre (0, rho)), then straight.
+  // L S: counter-clockwise on the left circle (centre (0, rho)), then
+  // straight. The tangent point's angle is phi - gamma with phi the angle of
+  // T - C and cos gamma = rho / |T - C|; one atan2 of the rotated vector.
+  // With the target outside the left circle this is the shortest path.
   {
     const double vx = x;
     const double vy = y - rho;
     const double d2 = vx * vx + vy * vy;
     if (d2 >= rho * rho) {
       const double tan_len = std::sqrt(d2 - rho * rho);
-      const double phi = det::atan2(vy, vx);
-      const double gamma = det::atan2(tan_len, rho);
-      const double alpha = wrap_2pi(phi - gamma + det::kPi / 2.0);
-      best = rho * alpha + tan_len;
+      const double s = vy * rho - vx * tan_len;  // d^2 sin(phi - gamma)
+      const double c = vx * rho + vy * tan_len;  // d^2 cos(phi - gamma)
+      const double alpha = wrap_2pi(fast_atan2(s, c) + det::kPi / 2.0);
+      const double l = rho * (alpha - kAngleSlack) + tan_len;
+      return l > euclid ? l : euclid;
     }
   }
-  // R S: clockwise on the right circle (centre (0, -rho)), then straight.
+  double best = 1e300;
+  // Inside the left circle: R S (clockwise on the right circle, centre
+  // (0, -rho), then straight) or R L.
   {
     const double vx = x;
     const double vy = y + rho;
     const double d2 = vx * vx + vy * vy;
     if (d2 >= rho * rho) {
       const double tan_len = std::sqrt(d2 - rho * rho);
-      const double phi = det::atan2(vy, vx);
-      const double gamma = det::atan2(tan_len, rho);
-      const double alpha = wrap_2pi(det::kPi / 2.0 - phi - gamma);
-      const double l = rho * alpha + tan_len;
+      // Tangent angle phi + gamma; arc pi/2 - (phi + gamma), clockwise.
+      const double s = vy * rho + vx * tan_len;  // d^2 sin(phi + gamma)
+      const double c = vx * rho - vy * tan_len;  // d^2 cos(phi + gamma)
+      const double alpha = wrap_2pi(det::kPi / 2.0 - fast_atan2(s, c));
+      const double l = rho * (alpha - kAngleSlack) + tan_len;
       best = l < best ? l : best;
     }
   }
   // R L: clockwise on the right circle to Q, then counter-clockwise on a
-  // circle B (|B - C_R| = 2 rho, |B - T| = rho) to the target. Needed when
-  // the target lies inside the left circle.
+  // circle B (|B - C_R| = 2 rho, |B - T| = rho) to the target.
   {
     const double ux = x;
     const double uy = y + rho;
@@ -90,13 +130,13 @@ inline double wrap_2pi(double a) noexcept {
         for (int side = -1; side <= 1; side += 2) {
           const double bx = a * ex - static_cast<double>(side) * h * ey;  // relative to C_R
           const double by = a * ey + static_cast<double>(side) * h * ex;
-          const double q_ang = det::atan2(by, bx);  // Q - C_R has the direction of B - C_R
+          const double q_ang = fast_atan2(by, bx);  // Q - C_R has the direction of B - C_R
           const double a1 = wrap_2pi(det::kPi / 2.0 - q_ang);
           // On circle B: from Q (angle q_ang + pi about B) to the target.
           const double tx = ux - bx;
           const double ty = uy - by;
-          const double a2 = wrap_2pi(det::atan2(ty, tx) - (q_ang + det::kPi));
-          const double l = rho * (a1 + a2);
+          const double a2 = wrap_2pi(fast_atan2(ty, tx) - (q_ang + det::kPi));
+          const double l = rho * (a1 + a2 - 2.0 * kAngleSlack);
           best = l < best ? l : best;
         }
       }

@@ -46,9 +46,11 @@ struct WorkCounters {
   std::uint32_t labels_expanded = 0;     // labels popped, certified and expanded
   std::uint32_t labels_blocked = 0;      // labels popped whose segment failed its clearance
   std::uint32_t labels_evicted = 0;      // open labels dropped to make room (capacity)
+  std::uint32_t labels_pruned = 0;       // pushes refused at or above the last eviction's f
   std::uint32_t goal_links_tried = 0;    // direct segments to the goal certified
   std::uint32_t goal_links_found = 0;    // of those, clear and cheaper than the best so far
   std::uint32_t segments_certified = 0;  // clearance certifications (search and refinement)
+  std::uint32_t segments_bounded = 0;    // of those, proven by the terrain bounds grid alone
   std::uint32_t terrain_evals = 0;       // exact terrain evaluations (one exp per peak each)
   std::uint32_t bound_evals = 0;         // clearance bound evaluations
   std::uint32_t refine_candidates = 0;   // refinement moves evaluated
@@ -107,6 +109,11 @@ struct PlannerConfig {
   // route, or fills the label capacity, the next attempt uses a finer or a
   // greedier lattice with a new seed offset. 1..kMaxAttempts.
   std::uint8_t attempts = 4;
+  // Improvement rounds (planner.hpp): after a refined route, while the plan
+  // has used less than improve_budget_ops, up to improve_rounds more
+  // searches on other seeded lattices; the shortest refined route is kept.
+  std::uint8_t improve_rounds = 2;
+  std::uint64_t improve_budget_ops = 40000;
   // Added to the world's clearance and no-fly zones for everything the planner
   // certifies, so that an independent checker can certify the route too.
   double clearance_margin_m = 0.1;
@@ -124,6 +131,11 @@ struct PlannerConfig {
   // refine_insert_step_m, keep the result only if shorter.
   std::uint8_t refine_insert_rounds = 0;
   double refine_insert_step_m = 64.0;
+  // Split rounds after convergence: the midpoint of every segment of at
+  // least 2 l_min becomes a waypoint and the pattern search runs again from
+  // refine_split_step_m (refine.hpp).
+  std::uint8_t refine_split_rounds = 1;
+  double refine_split_step_m = 64.0;
   // Total work budget of one plan, in operations (see WorkCounters::ops).
   std::uint64_t work_budget_ops = 2000000;
 };
@@ -199,6 +211,8 @@ struct PlanResult {
   c.escalate_factor = 0.0;
   c.max_escalations = 0;
   c.attempts = 0;
+  c.improve_rounds = 0;
+  c.improve_budget_ops = 0;
   c.clearance_margin_m = 0.0;
   c.refine = false;
   c.refine_initial_step_m = 0.0;
@@ -208,6 +222,8 @@ struct PlanResult {
   c.refine_max_candidates = 0;
   c.refine_insert_rounds = 0;
   c.refine_insert_step_m = 0.0;
+  c.refine_split_rounds = 0;
+  c.refine_split_step_m = 0.0;
   c.work_budget_ops = 0;
   return c;
 }
