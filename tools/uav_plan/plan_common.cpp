@@ -30,6 +30,8 @@ void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
     };
     if (k == "len_short") {
       c.len_short = v;
+    } else if (k == "steep_short") {
+      c.steep_short = v != 0.0;
     } else if (k == "len_long") {
       c.len_long = v;
     } else if (k == "jitter") {
@@ -44,6 +46,8 @@ void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
       c.turn_steps = u8(v);
     } else if (k == "start_fan") {
       c.start_fan = u8(v);
+    } else if (k == "dogleg_steps") {
+      c.dogleg_steps = u8(v);
     } else if (k == "altitude_set") {
       c.altitude_set = u8(v);
     } else if (k == "escalate_after") {
@@ -56,6 +60,10 @@ void apply_tuning(const std::string& text, planner::PlannerConfig& c) {
       c.weight = v;
     } else if (k == "attempts") {
       c.attempts = u8(v);
+    } else if (k == "reverse_search") {
+      c.reverse_search = v != 0.0;
+    } else if (k == "reverse_search_with_heading") {
+      c.reverse_search_with_heading = v != 0.0;
     } else if (k == "improve_rounds") {
       c.improve_rounds = u8(v);
     } else if (k == "improve_budget_ops") {

@@ -48,7 +48,8 @@ std::vector<std::string> split_csv(const std::string& line) {
 }
 
 // The reference table (uav-ref table): a CSV whose header names at least the
-// columns scenario, status and cost_m; status "route" marks a found route.
+// columns file (or scenario), status and cost_m; status "route" marks a found
+// route.
 std::map<std::string, Reference> read_reference(const std::string& path) {
   std::ifstream f(path);
   if (!f) {
@@ -63,12 +64,12 @@ std::map<std::string, Reference> read_reference(const std::string& path) {
     const auto it = std::find(head.begin(), head.end(), name);
     return it == head.end() ? -1 : it - head.begin();
   };
-  const std::ptrdiff_t c_file = col("scenario");
+  const std::ptrdiff_t c_file = col("scenario") >= 0 ? col("scenario") : col("file");
   const std::ptrdiff_t c_status = col("status");
   const std::ptrdiff_t c_cost = col("cost_m");
   const std::ptrdiff_t c_lb = col("lower_bound_m");
   if (c_file < 0 || c_status < 0 || c_cost < 0) {
-    throw std::runtime_error("reference table '" + path + "': needs the columns scenario, status, cost_m");
+    throw std::runtime_error("reference table '" + path + "': needs the columns file (or scenario), status, cost_m");
   }
   std::map<std::string, Reference> out;
   std::size_t lineno = 1;

@@ -80,6 +80,14 @@ struct LatticeParams {
   std::uint8_t turn_steps = 2;
   std::uint8_t start_fan = 24;
   std::uint8_t altitude_set = 0x0F;
+  std::uint8_t dogleg_steps = 6;  // directions per side of the turn cone tried by the dogleg
+  // Arrival constraint at the goal (a backward search: the route's first
+  // segment, reversed, must keep the start heading's turn limit): the last
+  // segment's horizontal direction v must satisfy v . a >= cos(beta) |v|,
+  // beta of the goal's band.
+  bool arrival_constrained = false;
+  double arrival_x = 0.0;
+  double arrival_y = 0.0;
   std::uint32_t escalate_after = 0;  // expansions between weight escalations (0: never)
   double escalate_factor = 1.5;
   std::uint32_t max_escalations = 0;
@@ -92,11 +100,15 @@ class LatticeSearch {
 
  public:
   static constexpr std::size_t kMaxLabels = MaxLabels;
+  // Relative margin inside the turn and climb limits for generated segments
+  // (float-rounded end points move a segment's angles by ~1e-7 relative).
+  static constexpr double kInside = 1e-5;
   static constexpr std::size_t kMaxTurnSteps = 4;
+  static constexpr std::size_t kMaxDirSteps = 12;  // per side, for the dogleg's directions
   static constexpr std::size_t kMaxStartFan = 48;
   static constexpr std::size_t kMaxHeadingBins = 48;
-  static constexpr std::size_t kMaxDirections = kMaxStartFan + 1 > 2 * kMaxTurnSteps + 2 ? kMaxStartFan + 1
-                                                                                          : 2 * kMaxTurnSteps + 2;
+  static constexpr std::size_t kMaxDirections = kMaxStartFan + 1 > 2 * kMaxDirSteps + 2 ? kMaxStartFan + 1
+                                                                                         : 2 * kMaxDirSteps + 2;
 
   constexpr LatticeSearch() noexcept = default;
 
@@ -272,9 +284,7 @@ class LatticeSearch {
   static constexpr std::uint16_t kFreed = 0xFFFE;
   static constexpr std::uint32_t kStartKey = 0xFFFFFFFEU;
   static constexpr double kInf = 1e300;
-  // Relative margin inside the turn and climb limits for generated segments
-  // (float-rounded end points move a segment's angles by ~1e-7 relative).
-  static constexpr double kInside = 1e-5;
+
   static constexpr float kTieInv = 1.0F;  // 1 / (f resolution of the heap order, m)
   static constexpr std::size_t hash_size_for(std::size_t n) noexcept {
     std::size_t s = 64;
@@ -710,6 +720,16 @@ class LatticeSearch {
     }
   }
 
+  bool arrival_ok(const RouteRules<WorldT>& rules, const Vec3& from) const noexcept {
+    if (!params_.arrival_constrained) {
+      return true;
+    }
+    const double vx = goal_.x() - from.x();
+    const double vy = goal_.y() - from.y();
+    const double n = std::sqrt(vx * vx + vy * vy);
+    return n > 0.0 && vx * params_.arrival_x + vy * params_.arrival_y >= rules.limits().cos_turn(goal_.z()) * n;
+  }
+
   // The direct segment to the goal; when only the climb limit forbids it, a
   // dogleg instead (try_dogleg).
   void try_goal(const RouteRules<WorldT>& rules, std::uint16_t i) noexcept {
@@ -726,6 +746,9 @@ class LatticeSearch {
       return;
     }
     if (i == start_index_ ? !rules.start_turn_ok(goal_) : !rules.turn_ok(pos(labels_[i].parent), p, goal_)) {
+      return;
+    }
+    if (!arrival_ok(rules, p)) {
       return;
     }
     ++rules.work().goal_links_tried;
@@ -764,12 +787,15 @@ class LatticeSearch {
     const double ay = dy / D;
     std::array<double, kMaxDirections> ex{};
     std::array<double, kMaxDirections> ey{};
-    const std::size_t ne = directions(rules, i, ex, ey, false);
+    const std::size_t ne = directions(rules, i, ex, ey, false, params_.dogleg_steps);
     const double g0 = static_cast<double>(labels_[i].g);
     for (std::size_t k = 0; k < ne; ++k) {
       const double cphi = ex[k] * ax + ey[k] * ay;
       const double r = (L * L - D * D) / (2.0 * (L - D * cphi));
-      if (!(r >= lim.min_segment_m()) || !(L - r >= lim.min_segment_m())) {
+      // Horizontal lengths; the 3-D ones (checked below) are longer by the
+      // common gradient's factor.
+      const double g3 = std::sqrt(1.0 + (dz / L) * (dz / L));
+      if (!(r * g3 >= lim.min_segment_m()) || !((L - r) * g3 >= lim.min_segment_m())) {
         continue;
       }
       const Vec3 w(static_cast<double>(static_cast<float>(p.x() + r * ex[k])),
@@ -785,7 +811,7 @@ class LatticeSearch {
         continue;
       }
       if (!rules.segment_limits_ok(p, w, l1) || !rules.segment_limits_ok(w, goal_, l2) ||
-          !rules.turn_ok(p, w, goal_) ||
+          !rules.turn_ok(p, w, goal_) || !arrival_ok(rules, w) ||
           (i == start_index_ ? !rules.start_turn_ok(w) : !rules.turn_ok(pos(labels_[i].parent), p, w))) {
         continue;
       }
@@ -808,7 +834,8 @@ class LatticeSearch {
   // without a heading, the start fan. With `with_goal`, also the direction to
   // the goal when the turn allows it. Returns the count.
   std::size_t directions(const RouteRules<WorldT>& rules, std::uint16_t i, std::array<double, kMaxDirections>& dxs,
-                         std::array<double, kMaxDirections>& dys, bool with_goal) const noexcept {
+                         std::array<double, kMaxDirections>& dys, bool with_goal,
+                         std::size_t steps = 0) const noexcept {
     const PreparedLimits& lim = rules.limits();
     const Vec3 p = pos(i);
     const bool at_start = i == start_index_;
@@ -850,8 +877,8 @@ class LatticeSearch {
       uy = dy / n;
     }
     const double beta = lim.turn_rad(p.z());
-    const std::size_t n =
-        params_.turn_steps < 1 ? 1U : (params_.turn_steps > kMaxTurnSteps ? kMaxTurnSteps : params_.turn_steps);
+    const std::size_t want = steps > 0 ? steps : params_.turn_steps;
+    const std::size_t n = want < 1 ? 1U : (want > kMaxDirSteps ? kMaxDirSteps : want);
     for (std::size_t k = 0; k <= 2 * n; ++k) {
       const double a =
           beta * (static_cast<double>(k) - static_cast<double>(n)) / static_cast<double>(n) * (1.0 - kInside);

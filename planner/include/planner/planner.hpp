@@ -34,6 +34,7 @@
 // Memory: everything lives inside the object (sizeof in docs/planner.md); no
 // heap, no exceptions, every loop bounded by a capacity or the work budget.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -160,6 +161,11 @@ class Planner {
     }
     query_ = query;
     rules_.bind(&world_, &limits_, &query_, m, &work_, &bounds_);
+    query_rev_ = Query{};
+    query_rev_.start_m = query.goal_m;
+    query_rev_.goal_m = query.start_m;
+    query_rev_.has_start_heading = false;
+    rules_rev_.bind(&world_, &limits_, &query_rev_, m, &work_, &bounds_);
     start_slack_ = rules_.slack_at(query.start_m);
     goal_slack_ = rules_.slack_at(query.goal_m);
     attempt_ = 0;
@@ -224,7 +230,7 @@ class Planner {
     return in(c.len_short, 1.0, 4.0) && in(c.len_long, c.len_short, 8.0) && in(c.jitter, 0.0, 0.5) &&
            in(c.bin_xy_lmin, 0.05, 4.0) && in(c.bin_z_m, 1.0, 1000.0) && c.heading_bins >= 4 &&
            c.heading_bins <= Search::kMaxHeadingBins && c.turn_steps >= 1 && c.turn_steps <= Search::kMaxTurnSteps &&
-           c.start_fan >= 4 && c.start_fan <= Search::kMaxStartFan && c.altitude_set != 0 && c.altitude_set < 32 && in(c.weight, 1.0, 10.0) && in(c.escalate_factor, 1.0, 10.0) && c.max_escalations <= 8 && c.attempts >= 1 &&
+           c.start_fan >= 4 && c.start_fan <= Search::kMaxStartFan && c.altitude_set != 0 && c.altitude_set < 32 && c.dogleg_steps >= 1 && c.dogleg_steps <= 12 && in(c.weight, 1.0, 10.0) && in(c.escalate_factor, 1.0, 10.0) && c.max_escalations <= 8 && c.attempts >= 1 &&
            c.attempts <= kMaxAttempts && c.improve_rounds <= kMaxAttempts && in(c.clearance_margin_m, 0.0, 100.0) &&
            in(c.refine_initial_step_m, 1e-3, 1e5) && in(c.refine_min_step_m, 1e-3, c.refine_initial_step_m) &&
            (c.refine_directions == 0 || c.refine_directions == 6 || c.refine_directions == 14 ||
@@ -282,14 +288,28 @@ class Planner {
     const double j = config_.jitter;
     const double r_short = rng.uniform();
     const double r_long = rng.uniform();
+    // The shortest horizontal length a segment at the steepest climb may
+    // have (its 3-D length is then l_min): climb- and descent-limited routes
+    // need it to turn tightly while climbing. Gentler segments at that
+    // length are shorter than l_min in 3-D and are refused by the rules.
+    // (With the lattice's climb slightly inside the limit, Search::kInside.)
+    const double tan_hi = limits_.max_tan_climb() * (1.0 - Search::kInside);
+    const double steep_short = lmin / std::sqrt(1.0 + tan_hi * tan_hi) * (1.0 + 1e-8);
     if (finer_ == 0) {
-      p.len_m[0] = lmin * (config_.len_short + j * 0.5 * r_short);
-      p.len_m[1] = lmin * (config_.len_long + j * r_long);
-      p.len_count = 2;
+      if (config_.steep_short) {
+        p.len_m[0] = steep_short;
+        p.len_m[1] = lmin * (config_.len_short + j * 0.5 * r_short);
+        p.len_m[2] = lmin * (config_.len_long + j * r_long);
+        p.len_count = 3;
+      } else {
+        p.len_m[0] = lmin * (config_.len_short + j * 0.5 * r_short);
+        p.len_m[1] = lmin * (config_.len_long + j * r_long);
+        p.len_count = 2;
+      }
     } else {
-      // Finer: the shortest segment exactly, one between, the long one.
-      p.len_m[0] = lmin * config_.len_short;
-      p.len_m[1] = lmin * 0.5 * (config_.len_short + config_.len_long + j * r_short);
+      // Finer: the steep shortest, l_min exactly, and the long one.
+      p.len_m[0] = steep_short;
+      p.len_m[1] = lmin * config_.len_short;
       p.len_m[2] = lmin * (config_.len_long + j * r_long);
       p.len_count = 3;
     }
@@ -311,17 +331,41 @@ class Planner {
     const std::uint32_t fan = config_.start_fan + 8U * finer_;
     p.start_fan = static_cast<std::uint8_t>(fan > Search::kMaxStartFan ? Search::kMaxStartFan : fan);
     p.altitude_set = config_.altitude_set;
+    p.dogleg_steps = config_.dogleg_steps;
     p.escalate_after = config_.escalate_after;
     p.escalate_factor = config_.escalate_factor;
     p.max_escalations = config_.max_escalations;
-    search_.begin(rules_, p, start_slack_, goal_slack_, config_.max_labels == 0 ? MaxLabels : config_.max_labels);
+    // Direction: a descent-limited mission is searched backward first (from
+    // the goal), a climb-limited one forward, and their alternate attempts
+    // and improvement rounds take the other direction; other missions are
+    // always searched forward. The low end is where the terrain
+    // constrains the route most: a search starts with full choice there
+    // instead of having to arrive into it exactly (a descent-limited mission
+    // is a climb-limited one reversed). A route and its reverse keep the same
+    // limits, except the start heading, which a backward search keeps as an
+    // arrival constraint.
+    const Vec3 d = query_.goal_m - query_.start_m;
+    const double dh = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    const bool steep = std::fabs(d.z()) > limits_.max_tan_climb() * dh;
+    const bool two_way = config_.reverse_search && steep && (config_.reverse_search_with_heading || !query_.has_start_heading);
+    const bool backward_first = d.z() < 0.0;
+    const bool other = (attempt_ + (improving_ ? 1U : 0U)) % 2U != 0U;
+    reverse_ = two_way && (other ? !backward_first : backward_first);
+    if (reverse_) {
+      p.arrival_constrained = query_.has_start_heading;
+      p.arrival_x = -rules_.heading_x();
+      p.arrival_y = -rules_.heading_y();
+      search_.begin(rules_rev_, p, goal_slack_, start_slack_, config_.max_labels == 0 ? MaxLabels : config_.max_labels);
+    } else {
+      search_.begin(rules_, p, start_slack_, goal_slack_, config_.max_labels == 0 ? MaxLabels : config_.max_labels);
+    }
     ++attempt_;
   }
 
   // ---------------------------------------------------------------- dispatch
   void run_unit() noexcept {
     if (phase_ == Phase::kSearch) {
-      const SearchOutcome o = search_.unit(rules_);
+      const SearchOutcome o = search_.unit(reverse_ ? rules_rev_ : rules_);
       if (o == SearchOutcome::kRunning) {
         return;
       }
@@ -391,6 +435,19 @@ class Planner {
       finish(PlanStatus::kCapacityExhausted);  // more waypoints than the route capacity
       return;
     }
+    if (reverse_) {
+      for (std::size_t a = 0, b = n - 1; a < b; ++a, --b) {
+        const Vec3 t = wp_[a];
+        wp_[a] = wp_[b];
+        wp_[b] = t;
+        const double ts = wslack_[a];
+        wslack_[a] = wslack_[b];
+        wslack_[b] = ts;
+      }
+      // The endpoints exactly as given (the search stored its own start).
+      wp_[0] = query_.start_m;
+      wp_[n - 1] = query_.goal_m;
+    }
     if (!config_.refine) {
       // (Improvement rounds need refinement: without it only the first
       // attempt's route is kept.)
@@ -420,6 +477,9 @@ class Planner {
   PreparedLimits limits_{};
   Query query_{};
   RouteRules<WorldType> rules_{};
+  Query query_rev_{};                 // goal -> start, for backward searches
+  RouteRules<WorldType> rules_rev_{};
+  bool reverse_ = false;
   PlannerTerrainBounds bounds_{};
   double start_slack_ = 0.0;
   double goal_slack_ = 0.0;

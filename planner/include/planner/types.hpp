@@ -86,6 +86,9 @@ struct PlannerConfig {
   // turn and bin_z_m high; turn_steps headings per side of the turn cone; a
   // start without a heading fans out in start_fan directions.
   double len_short = 1.0;
+  // Also a segment of l_min cos(theta_max) horizontally (3-D length l_min at
+  // the steepest climb) in the first attempt (later attempts always have it).
+  bool steep_short = true;
   double len_long = 1.7;
   double jitter = 0.1;
   double bin_xy_lmin = 0.5;
@@ -97,6 +100,9 @@ struct PlannerConfig {
   // 1 steepest climb, 2 steepest dive, 4 level, 8 the line to the goal's
   // altitude, 16 steepest toward the goal's altitude).
   std::uint8_t altitude_set = 0x09;
+  // Directions per side of the turn cone that the climb-limited endgame (the
+  // dogleg to the goal) tries; 1..12.
+  std::uint8_t dogleg_steps = 6;
   double weight = 1.0;  // A*: f = g + weight * h (1 = cheapest route of the lattice)
   // After every escalate_after expansions without the goal (0: never), the
   // weight is multiplied by escalate_factor, at most max_escalations times:
@@ -109,6 +115,10 @@ struct PlannerConfig {
   // route, or fills the label capacity, the next attempt uses a finer or a
   // greedier lattice with a new seed offset. 1..kMaxAttempts.
   std::uint8_t attempts = 4;
+  // Search from the lower end of the mission first (backward when the goal
+  // is lower), the other way in alternate attempts (planner.hpp).
+  bool reverse_search = true;
+  bool reverse_search_with_heading = false;  // also when the start has a heading (measured: worse)
   // Improvement rounds (planner.hpp): after a refined route, while the plan
   // has used less than improve_budget_ops, up to improve_rounds more
   // searches on other seeded lattices; the shortest refined route is kept.
@@ -198,6 +208,7 @@ struct PlanResult {
   c.seed = 0;
   c.max_labels = 0;
   c.len_short = 0.0;
+  c.steep_short = false;
   c.len_long = 0.0;
   c.jitter = 0.0;
   c.bin_xy_lmin = 0.0;
@@ -206,11 +217,14 @@ struct PlanResult {
   c.turn_steps = 0;
   c.start_fan = 0;
   c.altitude_set = 0;
+  c.dogleg_steps = 0;
   c.weight = 0.0;
   c.escalate_after = 0;
   c.escalate_factor = 0.0;
   c.max_escalations = 0;
   c.attempts = 0;
+  c.reverse_search = false;
+  c.reverse_search_with_heading = false;
   c.improve_rounds = 0;
   c.improve_budget_ops = 0;
   c.clearance_margin_m = 0.0;
