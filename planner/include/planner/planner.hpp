@@ -293,6 +293,9 @@ class Planner {
     // need it to turn tightly while climbing. Gentler segments at that
     // length are shorter than l_min in 3-D and are refused by the rules.
     // (With the lattice's climb slightly inside the limit, Search::kInside.)
+    const Vec3 d = query_.goal_m - query_.start_m;
+    const double dh = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    const bool steep = std::fabs(d.z()) > limits_.max_tan_climb() * dh;
     const double tan_hi = limits_.max_tan_climb() * (1.0 - Search::kInside);
     const double steep_short = lmin / std::sqrt(1.0 + tan_hi * tan_hi) * (1.0 + 1e-8);
     if (finer_ == 0) {
@@ -344,9 +347,6 @@ class Planner {
     // is a climb-limited one reversed). A route and its reverse keep the same
     // limits, except the start heading, which a backward search keeps as an
     // arrival constraint.
-    const Vec3 d = query_.goal_m - query_.start_m;
-    const double dh = std::sqrt(d.x() * d.x() + d.y() * d.y());
-    const bool steep = std::fabs(d.z()) > limits_.max_tan_climb() * dh;
     const bool two_way = config_.reverse_search && steep && (config_.reverse_search_with_heading || !query_.has_start_heading);
     const bool backward_first = d.z() < 0.0;
     const bool other = (attempt_ + (improving_ ? 1U : 0U)) % 2U != 0U;
