@@ -12,8 +12,15 @@ add_library(uav_eigen INTERFACE)
 target_link_libraries(uav_eigen INTERFACE Eigen3::Eigen)
 target_compile_definitions(uav_eigen INTERFACE EIGEN_DONT_VECTORIZE EIGEN_MPL2_ONLY)
 
+# -fno-tree-slp-vectorize: GCC 12.2 (Debian 12) at -O2 vectorises two adjacent
+# double -> float -> double round trips, e.g. Vec3(double(float(x)),
+# double(float(y)), ...), and drops the rounding of both lanes (it keeps it
+# for a third, scalar lane). The planner stores positions as float and
+# re-checks every limit on the rounded point, so that would accept a segment
+# that is short by the rounding. planner_float_rounding_test guards it.
 function(uav_common_flags target)
-  target_compile_options(${target} PRIVATE ${UAV_WARNINGS} -ffp-contract=off)
+  target_compile_options(${target} PRIVATE ${UAV_WARNINGS} -ffp-contract=off
+    $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
   if(UAV_SANITIZE)
     # vptr checks need RTTI, which flight libraries do not have.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)

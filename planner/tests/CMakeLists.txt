@@ -10,6 +10,10 @@ uav_add_gtest(NAME planner_world_test SOURCES world_test.cpp LIBS planner LABELS
 uav_add_gtest(NAME planner_clearance_test SOURCES clearance_test.cpp LIBS planner LABELS unit)
 # Route checker against the seed's published climb angles and hand-built violations.
 uav_add_gtest(NAME planner_checker_test SOURCES checker_test.cpp LIBS planner LABELS unit)
+# The search's units against independent oracles (turn bound vs random
+# polylines and a brute-force scan, terrain bounds vs dense sampling, label
+# store vs std containers, lattice bins and turn fan).
+uav_add_gtest(NAME planner_search_units_test SOURCES search_units_test.cpp LIBS planner LABELS unit)
 # Planner behaviour: statuses, determinism, time slicing, replanning, world updates.
 uav_add_gtest(NAME planner_plan_test SOURCES plan_test.cpp LIBS planner LABELS unit)
 # Zero heap in plan and replan, with negative controls in the same binary.
@@ -25,7 +29,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   uav_add_gtest(NAME planner_cli_test SOURCES cli_test.cpp LIBS planner uav_cli_runner LABELS unit)
   add_dependencies(planner_cli_test uav-plan)
 endif()
-foreach(t planner_math_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
+foreach(t planner_search_units_test planner_math_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
           planner_plan_test planner_alloc_test planner_sweep_test)
   target_include_directories(${t} PRIVATE ${PLANNER_TEST_SUPPORT})
 endforeach()

@@ -93,3 +93,24 @@ TEST(DetMath, TrigMatchesLibm) {
   EXPECT_NEAR(det::sin(1000.0), std::sin(1000.0), 1e-12);
   EXPECT_NEAR(det::cos(123456.0), std::cos(123456.0), 1e-10);
 }
+
+TEST(DetMath, Atan2MatchesLibm) {
+  planner::Xoshiro128pp rng(13);
+  double worst_ulp = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double y = -1e3 + 2e3 * rng.uniform();
+    const double x = -1e3 + 2e3 * rng.uniform();
+    worst_ulp = std::fmax(worst_ulp, ulp_error(det::atan2(y, x), std::atan2(y, x)));
+  }
+  EXPECT_LE(worst_ulp, 4.0);
+  // Quadrants, axes and special values as libm defines them.
+  for (const auto& [y, x] : {std::pair{0.0, 1.0}, std::pair{1.0, 0.0}, std::pair{0.0, -1.0}, std::pair{-1.0, 0.0},
+                             std::pair{1.0, 1.0}, std::pair{-1.0, -1.0}, std::pair{1e-300, 1.0},
+                             std::pair{1.0, 1e-300}}) {
+    EXPECT_NEAR(det::atan2(y, x), std::atan2(y, x), 1e-15) << y << " " << x;
+  }
+  EXPECT_EQ(det::atan2(0.0, 0.0), 0.0);
+  EXPECT_NEAR(det::atan2(INFINITY, 1.0), det::kPi / 2.0, 1e-15);
+  EXPECT_NEAR(det::atan2(1.0, -INFINITY), det::kPi, 1e-15);
+  EXPECT_TRUE(std::isnan(det::atan2(std::nan(""), 1.0)));
+}

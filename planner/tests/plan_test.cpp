@@ -20,7 +20,7 @@ using ptest::uav2_limits;
 namespace {
 
 bool same_work(const WorkCounters& a, const WorkCounters& b) {
-  return a.attempts == b.attempts && a.labels_pushed == b.labels_pushed && a.labels_improved == b.labels_improved &&
+  return a.attempts == b.attempts && a.improvements == b.improvements && a.labels_pushed == b.labels_pushed && a.labels_improved == b.labels_improved &&
          a.labels_expanded == b.labels_expanded && a.labels_blocked == b.labels_blocked &&
          a.labels_evicted == b.labels_evicted && a.goal_links_tried == b.goal_links_tried &&
          a.goal_links_found == b.goal_links_found && a.segments_certified == b.segments_certified &&
@@ -45,7 +45,11 @@ TEST(Plan, SeedScenarioBothUavs) {
     EXPECT_TRUE(r.refined);
     EXPECT_GE(r.route.cost_m, ptest::kLowerBoundM);
     EXPECT_LE(r.route.cost_m, ptest::kBestKnownM * 1.01);
-    EXPECT_EQ(r.work.attempts, 1U);
+    EXPECT_EQ(r.last_search, SearchOutcome::kFound);  // the first lattice holds a route
+    // The first plan is cheap here, so at least one improvement round ran.
+    EXPECT_GE(r.work.improvements, 1U);
+    EXPECT_LE(r.work.improvements, PlannerConfig{}.improve_rounds);
+    EXPECT_EQ(r.work.attempts, 1U + r.work.improvements);
     EXPECT_GT(r.work.labels_expanded, 0U);
     EXPECT_GT(r.work.goal_links_found, 0U);
     EXPECT_GT(r.work.segments_certified, 0U);
@@ -242,11 +246,12 @@ TEST(Plan, CapacityExhausted) {
 TEST(Plan, WorkBudgetExhausted) {
   const auto w = seed_world();
   auto p = ptest::make_planner();
-  ASSERT_EQ(p->reset(w, config(2)), PlanStatus::kNotStarted);
+  PlannerConfig c = config(2);
+  c.improve_rounds = 0;
+  ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
   const auto full = p->plan(seed_query(), uav1_limits());
   ASSERT_EQ(full.status, PlanStatus::kOk);
   // Runs out during the search: no route.
-  PlannerConfig c = config(2);
   c.work_budget_ops = 1000;
   ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
   const auto& early = p->plan(seed_query(), uav1_limits());
@@ -263,6 +268,39 @@ TEST(Plan, WorkBudgetExhausted) {
   EXPECT_FALSE(late.refined);
   EXPECT_TRUE(checked_route(w, late, uav1_limits(), seed_query()));
   EXPECT_GE(late.route.cost_m, full.route.cost_m);
+  // Runs out during an improvement round: the refined route of the first
+  // round stands, and the plan is ok (improvement is optional).
+  c.improve_rounds = 2;
+  c.improve_budget_ops = 1000000;
+  c.work_budget_ops = full.work.ops + 500;
+  ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
+  const auto& improving = p->plan(seed_query(), uav1_limits());
+  EXPECT_EQ(improving.status, PlanStatus::kOk);
+  EXPECT_TRUE(improving.refined);
+  EXPECT_TRUE(ptest::same_route(improving.route, full.route));
+  EXPECT_EQ(improving.work.improvements, 1U);
+}
+
+TEST(Plan, ImprovementRoundsOnlyShortenAndStayInTheirBudget) {
+  const auto w = seed_world();
+  auto p = ptest::make_planner();
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    PlannerConfig c = config(seed);
+    c.improve_rounds = 0;
+    ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
+    const auto one = p->plan(seed_query(), uav2_limits());
+    ASSERT_EQ(one.status, PlanStatus::kOk);
+    c.improve_rounds = 3;
+    c.improve_budget_ops = 60000;
+    ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);
+    const auto& more = p->plan(seed_query(), uav2_limits());
+    ASSERT_EQ(more.status, PlanStatus::kOk);
+    EXPECT_TRUE(checked_route(w, more, uav2_limits(), seed_query()));
+    EXPECT_LE(more.route.cost_m, one.route.cost_m) << seed;
+    EXPECT_LE(more.work.improvements, 3U);
+    // A round starts only below the budget; each round is one more search.
+    EXPECT_EQ(more.work.attempts, 1U + more.work.improvements);
+  }
 }
 
 TEST(Plan, InvalidInputsAreNamed) {

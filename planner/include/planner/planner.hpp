@@ -421,6 +421,7 @@ class Planner {
       return false;
     }
     ++improve_done_;
+    ++work_.improvements;
     improving_ = true;
     finer_ = 0;
     greedier_ = 0;

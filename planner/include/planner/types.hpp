@@ -40,7 +40,8 @@ enum class SearchOutcome : std::uint8_t {
 
 // Deterministic work counters of one plan() (or begin()+step()s).
 struct WorkCounters {
-  std::uint32_t attempts = 0;            // search attempts (lattices) this plan used
+  std::uint32_t attempts = 0;            // searches this plan ran (policy attempts and improvement rounds)
+  std::uint32_t improvements = 0;        // of those, improvement rounds (planner.hpp)
   std::uint32_t labels_pushed = 0;       // labels created (lattice_search.hpp)
   std::uint32_t labels_improved = 0;     // open labels replaced by a cheaper one in their bin
   std::uint32_t labels_expanded = 0;     // labels popped, certified and expanded
