@@ -65,9 +65,13 @@ void work_json(uavexport::JsonWriter& w, const planner::WorkCounters& c) {
   w.key("labels_expanded").unsigned_integer(c.labels_expanded);
   w.key("labels_blocked").unsigned_integer(c.labels_blocked);
   w.key("labels_evicted").unsigned_integer(c.labels_evicted);
+  w.key("labels_pruned").unsigned_integer(c.labels_pruned);
+  w.key("labels_collected").unsigned_integer(c.labels_collected);
   w.key("goal_links_tried").unsigned_integer(c.goal_links_tried);
   w.key("goal_links_found").unsigned_integer(c.goal_links_found);
   w.key("segments_certified").unsigned_integer(c.segments_certified);
+  w.key("segments_bounded").unsigned_integer(c.segments_bounded);
+  w.key("improvements").unsigned_integer(c.improvements);
   w.key("terrain_evals").unsigned_integer(c.terrain_evals);
   w.key("bound_evals").unsigned_integer(c.bound_evals);
   w.key("refine_candidates").unsigned_integer(c.refine_candidates);

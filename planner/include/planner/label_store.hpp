@@ -12,8 +12,8 @@
 // to arriving at the goal's altitude at the goal, deepest first, instead of
 // widening every climb at once.
 //
-// Memory: MaxLabels x (36 B label + 2 B heap + 2 B free list) plus a hash of
-// 16-bit slots at most 2/3 full. Cost: find/insert/erase O(1) expected
+// Memory: MaxLabels x (36 B label + 2 B heap + 2 B free list + 1 bit mark)
+// plus a hash of 16-bit slots at most 2/3 full. Cost: find/insert/erase O(1) expected
 // (linear probing, backward-shift deletion, every probe loop bounded by the
 // table size); push/pop/decrease O(log n) (sifts bounded at 32 levels);
 // evict_quarter and reweight O(open labels).
@@ -82,6 +82,7 @@ class LabelStore {
     free_[free_count_++] = i;
   }
   [[nodiscard]] std::size_t slots_used() const noexcept { return used_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return cap_; }
   [[nodiscard]] std::size_t in_use() const noexcept { return used_ - free_count_; }
 
   // ---- index by bin key
@@ -181,6 +182,40 @@ class LabelStore {
       l.f = static_cast<float>(static_cast<double>(l.g) + w_new * h);
     }
     heapify();
+  }
+
+  // Frees the closed labels no open label descends from (dead branches of
+  // the search tree): they are no one's parent any more, so only their bins'
+  // memory of having been expanded is lost (a later push there opens the bin
+  // again). The root (the start) and the goal's ancestry are kept. Returns the
+  // number freed. Cost O(slots + open labels x depth), parent walks bounded by
+  // the capacity.
+  std::size_t collect(std::uint16_t root) noexcept {
+    for (auto& m : mark_) {
+      m = 0;
+    }
+    auto mark = [&](std::uint16_t i) { mark_[i >> 3U] = static_cast<std::uint8_t>(mark_[i >> 3U] | (1U << (i & 7U))); };
+    auto marked = [&](std::uint16_t i) { return (mark_[i >> 3U] & (1U << (i & 7U))) != 0U; };
+    if (root != kNone && root < MaxLabels) {
+      mark(root);
+    }
+    for (std::size_t k = 0; k < heap_size_; ++k) {
+      std::uint16_t c = labels_[heap_[k]].parent;
+      for (std::size_t guard = 0; guard < MaxLabels && c != kNone && c < MaxLabels && !marked(c); ++guard) {
+        mark(c);
+        c = labels_[c].parent;
+      }
+    }
+    std::size_t freed = 0;
+    for (std::size_t i = 0; i < used_; ++i) {
+      const auto idx = static_cast<std::uint16_t>(i);
+      if (labels_[idx].state == kClosed && !marked(idx)) {
+        erase(labels_[idx].key);
+        release(idx);
+        ++freed;
+      }
+    }
+    return freed;
   }
 
   // Evicts the open labels (never the goal) in the top f bins until about a
@@ -322,6 +357,7 @@ class LabelStore {
   std::array<std::uint16_t, kHashSize> hash_{};
   std::array<std::uint16_t, MaxLabels + 1> heap_{};
   std::array<std::uint16_t, MaxLabels> free_{};
+  std::array<std::uint8_t, (MaxLabels + 8) / 8> mark_{};  // collect()'s marks
 };
 
 }  // namespace planner

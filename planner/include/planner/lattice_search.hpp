@@ -145,6 +145,9 @@ class LatticeSearch {
       return outcome_;
     }
     SearchLabel& l = store_[i];
+    if (!(l.f < prune_f_)) {
+      prune_f_ = 3.0e38F;  // the frontier has reached the last cut: pushes there are needed again
+    }
     if (i != start_index_) {
       const Vec3 a = pos(l.parent);
       const Vec3 b = pos(i);
@@ -272,18 +275,34 @@ class LatticeSearch {
 
   // Makes room by evicting the worst open labels (label_store.hpp); later
   // pushes at or above the cut would only be dropped again, so they are
-  // refused at once. Returns false when nothing is evictable.
+  // refused at once. Returns false when nothing can be freed.
   bool evict(const RouteRules<WorldT>& rules) noexcept {
+    // A deep search (few open labels, most slots closed) first frees its dead
+    // branches (closed labels no open label descends from; every open label
+    // and its ancestry stay); a wide one drops its worst open labels.
+    if (store_.open_count() < store_.capacity() / 4 && collect(rules) >= store_.capacity() / 16) {
+      return true;
+    }
     float cut_f = 0.0F;
     const std::size_t n = store_.evict_quarter(cut_f);
     rules.work().ops += store_.open_count() + Store::hash_size() / 64;
-    if (n == 0) {
-      return false;
+    if (n > 0) {
+      rules.work().labels_evicted += static_cast<std::uint32_t>(n);
+      evicted_any_ = true;
+      prune_f_ = cut_f < prune_f_ ? cut_f : prune_f_;
+      return true;
     }
-    rules.work().labels_evicted += static_cast<std::uint32_t>(n);
-    evicted_any_ = true;
-    prune_f_ = cut_f < prune_f_ ? cut_f : prune_f_;
-    return true;
+    return collect(rules) > 0;
+  }
+
+  std::size_t collect(const RouteRules<WorldT>& rules) noexcept {
+    const std::size_t dead = store_.collect(start_index_);
+    rules.work().ops += store_.slots_used() + store_.open_count() * 4;
+    rules.work().labels_collected += static_cast<std::uint32_t>(dead);
+    if (dead > 0) {
+      evicted_any_ = true;  // the lattice is no longer explored whole
+    }
+    return dead;
   }
 
   // ------------------------------------------------------------ pushes

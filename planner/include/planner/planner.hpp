@@ -347,6 +347,9 @@ class Planner {
     // is a climb-limited one reversed). A route and its reverse keep the same
     // limits, except the start heading, which a backward search keeps as an
     // arrival constraint.
+    // With a start heading every search goes forward: a backward search must
+    // then arrive along the heading exactly, which costs far more than it
+    // gains (measured on the family).
     const bool two_way = config_.reverse_search && steep && (config_.reverse_search_with_heading || !query_.has_start_heading);
     const bool backward_first = d.z() < 0.0;
     const bool other = (attempt_ + (improving_ ? 1U : 0U)) % 2U != 0U;

@@ -48,6 +48,7 @@ struct WorkCounters {
   std::uint32_t labels_blocked = 0;      // labels popped whose segment failed its clearance
   std::uint32_t labels_evicted = 0;      // open labels dropped to make room (capacity)
   std::uint32_t labels_pruned = 0;       // pushes refused at or above the last eviction's f
+  std::uint32_t labels_collected = 0;    // closed labels freed as dead branches (label_store.hpp)
   std::uint32_t goal_links_tried = 0;    // direct segments to the goal certified
   std::uint32_t goal_links_found = 0;    // of those, clear and cheaper than the best so far
   std::uint32_t segments_certified = 0;  // clearance certifications (search and refinement)
