@@ -9,14 +9,28 @@
 //                           with the clearance cache, refinement
 //   ReplanStart/300         roadmap kept; a new start (in flight: position + heading)
 //   RouteCheck              the independent checker on a refined route
+//   Family/fNNN/S           one plan of family scenario fNNN (scenarios/family) with
+//                           seed S, for S = 1..10 (--family-seeds N changes it); after
+//                           the run, the median, p95, p99 and max over all family
+//                           cases are printed ("family plan time"). Registered only when
+//                           the scenario directory is found (UAV_SOURCE_DIR or the
+//                           working directory).
 // Counters: ops (work units), cost_m, bytes = sizeof(planner) (static memory).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "planner/config.hpp"
+#include "uavcfg/scenario_loader.hpp"
 
 namespace {
 
@@ -169,6 +183,106 @@ void BM_RouteCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_RouteCheck)->Unit(benchmark::kMicrosecond);
 
+// ---- the family ----------------------------------------------------------------
+std::vector<std::unique_ptr<uavcfg::Scenario>> g_family;
+
+void family_case(benchmark::State& state, const uavcfg::Scenario* s, std::uint64_t seed) {
+  PlannerConfig c = s->config;
+  c.seed = seed;
+  std::uint64_t ops = 0;
+  int status = 0;
+  for (auto _ : state) {
+    (void)g_planner.reset(s->world, c);
+    const auto& r = g_planner.plan(s->query, s->limits);
+    ops = r.work.ops;
+    status = static_cast<int>(r.status);
+    benchmark::ClobberMemory();
+  }
+  state.counters["ops"] = static_cast<double>(ops);
+  state.counters["status"] = status;
+}
+
+std::string family_dir() {
+  const char* src = std::getenv("UAV_SOURCE_DIR");
+  for (const std::string& base : {std::string(src != nullptr ? src : ""), std::string(".")}) {
+    if (!base.empty() && std::filesystem::is_directory(base + "/scenarios/family")) {
+      return base + "/scenarios/family";
+    }
+  }
+  return "";
+}
+
+void register_family(int seeds) {
+  const std::string dir = family_dir();
+  if (dir.empty()) {
+    return;
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".toml") {
+      files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) {
+    g_family.push_back(std::make_unique<uavcfg::Scenario>(uavcfg::load_scenario(f)));
+    const uavcfg::Scenario* s = g_family.back().get();
+    const std::string name = std::filesystem::path(f).stem().string();
+    for (int seed = 1; seed <= seeds; ++seed) {
+      benchmark::RegisterBenchmark(("Family/" + name + "/" + std::to_string(seed)).c_str(), family_case, s,
+                                   static_cast<std::uint64_t>(seed))
+          ->Iterations(3)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+}
+
+// Console output as usual, plus the distribution over the family cases.
+class FamilyReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_name.str().rfind("Family/", 0) == 0 && r.iterations > 0 && !r.error_occurred) {
+        times_us_.push_back(r.GetAdjustedRealTime());
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    if (times_us_.empty()) {
+      return;
+    }
+    std::sort(times_us_.begin(), times_us_.end());
+    auto q = [&](double p) {
+      const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(times_us_.size())));
+      return times_us_[std::min(times_us_.size() - 1, k == 0 ? 0 : k - 1)];
+    };
+    std::printf("family plan time over %zu runs [us]: median %.1f  p95 %.1f  p99 %.1f  max %.1f\n", times_us_.size(),
+                q(0.5), q(0.95), q(0.99), q(1.0));
+  }
+
+ private:
+  std::vector<double> times_us_;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  int seeds = 10;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--family-seeds=", 15) == 0) {
+      seeds = std::atoi(argv[i] + 15);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  register_family(seeds);
+  FamilyReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -25,6 +25,9 @@ uav_add_gtest(NAME planner_sweep_test SOURCES sweep_test.cpp LIBS planner LABELS
 if(NOT CMAKE_CROSSCOMPILING)
   # Scenario loader (tools/config) and the limits adapter (firmware header).
   uav_add_gtest(NAME planner_scenario_test SOURCES scenario_test.cpp LIBS uav_tools_common LABELS unit)
+  # The whole scenario family (seed 1) against the reference solver's table.
+  uav_add_gtest(NAME planner_family_test SOURCES family_test.cpp LIBS uav_tools_common LABELS unit TIMEOUT 600)
+  target_include_directories(planner_family_test PRIVATE ${PLANNER_TEST_SUPPORT})
   # uav-plan plan / sweep end to end (spawns <build>/bin/uav-plan).
   uav_add_gtest(NAME planner_cli_test SOURCES cli_test.cpp LIBS planner uav_cli_runner LABELS unit)
   add_dependencies(planner_cli_test uav-plan)
