@@ -124,8 +124,8 @@ struct PlannerConfig {
   // Improvement rounds (planner.hpp): after a refined route, while the plan
   // has used less than improve_budget_ops, up to improve_rounds more
   // searches on other seeded lattices; the shortest refined route is kept.
-  std::uint8_t improve_rounds = 2;
-  std::uint64_t improve_budget_ops = 40000;
+  std::uint8_t improve_rounds = 3;
+  std::uint64_t improve_budget_ops = 60000;
   // Added to the world's clearance and no-fly zones for everything the planner
   // certifies, so that an independent checker can certify the route too.
   double clearance_margin_m = 0.1;
