@@ -96,7 +96,7 @@ struct PlannerConfig {
   double bin_xy_lmin = 0.5;
   double bin_z_m = 50.0;
   std::uint8_t heading_bins = 24;
-  std::uint8_t turn_steps = 3;
+  std::uint8_t turn_steps = 2;
   std::uint8_t start_fan = 24;
   // Altitudes tried at each segment's end (kAlt* bits of lattice_search.hpp:
   // 1 steepest climb, 2 steepest dive, 4 level, 8 the line to the goal's
@@ -124,8 +124,8 @@ struct PlannerConfig {
   // Improvement rounds (planner.hpp): after a refined route, while the plan
   // has used less than improve_budget_ops, up to improve_rounds more
   // searches on other seeded lattices; the shortest refined route is kept.
-  std::uint8_t improve_rounds = 3;
-  std::uint64_t improve_budget_ops = 60000;
+  std::uint8_t improve_rounds = 4;
+  std::uint64_t improve_budget_ops = 80000;
   // Added to the world's clearance and no-fly zones for everything the planner
   // certifies, so that an independent checker can certify the route too.
   double clearance_margin_m = 0.1;
