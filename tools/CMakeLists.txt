@@ -30,6 +30,9 @@ if(UAV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()
 
+# Offline reference solver (uav-ref).
+add_subdirectory(reference)
+
 # Native bus DBC/Markdown generator (owned by hal; does not use uav_tools_common).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gen_dbc/CMakeLists.txt)
   add_subdirectory(gen_dbc)
