@@ -35,6 +35,7 @@ void write_result(uavexport::JsonWriter& w, const Problem& pb, const SolveResult
   w.key("lower_bound_turn_m").number(r.lower_bound.turn_m, 3);
   w.key("infeasible_proven").boolean(r.lower_bound.infeasible);
   w.key("gap").number(relative_gap(r), 6);
+  w.key("proven_optimal").boolean(r.status == "route" && r.proven_optimal);
   w.key("waypoints").begin_array();
   for (const Vec3d& p : r.route) {
     w.begin_array(true).number(p.x()).number(p.y()).number(p.z()).end_array();
@@ -78,7 +79,8 @@ std::string result_text(const Problem& pb, const SolveResult& r, Effort effort) 
      << "; climb bound " << fixed(r.lower_bound.climb_m, 2) << " m)\n";
   const double gap = relative_gap(r);
   if (std::isfinite(gap)) {
-    os << "gap:          " << fixed(100.0 * gap, 2) << " % above the lower bound\n";
+    os << "gap:          " << fixed(100.0 * gap, 2) << " % above the lower bound"
+       << (r.proven_optimal ? " (optimal: the route meets the bound)" : "") << "\n";
   }
   if (r.status == "route") {
     os << "waypoints:    " << r.route.size() << " (checker: ok, min clearance " << fixed(r.min_clearance_m, 2)

@@ -304,13 +304,42 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
   plan.refine.margins.clearance_m *= shrink;
 
   GeoCounters work;
-  std::vector<Candidate> pool;
+  const bool use_polish = plan.polish && shrink > 0.05;
+  PolishParams pp;
+  pp.margins.clearance_m *= shrink;
+  pp.sample_gap_m *= shrink;
+  pp.accept_margins = final_margins;
+  // Refinement then interior-point polish of one candidate.
+  auto refine_one = [&](const Polyline& route, std::uint64_t seed) {
+    RefineParams rp = plan.refine;
+    rp.seed = seed;
+    RefineStats st;
+    Polyline r = refine_route(pb, route, rp, st, work);
+    res.refine_moves += st.moves;
+    if (use_polish) {
+      PolishStats ps;
+      r = polish_route(pb, r, pp, ps, work);
+      res.polish_steps += ps.newton_steps;
+    }
+    ++res.refined;
+    return Candidate{r, route_length(r)};
+  };
+  // A route at the lower bound is optimal: nothing more to search for. The
+  // tolerance covers the safety margins (an angle margin of 2e-7 rad costs up
+  // to ~1e-6 of the length at the climb limit).
+  const double lb = res.lower_bound.value_m;
+  auto at_bound = [&](double c) { return c <= lb * (1.0 + 1e-5); };
+
+  std::vector<Candidate> pool;     // raw search candidates
+  std::vector<Candidate> refined;  // refined (and polished) routes
   const Polyline direct{pb.start, pb.goal};
-  if (route_ok(pb, direct, final_margins, work)) {
-    pool.push_back({direct, route_length(direct)});
-  }
   bool all_exhausted = true;
-  if (pool.empty()) {
+  if (route_ok(pb, direct, final_margins, work)) {
+    refined.push_back({direct, route_length(direct)});  // the straight line: nothing is shorter
+    res.proven_optimal = true;
+    all_exhausted = false;
+  } else {
+    bool early_tried = false;
     for (SearchParams sp : plan.searches) {
       if (out_of_time()) {
         res.time_limit_hit = true;
@@ -321,6 +350,9 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
       for (const Candidate& c : pool) {
         sp.upper_bound_m = std::min(sp.upper_bound_m, c.cost_m);
       }
+      for (const Candidate& c : refined) {
+        sp.upper_bound_m = std::min(sp.upper_bound_m, c.cost_m);
+      }
       const SearchResult sr = hybrid_astar(pb, sp, work);
       res.expansions += sr.expansions;
       res.pushes += sr.pushes;
@@ -328,65 +360,60 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
       res.candidates += sr.candidates.size();
       all_exhausted = all_exhausted && sr.exhausted;
       pool.insert(pool.end(), sr.candidates.begin(), sr.candidates.end());
+      // After the first search with a route: refine its best at once; if that
+      // meets the lower bound it is optimal and the other searches are skipped.
+      if (!early_tried && !sr.candidates.empty()) {
+        early_tried = true;
+        refined.push_back(refine_one(sr.candidates.front().route, 1000003ULL));
+        if (at_bound(refined.back().cost_m)) {
+          res.proven_optimal = true;
+          break;
+        }
+      }
     }
-  } else {
-    all_exhausted = false;
   }
-  if (pool.empty()) {
+  if (pool.empty() && refined.empty()) {
     res.search_exhausted = all_exhausted;
     res.reason = all_exhausted ? "no route found: every search exhausted its discretised space"
                                : "no route found within the effort's budgets";
     res.terrain_evals = work.terrain_evals;
     return finish();
   }
-  std::stable_sort(pool.begin(), pool.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.cost_m < b.cost_m; });
-  res.search_best_m = pool.front().cost_m;
+  auto by_cost = [](const Candidate& a, const Candidate& b) { return a.cost_m < b.cost_m; };
+  std::stable_sort(pool.begin(), pool.end(), by_cost);
+  res.search_best_m = pool.empty() ? refined.front().cost_m : pool.front().cost_m;
 
   // Distinct candidates: no two closer than a quarter of l_min on average.
   std::vector<const Candidate*> chosen;
-  const double distinct_m = 0.25 * pb.limits.min_segment_m;
-  for (const Candidate& c : pool) {
-    if (chosen.size() >= plan.refine_candidates) {
-      break;
+  if (!res.proven_optimal) {
+    const double distinct_m = 0.25 * pb.limits.min_segment_m;
+    for (const Candidate& c : pool) {
+      if (chosen.size() >= plan.refine_candidates) {
+        break;
+      }
+      bool near = false;
+      for (const Candidate* o : chosen) {
+        near = near || route_distance(c.route, o->route) < distinct_m;
+      }
+      if (!near) {
+        chosen.push_back(&c);
+      }
     }
-    bool near = false;
-    for (const Candidate* o : chosen) {
-      near = near || route_distance(c.route, o->route) < distinct_m;
-    }
-    if (!near) {
-      chosen.push_back(&c);
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      if (out_of_time()) {
+        res.time_limit_hit = true;
+        break;
+      }
+      refined.push_back(refine_one(chosen[i]->route, 1000003ULL * (i + 2)));
+      if (at_bound(refined.back().cost_m)) {
+        res.proven_optimal = true;
+        break;
+      }
     }
   }
-
-  const bool use_polish = plan.polish && shrink > 0.05;
-  PolishParams pp;
-  pp.margins.clearance_m *= shrink;
-  pp.sample_gap_m *= shrink;
-  pp.accept_margins = final_margins;
-  std::vector<Candidate> refined;
-  for (std::size_t i = 0; i < chosen.size(); ++i) {
-    if (out_of_time()) {
-      res.time_limit_hit = true;
-      break;
-    }
-    RefineParams rp = plan.refine;
-    rp.seed = 1000003ULL * (i + 1);
-    RefineStats st;
-    Polyline r = refine_route(pb, chosen[i]->route, rp, st, work);
-    res.refine_moves += st.moves;
-    if (use_polish) {
-      PolishStats ps;
-      r = polish_route(pb, r, pp, ps, work);
-      res.polish_steps += ps.newton_steps;
-    }
-    ++res.refined;
-    refined.push_back({r, route_length(r)});
-  }
-  auto by_cost = [](const Candidate& a, const Candidate& b) { return a.cost_m < b.cost_m; };
   std::stable_sort(refined.begin(), refined.end(), by_cost);
   // Iterated local search on the best few.
-  if (use_polish) {
+  if (use_polish && !res.proven_optimal) {
     Margins m_ils = final_margins;
     m_ils.clearance_m = 0.05 * shrink;  // between the acceptance test and the polish
     const std::size_t n_ils = std::min(plan.ils_candidates, refined.size());
@@ -397,7 +424,7 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
     std::stable_sort(refined.begin(), refined.end(), by_cost);
   }
   // Polish the best with finer steps.
-  if (!refined.empty() && !out_of_time()) {
+  if (!refined.empty() && refined.front().route.size() > 2 && !out_of_time()) {
     RefineParams rp = plan.refine;
     rp.initial_step_factor = 0.05;
     rp.min_step_m = plan.polish_min_step_m;
@@ -415,6 +442,9 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
   // Raw candidates are the fallback if every refined route were refused.
   for (const Candidate* c : chosen) {
     refined.push_back(*c);
+  }
+  if (!pool.empty()) {
+    refined.push_back(pool.front());
   }
   for (const Candidate& c : refined) {
     const ProjectCheck pc = project_check(pb, c.route);

@@ -62,6 +62,7 @@ struct SolveResult {
   std::uint64_t refine_moves = 0;
   std::uint64_t polish_steps = 0;  // Newton steps of the interior-point polish
   std::uint64_t terrain_evals = 0;
+  bool proven_optimal = false;    // cost within 1e-5 of the lower bound (the safety margins), or the straight line
   bool search_exhausted = false;  // every search ran out of open states (the discretised space is exhausted)
   bool time_limit_hit = false;
   double time_s = 0.0;
