@@ -291,7 +291,7 @@ SolveResult solve(const Problem& pb, const SolveOptions& opt) {
     return finish();
   }
   if (res.lower_bound.infeasible) {
-    res.reason = "no route exists: even the relaxation (no turn or segment limits) has no path";
+    res.reason = "no route exists, proven: " + res.lower_bound.method.substr(res.lower_bound.method.find(':') + 2);
     return finish();
   }
   // Margins inside the limits, never more than the endpoints themselves have.

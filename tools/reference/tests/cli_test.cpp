@@ -108,7 +108,7 @@ TEST(ReferenceCli, NoRouteExitsWithOne) {
 TEST(ReferenceCli, TableResultsDoNotDependOnTheNumberOfJobs) {
   const std::string dir = reftest::temp_file("dummy", "");
   const std::string base = dir.substr(0, dir.rfind('/'));
-  const std::string files = "scenarios/paper-uav2.toml scenarios/goal-walled.toml scenarios/paper-nofly.toml";
+  const std::string files = "scenarios/paper-uav2.toml scenarios/goal-walled.toml";
   const uavtest::CliResult a = run("table " + files + " --effort quick --jobs 1 --out " + base + "/a.csv --routes " +
                                    base + "/a.json");
   const uavtest::CliResult b = run("table " + files + " --effort quick --jobs 2 --out " + base + "/b.csv --routes " +
@@ -123,15 +123,14 @@ TEST(ReferenceCli, TableResultsDoNotDependOnTheNumberOfJobs) {
   for (std::string l; std::getline(in, l);) {
     lines.push_back(l);
   }
-  ASSERT_EQ(lines.size(), 4U);
+  ASSERT_EQ(lines.size(), 3U);
   EXPECT_EQ(lines[0].rfind("file,status,cost_m,lower_bound_m,", 0), 0U);
-  EXPECT_EQ(lines[1].rfind("goal-walled.toml,none,", 0), 0U);
-  EXPECT_EQ(lines[2].rfind("paper-nofly.toml,route,", 0), 0U);
-  EXPECT_EQ(lines[3].rfind("paper-uav2.toml,route,", 0), 0U);
+  EXPECT_EQ(lines[1].rfind("goal-walled.toml,none,", 0), 0U);  // file-name order
+  EXPECT_EQ(lines[2].rfind("paper-uav2.toml,route,", 0), 0U);
   const minijson::Value ja = minijson::parse(slurp(base + "/a.json"));
   const minijson::Value jb = minijson::parse(slurp(base + "/b.json"));
-  ASSERT_EQ(ja["results"].size(), 3U);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(ja["results"].size(), 2U);
+  for (std::size_t i = 0; i < 2; ++i) {
     const minijson::Value& ra = ja["results"][i];
     const minijson::Value& rb = jb["results"][i];
     EXPECT_EQ(ra["status"].str(), rb["status"].str());

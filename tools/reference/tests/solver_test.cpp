@@ -104,8 +104,11 @@ TEST(ReferenceSolver, ClimbLimitedFlatWorldComesCloseToTheClimbBound) {
 }
 
 TEST(ReferenceSolver, ResultsAreDeterministic) {
-  const SolveResult a = solve_file("scenarios/paper-nofly.toml", Effort::kQuick);
-  const SolveResult b = solve_file("scenarios/paper-nofly.toml", Effort::kQuick);
+  // Search, refinement and polish all contribute (the climb-limited world needs a detour).
+  const std::string f = reftest::temp_file(
+      "climb2.toml", reftest::scenario_text("[1000, 1000, 200]", "[5000, 5000, 1800]", 12.0, 45.0, 800.0));
+  const SolveResult a = solve_file(f, Effort::kQuick);
+  const SolveResult b = solve_file(f, Effort::kQuick);
   ASSERT_EQ(a.status, "route");
   ASSERT_EQ(a.route.size(), b.route.size());
   for (std::size_t i = 0; i < a.route.size(); ++i) {
