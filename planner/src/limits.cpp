@@ -1,6 +1,7 @@
 #include "planner/limits.hpp"
 
 #include "planner/det_math.hpp"
+#include "planner/supported_ranges.hpp"
 #include "planner/world.hpp"
 
 namespace planner {
@@ -10,7 +11,7 @@ const char* to_string(LimitsStatus s) noexcept {
     case LimitsStatus::kOk: return "ok";
     case LimitsStatus::kInvalidClimb: return "invalid climb limit (theta_max must be in [0, 90) deg)";
     case LimitsStatus::kInvalidTurn: return "invalid turn limit (beta_max must be in [0, 180] deg)";
-    case LimitsStatus::kInvalidSegment: return "invalid minimum segment length (must be > 0)";
+    case LimitsStatus::kInvalidSegment: return "invalid minimum segment length (must be in [1, 1e5] m)";
     case LimitsStatus::kInvalidRange: return "invalid range (must be > 0)";
     case LimitsStatus::kInvalidBands: return "invalid altitude band table";
   }
@@ -38,7 +39,7 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
   if (!valid_beta(limits.beta_max_rad)) {
     return LimitsStatus::kInvalidTurn;
   }
-  if (!detail::finite(limits.min_segment_m) || limits.min_segment_m <= 0.0) {
+  if (!supported::in_range(limits.min_segment_m, supported::kMinSegmentM, supported::kMaxSegmentM)) {
     return LimitsStatus::kInvalidSegment;
   }
   if (!detail::finite(limits.range_m) || limits.range_m <= 0.0) {

@@ -33,3 +33,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_include_directories(planner_scenario_test PRIVATE ${PLANNER_TEST_SUPPORT})
   target_include_directories(planner_cli_test PRIVATE ${PLANNER_TEST_SUPPORT})
 endif()
+# Issue 12: inputs outside planner/supported_ranges.hpp are named statuses,
+# inputs inside them never overrun a capacity (D1, the connection grid).
+uav_add_gtest(NAME planner_robustness_test SOURCES robustness_test.cpp LIBS planner LABELS unit)
+target_include_directories(planner_robustness_test PRIVATE ${PLANNER_TEST_SUPPORT})

@@ -156,17 +156,18 @@ TEST(RouteChecker, ClearanceBetweenSamplesIsProvenNotAssumed) {
   // Exactly at the clearance over the summit: cannot be proven.
   check(w, route({{3000, 5000, 1100.0}, {7000, 5000, 1100.0}}), l, c);
   EXPECT_NE(c.violations & (kViolationClearance | kViolationClearanceUnproven), 0U);
-  // A needle peak (spread 2 m) between two 10 m samples: every sample has
-  // 398 m of clearance, the point between them is inside the needle. Found
-  // by the Lipschitz bound and subdivision, not by the samples.
+  // A needle peak (spread 10 m, the narrowest supported) between two 50 m
+  // samples: every sample has 398 m of clearance, the point between them is
+  // inside the needle. Found by the Lipschitz bound and subdivision, not by
+  // the samples.
   DefaultWorld needle;
   ASSERT_EQ(needle.set_box({0, 10000, 0, 10000, 0, 3000}), WorldStatus::kOk);
   ASSERT_EQ(needle.set_clearance(100.0), WorldStatus::kOk);
-  ASSERT_EQ(needle.add_peak({5000, 5000, 1000, 2}), WorldStatus::kOk);
-  for (int k = 0; k <= 400; ++k) {
-    ASSERT_GT(500.0 - needle.terrain_m(3005.0 + 10.0 * k, 5000.0), 398.0);
+  ASSERT_EQ(needle.add_peak({5000, 5000, 1000, 10}), WorldStatus::kOk);
+  for (int k = 0; k <= 80; ++k) {
+    ASSERT_GT(500.0 - needle.terrain_m(3025.0 + 50.0 * k, 5000.0), 398.0);
   }
-  check(needle, route({{3005, 5000, 500}, {7005, 5000, 500}}), l, c);
+  check(needle, route({{3025, 5000, 500}, {7025, 5000, 500}}), l, c);
   EXPECT_NE(c.violations & kViolationClearance, 0U);
   EXPECT_EQ(c.first_bad_segment, 0U);
 }

@@ -47,9 +47,9 @@ TEST(World, ClassifiesPoints) {
 
 TEST(World, CapacityAndValidation) {
   World<2, 1> w;
-  EXPECT_EQ(w.set_box({0, 0, 0, 1, 0, 1}), WorldStatus::kInvalidBox);
-  EXPECT_EQ(w.set_box({0, 1, 0, 1, 0, std::nan("")}), WorldStatus::kInvalidBox);
-  EXPECT_EQ(w.set_box({0, 1, 0, 1, 0, 1}), WorldStatus::kOk);
+  EXPECT_EQ(w.set_box({0, 0, 0, 10, 0, 10}), WorldStatus::kInvalidBox);
+  EXPECT_EQ(w.set_box({0, 10, 0, 10, 0, std::nan("")}), WorldStatus::kInvalidBox);
+  EXPECT_EQ(w.set_box({0, 10, 0, 10, 0, 10}), WorldStatus::kOk);  // the smallest supported box
   EXPECT_EQ(w.set_clearance(-1.0), WorldStatus::kInvalidClearance);
   EXPECT_EQ(w.add_peak({0, 0, 0, 10}), WorldStatus::kInvalidPeak);
   EXPECT_EQ(w.add_peak({0, 0, 10, -1}), WorldStatus::kInvalidPeak);

@@ -36,7 +36,7 @@ struct BandLimits {
 struct Limits {
   double theta_max_rad = 0.0;  // [0, pi/2)
   double beta_max_rad = 0.0;   // [0, pi]
-  double min_segment_m = 0.0;  // > 0
+  double min_segment_m = 0.0;  // [1, 1e5] m (planner/supported_ranges.hpp)
   double range_m = 0.0;        // > 0
   std::array<BandLimits, kMaxLimitBands> bands{};
   std::uint8_t band_count = 0;
@@ -48,7 +48,7 @@ enum class LimitsStatus : std::uint8_t {
   kOk = 0,
   kInvalidClimb,    // theta not finite or outside [0, pi/2)
   kInvalidTurn,     // beta not finite or outside [0, pi]
-  kInvalidSegment,  // min segment not finite or <= 0
+  kInvalidSegment,  // min segment outside [supported::kMinSegmentM, kMaxSegmentM] (or NaN)
   kInvalidRange,    // range not finite or <= 0
   kInvalidBands,    // band count over capacity, step <= 0, or a band's angles invalid
 };

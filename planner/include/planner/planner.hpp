@@ -86,6 +86,8 @@ class Planner {
   static constexpr std::uint8_t kEdgeBlocked = 2;
   static constexpr std::uint8_t kNoGoalLink = 0xFF;
   static constexpr std::size_t kGridMaxCells = 512;
+  static constexpr std::size_t kGridAxisCells = 8;  // cube root of kGridMaxCells
+  static_assert(kGridAxisCells * kGridAxisCells * kGridAxisCells <= kGridMaxCells, "grid axis cells");
 
   enum class Phase : std::uint8_t {
     kIdle,
@@ -448,6 +450,27 @@ class Planner {
       }
       cell *= 1.25;
     }
+    if (gx_ * gy_ * gz_ > kGridMaxCells) {
+      // The bounded coarsening above fails when the box is more than ~1e6
+      // connection radii across (a tiny radius from the configuration): size
+      // the cells directly from the longest extent, kGridAxisCells - 1 cells
+      // of it per axis (plus the partial one), which always fits.
+      const double ex = b.x_max_m - b.x_min_m;
+      const double ey = b.y_max_m - b.y_min_m;
+      const double ez = b.z_max_m - b.z_min_m;
+      const double longest = ex > ey ? (ex > ez ? ex : ez) : (ey > ez ? ey : ez);
+      cell = longest / static_cast<double>(kGridAxisCells - 1);
+      gx_ = cells_along(ex, cell);
+      gy_ = cells_along(ey, cell);
+      gz_ = cells_along(ez, cell);
+    }
+    if (!(gx_ * gy_ * gz_ <= kGridMaxCells)) {
+      // Unreachable for a validated box; never index past cell_start_.
+      gx_ = gy_ = gz_ = 1;
+      build_started_ = false;  // the next plan starts the build again
+      finish(PlanStatus::kCapacityExhausted);
+      return;
+    }
     cell_m_ = cell;
     const std::size_t ncells = gx_ * gy_ * gz_;
     for (std::size_t c = 0; c <= ncells; ++c) {
@@ -485,10 +508,12 @@ class Planner {
     phase_ = build_phase_ = Phase::kConnect;
   }
 
+  // Capped just above the grid's capacity, so that the product of three
+  // stays far from overflow on a 32-bit size_t (513^3 < 2^28).
   static std::size_t cells_along(double extent_m, double cell_m) noexcept {
     const double n = extent_m / cell_m;
-    if (!(n < 4096.0)) {
-      return 4096;
+    if (!(n < static_cast<double>(kGridMaxCells))) {
+      return kGridMaxCells + 1;
     }
     const auto c = static_cast<std::size_t>(n) + 1U;
     return c;

@@ -17,6 +17,7 @@
 #include <span>
 
 #include "planner/det_math.hpp"
+#include "planner/supported_ranges.hpp"
 #include "planner/vec3.hpp"
 
 namespace planner {
@@ -47,10 +48,11 @@ struct NoFlyZone {
 enum class WorldStatus : std::uint8_t {
   kOk = 0,
   kCapacityExhausted,  // more peaks / zones than the world's capacity
-  kInvalidBox,         // not finite, or empty in some axis
-  kInvalidClearance,   // negative or not finite
-  kInvalidPeak,        // not finite, height <= 0 or spread <= 0
-  kInvalidNoFly,       // not finite, radius <= 0 or top <= 0
+  // Each also when outside planner/supported_ranges.hpp:
+  kInvalidBox,         // not finite, empty or thinner than kMinBoxExtentM, or outside the coordinate span
+  kInvalidClearance,   // negative, not finite, or above kMaxClearanceM
+  kInvalidPeak,        // not finite, height <= 0 or above the limit, spread outside its range
+  kInvalidNoFly,       // not finite, radius or top outside its range
 };
 
 [[nodiscard]] const char* to_string(WorldStatus s) noexcept;
@@ -80,9 +82,15 @@ class World {
   static constexpr std::size_t kMaxNoFly = MaxNoFly;
 
   WorldStatus set_box(const Box& box) noexcept {
-    const bool ok = detail::finite(box.x_min_m) && detail::finite(box.x_max_m) && detail::finite(box.y_min_m) &&
-                    detail::finite(box.y_max_m) && detail::finite(box.z_min_m) && detail::finite(box.z_max_m) &&
-                    box.x_min_m < box.x_max_m && box.y_min_m < box.y_max_m && box.z_min_m < box.z_max_m;
+    namespace sr = supported;
+    const double h = sr::kMaxAbsHorizontalM;
+    const double e = sr::kMinBoxExtentM;
+    // The range checks also reject NaN; together with the extents they imply finiteness.
+    const bool ok = sr::in_range(box.x_min_m, -h, h) && sr::in_range(box.x_max_m, -h, h) &&
+                    sr::in_range(box.y_min_m, -h, h) && sr::in_range(box.y_max_m, -h, h) &&
+                    sr::in_range(box.z_min_m, sr::kMinAltitudeM, sr::kMaxAltitudeM) &&
+                    sr::in_range(box.z_max_m, sr::kMinAltitudeM, sr::kMaxAltitudeM) &&
+                    box.x_max_m - box.x_min_m >= e && box.y_max_m - box.y_min_m >= e && box.z_max_m - box.z_min_m >= e;
     if (!ok) {
       return WorldStatus::kInvalidBox;
     }
@@ -91,7 +99,7 @@ class World {
   }
 
   WorldStatus set_clearance(double clearance_m) noexcept {
-    if (!detail::finite(clearance_m) || clearance_m < 0.0) {
+    if (!supported::in_range(clearance_m, 0.0, supported::kMaxClearanceM)) {
       return WorldStatus::kInvalidClearance;
     }
     clearance_m_ = clearance_m;
@@ -99,8 +107,10 @@ class World {
   }
 
   WorldStatus add_peak(const Peak& p) noexcept {
-    if (!(detail::finite(p.x_m) && detail::finite(p.y_m) && detail::finite(p.height_m) &&
-          detail::finite(p.spread_m) && p.height_m > 0.0 && p.spread_m > 0.0)) {
+    namespace sr = supported;
+    if (!(sr::in_range(p.x_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(p.y_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) && p.height_m > 0.0 &&
+          p.height_m <= sr::kMaxPeakHeightM && sr::in_range(p.spread_m, sr::kMinPeakSpreadM, sr::kMaxPeakSpreadM))) {
       return WorldStatus::kInvalidPeak;
     }
     if (peak_count_ >= MaxPeaks) {
@@ -113,8 +123,11 @@ class World {
   }
 
   WorldStatus add_no_fly(const NoFlyZone& z) noexcept {
-    if (!(detail::finite(z.x_m) && detail::finite(z.y_m) && detail::finite(z.radius_m) && detail::finite(z.top_m) &&
-          z.radius_m > 0.0 && z.top_m > 0.0)) {
+    namespace sr = supported;
+    if (!(sr::in_range(z.x_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(z.y_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(z.radius_m, sr::kMinNoFlyRadiusM, sr::kMaxNoFlyRadiusM) && z.top_m > 0.0 &&
+          z.top_m <= sr::kMaxNoFlyTopM)) {
       return WorldStatus::kInvalidNoFly;
     }
     if (zone_count_ >= MaxNoFly) {
