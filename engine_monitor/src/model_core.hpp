@@ -16,6 +16,8 @@ namespace engine_monitor::model_core {
 // checks that steady level flight exists there and, for kFractionOfVmax, that
 // v_c < v_max; writes k = v_c / v_max(design) (1 for kFixed). Requires
 // validate_fields() == kOk. One point evaluation and one fixed-step Newton solve.
+// v_max below kMaxPlausibleMach at that temperature (false for NaN).
+[[nodiscard]] bool plausible_top_speed(double v_max_mps, double temperature_k) noexcept;
 [[nodiscard]] ProfileStatus design_cruise_fraction(const Profile& profile, double& fraction,
                                                    ModelWork& work) noexcept;
 

@@ -330,6 +330,11 @@ double cruise_speed(const Profile& p, const Speeds& sp, double fraction) noexcep
   return sp.level_flight ? fraction * sp.v_max_mps : 0.0;
 }
 
+bool plausible_top_speed(double v_max_mps, double temperature_k) noexcept {
+  const double a_mps = std::sqrt(kRatioOfSpecificHeats * isa::kGasConstantJPerKgK * temperature_k);
+  return v_max_mps < kMaxPlausibleMach * a_mps;  // false for NaN
+}
+
 ProfileStatus design_cruise_fraction(const Profile& p, double& fraction, ModelWork& work) noexcept {
   fraction = 1.0;
   AirState air{};
@@ -342,6 +347,9 @@ ProfileStatus design_cruise_fraction(const Profile& p, double& fraction, ModelWo
   const Speeds sp = characteristic_speeds(ac, pt, true, work);
   if (!sp.level_flight) {
     return ProfileStatus::kDesignNotFlyable;
+  }
+  if (!plausible_top_speed(sp.v_max_mps, air.temperature_k)) {
+    return ProfileStatus::kDesignImplausible;
   }
   if (p.cruise.policy == CruiseSpeedPolicy::kFractionOfVmax) {
     if (!(p.cruise.speed_mps < sp.v_max_mps)) {
@@ -477,6 +485,18 @@ LimitsStatus compute_limits(const Profile& profile, const FlightCondition& c, Fl
   const Point pt = make_point(ac, air.density_kg_m3, mass_kg, available);
   ++work.point_evaluations;
   const Speeds sp = characteristic_speeds(ac, pt, true, work);
+  if (sp.level_flight && !plausible_top_speed(sp.v_max_mps, air.temperature_k)) {
+    make_grounded(out);
+    out.status = LimitsStatus::kImplausible;
+    out.pressure_altitude_m = air.pressure_altitude_m;
+    out.static_pressure_pa = air.static_pressure_pa;
+    out.oat_k = air.temperature_k;
+    out.isa_offset_k = air.isa_offset_k;
+    out.density_kg_m3 = air.density_kg_m3;
+    out.v_max_mps = sp.v_max_mps;  // what was implausible
+    out.work = work;
+    return out.status;
+  }
 
   out.input_fault = InputFault::kNone;
   out.is_fallback = false;
@@ -602,6 +622,7 @@ const char* to_string(LimitsStatus status) noexcept {
     case LimitsStatus::kFallback: return "fallback";
     case LimitsStatus::kInvalidInput: return "invalid_input";
     case LimitsStatus::kInvalidProfile: return "invalid_profile";
+    case LimitsStatus::kImplausible: return "implausible";
   }
   return "unknown";
 }

@@ -27,14 +27,19 @@ ProfileStatus validate_fields(const Profile& p) noexcept {
   const AirframeData& af = p.airframe;
   if (!in(af.mass_kg, 1.0, 20000.0)) return ProfileStatus::kBadAirframeMass;
   if (!in(af.wing_area_m2, 0.05, 500.0)) return ProfileStatus::kBadWingArea;
-  if (!in_open_low(af.cd0, 0.0, 0.5)) return ProfileStatus::kBadCd0;
-  if (!in_open_low(af.k_induced, 0.0, 1.0)) return ProfileStatus::kBadInducedDrag;
-  if (!in(af.cl_max, 0.3, 5.0)) return ProfileStatus::kBadClMax;
+  // Physically plausible for a fixed-wing piston aircraft: C_D0 from a clean
+  // sailplane (~0.006) to a draggy airframe with stores; K = 1/(pi e AR) from
+  // AR 40 at e 0.95 to AR 2 at e 0.5; C_L,max up to heavy high-lift flaps.
+  if (!in(af.cd0, 0.005, 0.2)) return ProfileStatus::kBadCd0;
+  if (!in(af.k_induced, 0.005, 0.5)) return ProfileStatus::kBadInducedDrag;
+  if (!in(af.cl_max, 0.5, 3.5)) return ProfileStatus::kBadClMax;
   if (!in(af.n_z_structural, 1.5, 15.0)) return ProfileStatus::kBadStructuralLimit;
-  if (!in_open_low(p.engine.power_sl_w, 0.0, 5.0e6)) return ProfileStatus::kBadEnginePower;
+  // From a 100 W model engine to above the largest piston aero engines (~3 MW).
+  if (!in(p.engine.power_sl_w, 100.0, 5.0e6)) return ProfileStatus::kBadEnginePower;
   if (!in(p.engine.mass_kg, 0.1, 5000.0)) return ProfileStatus::kBadEngineMass;
   if (!in(p.engine.sfc_kg_per_j, 0.05 * kSfcPerKgPerKwh, 2.0 * kSfcPerKgPerKwh)) return ProfileStatus::kBadSfc;
-  if (!in_open_low(p.propeller.efficiency, 0.0, 1.0)) return ProfileStatus::kBadPropellerEfficiency;
+  // No real propeller reaches 0.95; below 0.3 it is a unit slip (percent?).
+  if (!in(p.propeller.efficiency, 0.3, 0.95)) return ProfileStatus::kBadPropellerEfficiency;
   if (!in(p.fuel.fraction, 0.0, 0.9)) return ProfileStatus::kBadFuelFraction;
   if (!in_open_low(p.cruise.speed_mps, 0.0, kMaxTrueAirspeedMps)) return ProfileStatus::kBadCruiseSpeed;
   if (p.cruise.policy != CruiseSpeedPolicy::kFixed && p.cruise.policy != CruiseSpeedPolicy::kFractionOfVmax) {
@@ -49,7 +54,7 @@ ProfileStatus validate_fields(const Profile& p) noexcept {
   }
   if (!in(p.design.altitude_m, isa::kMinAltitudeM, isa::kMaxAltitudeM)) return ProfileStatus::kBadDesignAltitude;
   if (!in(p.design.isa_offset_k, -kMaxAbsIsaOffsetK, kMaxAbsIsaOffsetK)) return ProfileStatus::kBadDesignIsaOffset;
-  if (!in_open_low(p.limits.min_segment_m, 0.0, 1.0e6)) return ProfileStatus::kBadMinSegment;
+  if (!in(p.limits.min_segment_m, kMinSegmentM, kMaxSegmentM)) return ProfileStatus::kBadMinSegment;
   if (!in_open_low(p.limits.max_turn_rad, 0.0, model_math::kPi)) return ProfileStatus::kBadMaxTurn;
   const BandLayout& b = p.bands;
   if (b.count < 1 || b.count > kMaxAltitudeBands || !in_open_low(b.step_m, 0.0, isa::kMaxAltitudeM) ||
@@ -87,14 +92,16 @@ const char* to_string(ProfileStatus status) noexcept {
     case ProfileStatus::kOk: return "ok";
     case ProfileStatus::kBadAirframeMass: return "airframe mass must be in [1, 20000] kg";
     case ProfileStatus::kBadWingArea: return "wing area must be in [0.05, 500] m^2";
-    case ProfileStatus::kBadCd0: return "zero-lift drag coefficient must be in (0, 0.5]";
-    case ProfileStatus::kBadInducedDrag: return "induced-drag factor must be in (0, 1]";
-    case ProfileStatus::kBadClMax: return "maximum lift coefficient must be in [0.3, 5]";
+    case ProfileStatus::kBadCd0:
+      return "zero-lift drag coefficient must be in [0.005, 0.2] (a clean sailplane to a draggy airframe)";
+    case ProfileStatus::kBadInducedDrag:
+      return "induced-drag factor must be in [0.005, 0.5] (1/(pi e AR): aspect ratio 40 to 2)";
+    case ProfileStatus::kBadClMax: return "maximum lift coefficient must be in [0.5, 3.5]";
     case ProfileStatus::kBadStructuralLimit: return "structural load-factor limit must be in [1.5, 15]";
-    case ProfileStatus::kBadEnginePower: return "sea-level engine power must be in (0, 5000] kW";
+    case ProfileStatus::kBadEnginePower: return "sea-level engine power must be in [0.1, 5000] kW";
     case ProfileStatus::kBadEngineMass: return "engine mass must be in [0.1, 5000] kg";
     case ProfileStatus::kBadSfc: return "specific fuel consumption must be in [0.05, 2] kg/(kW h)";
-    case ProfileStatus::kBadPropellerEfficiency: return "propeller efficiency must be in (0, 1]";
+    case ProfileStatus::kBadPropellerEfficiency: return "propeller efficiency must be in [0.3, 0.95]";
     case ProfileStatus::kBadFuelFraction: return "fuel fraction (fuel / take-off mass) must be in [0, 0.9]";
     case ProfileStatus::kBadCruiseSpeed: return "cruise speed must be in (0, 200] m/s";
     case ProfileStatus::kBadCruisePolicy: return "unknown cruise-speed policy";
@@ -102,7 +109,8 @@ const char* to_string(ProfileStatus status) noexcept {
     case ProfileStatus::kBadClimbSpeed: return "fixed climb speed must be in (0, 200] m/s";
     case ProfileStatus::kBadDesignAltitude: return "design altitude must be in [-1000, 20000] m";
     case ProfileStatus::kBadDesignIsaOffset: return "design ISA offset must be in [-60, 60] K";
-    case ProfileStatus::kBadMinSegment: return "minimum segment length must be in (0, 1e6] m";
+    case ProfileStatus::kBadMinSegment:
+      return "minimum segment length must be in [1, 1e5] m (the planner's supported range)";
     case ProfileStatus::kBadMaxTurn: return "maximum turn angle must be in (0, 180] deg";
     case ProfileStatus::kBadBandLayout:
       return "band layout: count in [1, 32], step in (0, 20000] m, every band inside [-1000, 20000] m";
@@ -114,6 +122,9 @@ const char* to_string(ProfileStatus status) noexcept {
       return "no steady level flight at the design point (take-off mass, full throttle)";
     case ProfileStatus::kCruiseAboveVmax:
       return "cruise speed must be below the full-throttle top speed at the design point (policy fraction_of_vmax)";
+    case ProfileStatus::kDesignImplausible:
+      return "the model's full-throttle top speed at the design point is at or above Mach 0.5: not a piston "
+             "propeller aircraft (check drag, power and mass)";
   }
   return "unknown profile status";
 }

@@ -29,3 +29,7 @@ uav_add_gtest(NAME model_alloc_test SOURCES model_alloc_test.cpp LIBS engine_mon
 uav_add_gtest(NAME model_cli_test SOURCES model_cli_test.cpp LIBS uav_cli_runner LABELS unit)
 # uav-plan is defined later (tools/); add_dependencies resolves it at generate time.
 add_dependencies(model_cli_test uav-plan)
+
+# Issue 12, D6: physically implausible fields and model results are named statuses.
+uav_add_gtest(NAME model_plausibility_test SOURCES model_plausibility_test.cpp LIBS engine_monitor uav_tools_common
+              LABELS unit)

@@ -51,6 +51,20 @@ inline constexpr double kMinMassOfDryMass = 0.5;           // mass_kg >= 0.5 * (
 inline constexpr double kMaxMassOfTakeoffMass = 1.5;       // mass_kg <= 1.5 * take-off mass
 inline constexpr double kMaxFuelOfCapacity = 1.25;         // fuel_kg <= 1.25 * take-off fuel
 
+// Shortest route segment l_min a profile may give: the planner's supported
+// range (planner/supported_ranges.hpp kMinSegmentM, kMaxSegmentM; the limits
+// adapter checks they agree). engine_monitor does not depend on the planner.
+inline constexpr double kMinSegmentM = 1.0;
+inline constexpr double kMaxSegmentM = 1.0e5;
+
+// Plausibility of the model's own output: the polar is incompressible and the
+// propeller efficiency constant, so a full-throttle top speed at or above Mach
+// 0.5 means the profile describes no piston propeller aircraft (a drag or power
+// figure with a unit slip); compute_limits() then reports kImplausible and
+// validate_profile() kDesignImplausible.
+inline constexpr double kMaxPlausibleMach = 0.5;
+inline constexpr double kRatioOfSpecificHeats = 1.4;  // dry air
+
 // Engine health factor = measured / modelled available power. Below the lower
 // bound it is clamped (engine practically out: every limit collapses anyway);
 // above the upper bound the reading is rejected as implausible, because

@@ -10,7 +10,7 @@
 namespace engine_monitor {
 
 // Most severe condition first wins: kInvalidProfile > kInvalidInput >
-// kNoClimb > kNoSustainedTurn > kFallback > kOk.
+// kImplausible > kNoClimb > kNoSustainedTurn > kFallback > kOk.
 enum class LimitsStatus : std::uint8_t {
   kOk,
   kNoSustainedTurn,  // at the turn airspeed no load factor > 1 can be sustained: beta 0, r_min sentinel
@@ -18,6 +18,10 @@ enum class LimitsStatus : std::uint8_t {
   kFallback,         // conservative [fallback] table (make_fallback_limits), not a model result
   kInvalidInput,     // a FlightCondition field is NaN where required, negative or out of range
   kInvalidProfile,   // validate_profile() failed; every limit is the most restrictive value
+  // The model's result at this condition is physically implausible (top speed
+  // at or above kMaxPlausibleMach): every limit is the most restrictive value,
+  // v_max_mps and the condition say why. Not usable by the planner.
+  kImplausible,
 };
 
 // Which input made compute_limits() return kInvalidInput.

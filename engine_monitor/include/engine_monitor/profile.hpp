@@ -136,6 +136,7 @@ enum class ProfileStatus : std::uint8_t {
   kBadLapseLaw,
   kDesignNotFlyable,     // no steady level flight at the design point at take-off mass
   kCruiseAboveVmax,      // kFractionOfVmax needs v_c < v_max(design point)
+  kDesignImplausible,    // full-throttle top speed at the design point at or above Mach 0.5
 };
 
 [[nodiscard]] ProfileStatus validate_profile(const Profile& profile) noexcept;

@@ -16,17 +16,21 @@
 #include "engine_monitor/config.hpp"
 #include "engine_monitor/flight_limits.hpp"
 #include "planner/limits.hpp"
+#include "planner/supported_ranges.hpp"
 
 namespace firmware {
 
 static_assert(planner::kMaxLimitBands >= engine_monitor::kMaxAltitudeBands,
               "the planner must hold every band engine_monitor can produce");
+static_assert(planner::supported::kMinSegmentM == engine_monitor::kMinSegmentM &&
+                  planner::supported::kMaxSegmentM == engine_monitor::kMaxSegmentM,
+              "a profile's l_min range must be the planner's supported range");
 
 enum class LimitsAdaptStatus : std::uint8_t {
   kOk = 0,
   kFallback,     // usable, but from the profile's conservative table (stale/invalid telemetry)
   kDegraded,     // usable: no climb and/or no sustained turn somewhere (theta or beta 0)
-  kUnusable,     // invalid profile, or values the planner rejects; `out` is left unchanged
+  kUnusable,     // invalid profile, implausible model result, or values the planner rejects; `out` unchanged
 };
 
 [[nodiscard]] inline const char* to_string(LimitsAdaptStatus s) noexcept {
@@ -45,7 +49,8 @@ enum class LimitsAdaptStatus : std::uint8_t {
                                                          planner::Limits& out,
                                                          double z_minus_pressure_altitude_m = 0.0) noexcept {
   using engine_monitor::LimitsStatus;
-  if (in.status == LimitsStatus::kInvalidProfile || in.band_count > engine_monitor::kMaxAltitudeBands) {
+  if (in.status == LimitsStatus::kInvalidProfile || in.status == LimitsStatus::kImplausible ||
+      in.band_count > engine_monitor::kMaxAltitudeBands) {
     return LimitsAdaptStatus::kUnusable;
   }
   planner::Limits l{};

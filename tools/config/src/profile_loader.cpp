@@ -53,6 +53,7 @@ constexpr StatusKey kStatusKeys[] = {
     {ProfileStatus::kBadLapseLaw, "model", "lapse"},
     {ProfileStatus::kDesignNotFlyable, "design", ""},
     {ProfileStatus::kCruiseAboveVmax, "cruise", "speed_mps"},
+    {ProfileStatus::kDesignImplausible, "design", ""},
 };
 
 std::string dotted(const char* table, const char* key) {

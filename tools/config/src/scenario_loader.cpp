@@ -9,6 +9,7 @@
 #include "engine_monitor/performance_model.hpp"
 #include "export/origin_config.hpp"
 #include "firmware/limits_adapter.hpp"
+#include "planner/supported_ranges.hpp"
 #include "uavcfg/profile_loader.hpp"
 
 namespace uavcfg {
@@ -23,15 +24,35 @@ std::string fmt(double v) {
   return os.str();
 }
 
-// [lo, hi] with lo < hi.
-void read_interval(TableReader& t, const char* key, double& lo, double& hi) {
+namespace sr = planner::supported;
+
+// The ranges are the planner's (planner/supported_ranges.hpp, where each one's
+// reason is written); the message repeats the reason so the user sees why.
+void check_range(const TableReader& t, std::string_view key, double v, double lo, double hi, const char* why) {
+  if (!sr::in_range(v, lo, hi)) {
+    t.fail(key, "must be in [" + fmt(lo) + ", " + fmt(hi) + "] (" + why + "), found " + fmt(v));
+  }
+}
+
+// [lo, hi] with lo + kMinBoxExtentM <= hi, both in [min, max].
+void read_interval(TableReader& t, const char* key, double min, double max, const char* why, double& lo,
+                   double& hi) {
   const std::vector<double> v = t.number_array(key, 2);
   if (!(v[0] < v[1])) {
     t.fail(key, "must be [lo, hi] with lo < hi, found [" + fmt(v[0]) + ", " + fmt(v[1]) + "]");
   }
+  check_range(t, key, v[0], min, max, why);
+  check_range(t, key, v[1], min, max, why);
+  if (!(v[1] - v[0] >= sr::kMinBoxExtentM)) {
+    t.fail(key, "must span at least " + fmt(sr::kMinBoxExtentM) + " m (room for a climb or a turn), found [" +
+                    fmt(v[0]) + ", " + fmt(v[1]) + "]");
+  }
   lo = v[0];
   hi = v[1];
 }
+
+constexpr const char* kWhyHorizontal = "the planner's coordinate span: nodes are stored as float";
+constexpr const char* kWhyAltitude = "the span of the ISA model behind the engine limits";
 
 planner::Vec3 read_point(TableReader& t, const char* key) {
   const std::vector<double> v = t.number_array(key, 3);
@@ -47,14 +68,17 @@ void check_inside(TableReader& t, const char* key, const planner::Vec3& p, const
 
 void read_world(TableReader& w, Scenario& s) {
   planner::Box box;
-  read_interval(w, "x_m", box.x_min_m, box.x_max_m);
-  read_interval(w, "y_m", box.y_min_m, box.y_max_m);
-  read_interval(w, "z_m", box.z_min_m, box.z_max_m);
+  const double h = sr::kMaxAbsHorizontalM;
+  read_interval(w, "x_m", -h, h, kWhyHorizontal, box.x_min_m, box.x_max_m);
+  read_interval(w, "y_m", -h, h, kWhyHorizontal, box.y_min_m, box.y_max_m);
+  read_interval(w, "z_m", sr::kMinAltitudeM, sr::kMaxAltitudeM, kWhyAltitude, box.z_min_m, box.z_max_m);
   if (s.world.set_box(box) != planner::WorldStatus::kOk) {
-    w.fail("x_m", "invalid box");
+    w.fail("x_m", "invalid box");  // unreachable after the checks above; kept as a guard
   }
   const double clearance = w.number_in("clearance_m", 0.0, box.z_max_m - box.z_min_m);
-  (void)s.world.set_clearance(clearance);
+  if (s.world.set_clearance(clearance) != planner::WorldStatus::kOk) {
+    w.fail("clearance_m", "not supported by the planner");
+  }
   std::vector<TableReader> peaks = w.array_of_tables("peak");
   if (peaks.size() > planner::kDefaultMaxPeaks) {
     w.fail("peak", "at most " + std::to_string(planner::kDefaultMaxPeaks) + " peaks are supported, found " +
@@ -66,14 +90,18 @@ void read_world(TableReader& w, Scenario& s) {
     pk.y_m = p.number("y_m");
     pk.height_m = p.number("height_m");
     pk.spread_m = p.number("spread_m");
+    check_range(p, "x_m", pk.x_m, -h, h, kWhyHorizontal);
+    check_range(p, "y_m", pk.y_m, -h, h, kWhyHorizontal);
     if (!(pk.height_m > 0.0)) {
       p.fail("height_m", "must be > 0");
     }
-    if (!(pk.spread_m > 0.0)) {
-      p.fail("spread_m", "must be > 0");
-    }
+    check_range(p, "height_m", pk.height_m, 0.0, sr::kMaxPeakHeightM, "higher than any mountain on Earth");
+    check_range(p, "spread_m", pk.spread_m, sr::kMinPeakSpreadM, sr::kMaxPeakSpreadM,
+                "narrower is an obstacle, not terrain: use a no-fly zone; wider is a plateau");
     p.finish();
-    (void)s.world.add_peak(pk);
+    if (s.world.add_peak(pk) != planner::WorldStatus::kOk) {
+      p.fail("x_m", "peak not supported by the planner");  // guard: the checks above are the world's
+    }
   }
   std::vector<TableReader> zones = w.array_of_tables("no_fly");
   if (zones.size() > planner::kDefaultMaxNoFly) {
@@ -86,14 +114,18 @@ void read_world(TableReader& w, Scenario& s) {
     nf.y_m = z.number("y_m");
     nf.radius_m = z.number("radius_m");
     nf.top_m = z.number("top_m");
-    if (!(nf.radius_m > 0.0)) {
-      z.fail("radius_m", "must be > 0");
-    }
+    check_range(z, "x_m", nf.x_m, -h, h, kWhyHorizontal);
+    check_range(z, "y_m", nf.y_m, -h, h, kWhyHorizontal);
+    check_range(z, "radius_m", nf.radius_m, sr::kMinNoFlyRadiusM, sr::kMaxNoFlyRadiusM,
+                "smaller is below the route checker's tolerance");
     if (!(nf.top_m > 0.0)) {
       z.fail("top_m", "must be > 0");
     }
+    check_range(z, "top_m", nf.top_m, 0.0, sr::kMaxNoFlyTopM, kWhyAltitude);
     z.finish();
-    (void)s.world.add_no_fly(nf);
+    if (s.world.add_no_fly(nf) != planner::WorldStatus::kOk) {
+      z.fail("x_m", "no-fly zone not supported by the planner");  // guard
+    }
   }
   w.finish();
 }
@@ -104,6 +136,9 @@ void read_mission(TableReader& m, Scenario& s) {
   check_inside(m, "start_m", s.query.start_m, box);
   s.query.goal_m = read_point(m, "goal_m");
   check_inside(m, "goal_m", s.query.goal_m, box);
+  if (s.query.goal_m == s.query.start_m) {
+    m.fail("goal_m", "equals start_m: there is no route to plan");
+  }
   s.start_heading_deg = m.optional_number_in("start_heading_deg", -360.0, 360.0);
   if (s.start_heading_deg) {
     s.query.has_start_heading = true;
@@ -158,8 +193,16 @@ void read_limits(TableReader& l, Scenario& s, const std::string& file) {
       l.fail("profile", std::string("the engine model cannot evaluate the start condition: ") +
                             engine_monitor::to_string(fl.status) + " (" + engine_monitor::to_string(fl.input_fault) + ")");
     }
+    // No climb, no level flight or an implausible result at the start is what
+    // the aircraft can do there, not a file error: the planning outcome says so.
     if (firmware::to_planner_limits(fl, s.limits) == firmware::LimitsAdaptStatus::kUnusable) {
-      l.fail("profile", "the engine model's limits are not usable by the planner");
+      std::string why = std::string("the engine model gives ") + engine_monitor::to_string(fl.status) + " at " +
+                        fmt(c.altitude_m) + " m, ISA" + (c.isa_offset_k < 0.0 ? "" : "+") + fmt(c.isa_offset_k) +
+                        " K";
+      if (!(fl.range_m > 0.0)) {
+        why += " (no level flight at the cruise speed: range 0)";
+      }
+      s.limits_unusable = why;
     }
     s.engine_limits = fl;
     return;
@@ -173,9 +216,8 @@ void read_limits(TableReader& l, Scenario& s, const std::string& file) {
     l.fail("max_turn_deg", "must be in (0, 180] degrees, found " + fmt(turn));
   }
   const double seg = l.number("min_segment_m");
-  if (!(seg > 0.0)) {
-    l.fail("min_segment_m", "must be > 0, found " + fmt(seg));
-  }
+  check_range(l, "min_segment_m", seg, sr::kMinSegmentM, sr::kMaxSegmentM,
+              "shorter is not resolved by the planner's float nodes across a large box");
   const double range = l.number("range_m");
   if (!(range > 0.0)) {
     l.fail("range_m", "must be > 0, found " + fmt(range));

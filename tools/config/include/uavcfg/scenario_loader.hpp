@@ -46,6 +46,11 @@ struct Scenario {
   // Set when [limits] names a profile.
   std::string profile_path;  // resolved path; empty for fixed limits
   std::optional<engine_monitor::FlightLimits> engine_limits;
+  // Set (with the reason) when the profile's limits at the start condition
+  // cannot be planned with: no climb and no level flight, or an implausible
+  // model result. `limits` is then left unusable (the planner reports
+  // invalid_limits); commands report this as a named outcome, exit 1.
+  std::optional<std::string> limits_unusable;
 };
 
 // Reads and validates a scenario file. Throws ConfigError.
