@@ -465,20 +465,41 @@ void TelemetryMonitor::map_ice_status(const dronecan::IceStatus& s, std::uint64_
   // The ECU's barometer is a fallback for static pressure only (CAN-NOTES 5.4).
   offer_or_na(Quantity::kStaticPressure, m, static_cast<double>(s.atmospheric_pressure_kpa) * 1000.0, false, now_ns,
               Grade::kFallback);
+  // The maxima over the cylinders. Each cylinder is range-checked on its own:
+  // an implausible one (a broken sensor, 65504 K) is counted and left out, so
+  // it cannot void the valid cylinders' maximum. NaN is "not available".
+  const QuantityRange& cht_range = cfg_.ranges[to_index(Quantity::kChtMax)];
+  const QuantityRange& egt_range = cfg_.ranges[to_index(Quantity::kEgtMax)];
+  MessageCounters& mc = messages_[to_index(m)].counters;
   double cht = kNaN;
   double egt = kNaN;
+  bool cht_rejected = false;
+  bool egt_rejected = false;
+  const auto fold = [&mc](double v, const QuantityRange& r, double& max, bool& rejected) {
+    if (std::isnan(v)) {
+      return;
+    }
+    if (!(v >= r.min && v <= r.max)) {
+      ++mc.range_rejected;
+      rejected = true;
+      return;
+    }
+    if (std::isnan(max) || v > max) {
+      max = v;
+    }
+  };
   for (std::size_t i = 0; i < s.cylinder_count && i < s.cylinders.size(); ++i) {
-    const auto c = static_cast<double>(s.cylinders[i].cylinder_head_temperature_k);
-    const auto e = static_cast<double>(s.cylinders[i].exhaust_gas_temperature_k);
-    if (!std::isnan(c) && (std::isnan(cht) || c > cht)) {
-      cht = c;
-    }
-    if (!std::isnan(e) && (std::isnan(egt) || e > egt)) {
-      egt = e;
-    }
+    fold(static_cast<double>(s.cylinders[i].cylinder_head_temperature_k), cht_range, cht, cht_rejected);
+    fold(static_cast<double>(s.cylinders[i].exhaust_gas_temperature_k), egt_range, egt, egt_rejected);
   }
-  offer_or_na(Quantity::kChtMax, m, cht, false, now_ns);
-  offer_or_na(Quantity::kEgtMax, m, egt, false, now_ns);
+  // No valid cylinder but a rejected one: nothing is offered (already
+  // counted), the last valid value ages as after any rejected value.
+  if (!std::isnan(cht) || !cht_rejected) {
+    offer_or_na(Quantity::kChtMax, m, cht, false, now_ns);
+  }
+  if (!std::isnan(egt) || !egt_rejected) {
+    offer_or_na(Quantity::kEgtMax, m, egt, false, now_ns);
+  }
 }
 
 // ------------------------------------------------------------------ J1939

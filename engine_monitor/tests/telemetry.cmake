@@ -36,3 +36,6 @@ uav_add_gtest(NAME telemetry_peer_vectors_test SOURCES telemetry_peer_vectors_te
 set_property(TEST telemetry_peer_vectors_test APPEND PROPERTY ENVIRONMENT
              "UAV_TELEMETRY_VECTORS=${UAV_TELEMETRY_VECTORS_FILE}")
 set_tests_properties(telemetry_peer_vectors_test PROPERTIES FIXTURES_REQUIRED telemetry_vectors)
+
+# Issue 12: an implausible cylinder is counted and left out of the CHT/EGT maximum.
+uav_add_gtest(NAME telemetry_cylinders_test SOURCES telemetry_cylinders_test.cpp LIBS engine_monitor LABELS unit)
