@@ -6,16 +6,22 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
+# Command-line parsing and output files (uavcli), shared by every executable;
+# no dependency on the rest of tools/ (gen_dbc links only this).
+file(GLOB UAV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/src/*.cpp)
+add_library(uav_cli STATIC ${UAV_CLI_SOURCES})
+target_include_directories(uav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
+uav_host_target(uav_cli)
+
 file(GLOB TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/config/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cli/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/render/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/export/src/*.cpp)
 add_library(uav_tools_common STATIC ${TOOLS_COMMON_SOURCES})
 target_include_directories(uav_tools_common PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/config/include ${CMAKE_CURRENT_SOURCE_DIR}/cli/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/config/include
   ${CMAKE_CURRENT_SOURCE_DIR}/render/include ${CMAKE_CURRENT_SOURCE_DIR}/export/include)
-target_link_libraries(uav_tools_common PUBLIC PkgConfig::TOMLPP engine_monitor planner hal_core firmware_core)
+target_link_libraries(uav_tools_common PUBLIC uav_cli PkgConfig::TOMLPP engine_monitor planner hal_core firmware_core)
 if(TARGET sim_bus)
   target_link_libraries(uav_tools_common PUBLIC sim_bus)
 endif()

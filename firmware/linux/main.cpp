@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -31,6 +30,7 @@
 #include "hal/linux/socketcan_port.hpp"
 #include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -140,7 +140,8 @@ constexpr unsigned long long ull(std::uint64_t v) noexcept { return v; }
 // The App is large (it holds the planner): static storage.
 firmware::App g_app;
 
-void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const hal::socketcan::SocketCanPort& port) {
+void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const hal::socketcan::SocketCanPort& port,
+                   uavcli::OutputFiles& files) {
   const firmware::AppCounters& c = g_app.counters();
   const firmware::ActiveRoute& r = g_app.active_route();
   sink.host_printf(LogLevel::kInfo,
@@ -243,14 +244,22 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
   j.key("bus_state").string(hal::to_string(port.bus_state()));
   j.end_object();
   j.end_object();
-  std::ofstream f(*o.json);
-  f << j.str() << "\n";
-  if (!f) {
-    sink.host_line(LogLevel::kError, ("cannot write " + *o.json).c_str());
+  try {
+    files.write(*o.json, j.str() + "\n");  // put in place when the process ends
+  } catch (const std::exception& e) {
+    sink.host_line(LogLevel::kError, e.what());
   }
 }
 
-int run(const Options& o) {
+int run(const Options& o, uavcli::OutputFiles& files) {
+  // The summary path is checked before anything starts (issue 12); the summary
+  // is kept when the process ran (exit 0 or 1), never after exit 2.
+  files.add_input(o.profile);
+  files.add_input(o.scenario);
+  if (o.json) {
+    files.add("json", *o.json, uavcli::Keep::kWhenRan);
+  }
+  files.check();
   FdLogSink sink(STDERR_FILENO, o.level);
   firmware::AppConfig cfg = firmware::setup::load_app_config(o.profile, o.scenario);  // ConfigError -> 2
   cfg.plan_ops_per_step = o.plan_ops_per_step;
@@ -293,7 +302,7 @@ int run(const Options& o) {
   (void)loop.run();
   loop.close();
   const LoopStats& ls = loop.stats();
-  write_summary(sink, o, ls, port);
+  write_summary(sink, o, ls, port, files);
   port.close();
   return ls.epoll_errors != 0U ? 1 : 0;
 }
@@ -301,21 +310,21 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  uavcli::OutputFiles files("uav-planner", std::cerr);
+  int status = 2;
   try {
     const Options o = parse(argc, argv);
     if (o.help) {
       std::cout << kUsage;
       return 0;
     }
-    return run(o);
+    status = run(o, files);
   } catch (const uavcli::UsageError& e) {
     std::cerr << "uav-planner: error: " << e.what() << "\n(see uav-planner --help)\n";
-    return 2;
   } catch (const uavcfg::ConfigError& e) {
     std::cerr << "uav-planner: error: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "uav-planner: error: " << e.what() << "\n";
-    return 2;
   }
+  return files.finish_with(status);
 }

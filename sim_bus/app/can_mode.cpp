@@ -32,7 +32,7 @@
 namespace uav_sim {
 
 #ifndef UAV_SIM_HAVE_SOCKETCAN
-int run_can(const Options&, const sim_runner::Mission&) {
+int run_can(const Options&, const sim_runner::Mission&, uavcli::OutputFiles&) {
   std::cerr << "uav-sim: error: --can needs the SocketCAN backend (hal_linux), not built on this platform\n";
   return 2;
 }
@@ -60,7 +60,7 @@ class ScaledClock final : public hal::Clock {
 
 }  // namespace
 
-int run_can(const Options& o, const sim_runner::Mission& mission) {
+int run_can(const Options& o, const sim_runner::Mission& mission, uavcli::OutputFiles& files) {
   for (const sim_bus::FaultSpec& f : mission.faults.faults) {
     if (f.type == sim_bus::FaultType::kTxBusy) {
       std::cerr << "uav-sim: error: " << mission.faults.source << ": " << f.label
@@ -83,7 +83,7 @@ int run_can(const Options& o, const sim_runner::Mission& mission) {
 
   sim_bus::CandumpLogWriter log;
   if (o.log) {
-    log.open(*o.log, o.iface);  // LogError -> 2 (in main)
+    log.open(files.temp_path(*o.log), o.iface);  // LogError -> 2 (in main)
   }
   sim_runner::RouteCollector collector(mission.app.telemetry.native.base_id);
   sim_runner::FlightRecorder recorder(1.0);
@@ -191,7 +191,7 @@ int run_can(const Options& o, const sim_runner::Mission& mission) {
   in.stop = stop;
   in.wall_time_s = wall_s;
   const sim_runner::MissionReport r = sim_runner::build_report(in);
-  const int w = write_outputs(o, r, mission, recorder);
+  const int w = write_outputs(o, r, mission, recorder, files);
   if (w != 0) {
     return w;
   }

@@ -35,6 +35,7 @@
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
 
@@ -93,6 +94,37 @@ constexpr const char* kUsage =
     "\n"
     "exit status: 0 mission completed (goal reached, clearance kept) / replay reproduced the\n"
     "routes / study ran; 1 it ran but failed; 2 bad usage or input\n";
+
+// Every input and output of the run, checked before any work (issue 12):
+// the reports (summary JSON, picture, bus and application logs, the study's
+// Markdown) are kept when the run ran, also when the mission failed (they say
+// so); nothing is kept from a run that ends with exit 2.
+void declare_files(const Options& o, uavcli::OutputFiles& files) {
+  using uavcli::Keep;
+  files.add_input(o.scenario);
+  files.add_input(o.profile);
+  files.add_input(o.faults);
+  files.add_input(o.replay_log);
+  if (o.json) {
+    files.add("json", *o.json, Keep::kWhenRan, true);
+  }
+  if (o.svg) {
+    files.add("svg", *o.svg, Keep::kWhenRan);
+  }
+  if (o.png) {
+    files.add("png", *o.png, Keep::kWhenRan);
+  }
+  if (o.log) {
+    files.add("log", *o.log, Keep::kWhenRan);
+  }
+  if (o.app_log) {
+    files.add("app-log", *o.app_log, Keep::kWhenRan);
+  }
+  if (o.markdown) {
+    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
+  }
+  files.check();
+}
 
 Options parse(int argc, char** argv) {
   uavcli::Args a(argc - 1, argv + 1,
@@ -247,16 +279,16 @@ Options parse(int argc, char** argv) {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-int run_lockstep(const Options& o, const sim_runner::Mission& mission) {
+int run_lockstep(const Options& o, const sim_runner::Mission& mission, uavcli::OutputFiles& files) {
   sim_runner::LockstepOptions lo;
   lo.rate_hz = o.rate_hz;
   lo.duration_s = o.duration_s;
   lo.after_goal_s = o.after_goal_s;
   if (o.log) {
-    lo.log_path = *o.log;
+    lo.log_path = files.temp_path(*o.log);
   }
   if (o.app_log) {
-    lo.app_log_path = *o.app_log;
+    lo.app_log_path = files.temp_path(*o.app_log);
   }
   const double cpu0 = cpu_seconds();
   const auto wall0 = std::chrono::steady_clock::now();
@@ -278,7 +310,7 @@ int run_lockstep(const Options& o, const sim_runner::Mission& mission) {
   in.cpu_time_s = cpu_seconds() - cpu0;
   in.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const sim_runner::MissionReport r = sim_runner::build_report(in);
-  const int w = write_outputs(o, r, mission, runner.recorder());
+  const int w = write_outputs(o, r, mission, runner.recorder(), files);
   if (w != 0) {
     return w;
   }
@@ -318,22 +350,17 @@ void routes_json(uavexport::JsonWriter& j, const std::vector<sim_runner::BusRout
   j.end_array();
 }
 
-bool write_text_file(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::cout << text;
-    return static_cast<bool>(std::cout);
-  }
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) {
-    std::cerr << "uav-sim: error: cannot write " << path << "\n";
+bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
+  try {
+    files.write(path, text);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "uav-sim: error: " << e.what() << "\n";
     return false;
   }
   return true;
 }
 
-int run_replay(const Options& o) {
+int run_replay(const Options& o, uavcli::OutputFiles& files) {
   const firmware::AppConfig cfg = firmware::setup::load_app_config(o.profile, o.scenario);
   // A recording from a real bus may have frames a few ms out of timestamp
   // order (two senders' CPUs); up to 1 s back is accepted (in order).
@@ -390,14 +417,14 @@ int run_replay(const Options& o) {
     j.key("detail").string(cmp.detail);
     j.end_object();
     j.end_object();
-    if (!write_text_file(*o.json, j.str() + "\n")) {
+    if (!write_text_file(files, *o.json, j.str() + "\n")) {
       return 2;
     }
   }
   return (cmp.same && !res.recorded_routes.empty()) ? 0 : 1;
 }
 
-int run_flyability(const Options& o) {
+int run_flyability(const Options& o, uavcli::OutputFiles& files) {
   const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
   sim_runner::FlyabilityOptions fo;
@@ -409,7 +436,7 @@ int run_flyability(const Options& o) {
   std::ostringstream md;
   sim_runner::write_flyability_markdown(st, md);
   if (o.markdown) {
-    if (!write_text_file(*o.markdown, md.str())) {
+    if (!write_text_file(files, *o.markdown, md.str())) {
       return 2;
     }
   } else if (!o.quiet && !(o.json && *o.json == "-")) {
@@ -418,7 +445,7 @@ int run_flyability(const Options& o) {
   if (o.json) {
     std::ostringstream js;
     sim_runner::write_flyability_json(st, js);
-    if (!write_text_file(*o.json, js.str())) {
+    if (!write_text_file(files, *o.json, js.str())) {
       return 2;
     }
   }
@@ -428,25 +455,31 @@ int run_flyability(const Options& o) {
 }  // namespace
 
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
-                  const sim_runner::FlightRecorder& rec) {
+                  const sim_runner::FlightRecorder& rec, uavcli::OutputFiles& files) {
   std::ostream& text = (o.json && *o.json == "-") ? std::cerr : std::cout;
   int status = 0;
   if (o.json) {
     std::ostringstream js;
     sim_runner::write_report_json(r, js);
-    if (!write_text_file(*o.json, js.str())) {
+    if (!write_text_file(files, *o.json, js.str())) {
       status = 2;
     }
   }
   if (o.svg || o.png) {
     try {
       const render::FlightScene scene = sim_runner::make_flight_scene(r, m, rec);
+      const std::string png = o.png ? files.temp_path(*o.png) : std::string();
       if (o.svg) {
-        render::write_flight_picture(scene, *o.svg, o.png.value_or(""));
+        render::write_flight_picture(scene, files.temp_path(*o.svg), png);
       } else {
         // PNG only: through a temporary SVG next to it.
-        const std::string tmp = *o.png + ".tmp.svg";
-        render::write_flight_picture(scene, tmp, *o.png);
+        const std::string tmp = png + ".svg";
+        try {
+          render::write_flight_picture(scene, tmp, png);
+        } catch (...) {
+          std::remove(tmp.c_str());
+          throw;
+        }
         std::remove(tmp.c_str());
       }
     } catch (const std::exception& e) {
@@ -467,37 +500,45 @@ int write_outputs(const Options& o, const sim_runner::MissionReport& r, const si
 
 }  // namespace uav_sim
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv, uavcli::OutputFiles& files) {
   using uav_sim::Mode;
+  const uav_sim::Options o = uav_sim::parse(argc, argv);
+  if (o.help) {
+    std::cout << uav_sim::kUsage;
+    return 0;
+  }
+  uav_sim::declare_files(o, files);
+  if (o.mode == Mode::kReplay) {
+    return uav_sim::run_replay(o, files);
+  }
+  if (o.mode == Mode::kFlyability) {
+    return uav_sim::run_flyability(o, files);
+  }
+  const sim_runner::Mission mission =
+      sim_runner::load_mission(sim_runner::MissionFiles{o.scenario, o.profile, o.faults}, o.seed);
+  if (o.mode == Mode::kCan) {
+    return uav_sim::run_can(o, mission, files);
+  }
+  return uav_sim::run_lockstep(o, mission, files);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  uavcli::OutputFiles files("uav-sim", std::cerr);
+  int status = 2;
   try {
-    const uav_sim::Options o = uav_sim::parse(argc, argv);
-    if (o.help) {
-      std::cout << uav_sim::kUsage;
-      return 0;
-    }
-    if (o.mode == Mode::kReplay) {
-      return uav_sim::run_replay(o);
-    }
-    if (o.mode == Mode::kFlyability) {
-      return uav_sim::run_flyability(o);
-    }
-    const sim_runner::Mission mission =
-        sim_runner::load_mission(sim_runner::MissionFiles{o.scenario, o.profile, o.faults}, o.seed);
-    if (o.mode == Mode::kCan) {
-      return uav_sim::run_can(o, mission);
-    }
-    return uav_sim::run_lockstep(o, mission);
+    status = run(argc, argv, files);
   } catch (const uavcli::UsageError& e) {
     std::cerr << "uav-sim: error: " << e.what() << "\n(see uav-sim --help)\n";
-    return 2;
   } catch (const uavcfg::ConfigError& e) {
     std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return 2;
   } catch (const sim_bus::LogError& e) {
     std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return 2;
   }
+  return files.finish_with(status);
 }

@@ -7,6 +7,7 @@
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
 #include "sim_runner/report.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace uav_sim {
 
@@ -38,12 +39,13 @@ struct Options {
 };
 
 // --can IFACE: the simulator on a real SocketCAN interface (uav-planner runs
-// as its own process). Returns the exit status; writes the outputs.
-int run_can(const Options& o, const sim_runner::Mission& mission);
+// as its own process). Returns the exit status; writes the outputs through
+// `files` (declared and checked by main before the run).
+int run_can(const Options& o, const sim_runner::Mission& mission, uavcli::OutputFiles& files);
 
 // Writes --json / --svg / --png and the text summary. Returns 0 when
 // written, 2 when a file could not be written (message printed).
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
-                  const sim_runner::FlightRecorder& rec);
+                  const sim_runner::FlightRecorder& rec, uavcli::OutputFiles& files);
 
 }  // namespace uav_sim

@@ -1,10 +1,9 @@
 # gen_dbc: renders the native bus table (hal/include/hal/protocol/native_table.hpp)
 # as hal/dbc/uav_native.dbc or as the Markdown tables of docs/bus-protocol.md.
-# Compiles the shared argument parser directly so it does not depend on the
-# rest of tools/ (uav_tools_common pulls in every component).
-add_executable(gen_dbc main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../cli/src/args.cpp)
-target_include_directories(gen_dbc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli/include)
-target_link_libraries(gen_dbc PRIVATE hal_dbc)
+# Links only the shared command-line library (uav_cli), not the rest of
+# tools/ (uav_tools_common pulls in every component).
+add_executable(gen_dbc main.cpp)
+target_link_libraries(gen_dbc PRIVATE hal_dbc uav_cli)
 uav_host_target(gen_dbc)
 
 if(UAV_BUILD_TESTS)

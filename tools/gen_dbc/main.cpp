@@ -13,6 +13,7 @@
 #include "hal/protocol/dbc_writer.hpp"
 #include "hal/protocol/native.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -23,7 +24,10 @@ constexpr const char* kUsage =
     "  --output FILE  write the text to FILE instead of stdout\n"
     "  --check FILE   compare with FILE (for --markdown: the block between the generated\n"
     "                 markers); exit 1 and name the first differing line if they differ\n"
-    "  --json         print the check result as JSON\n";
+    "  --json         print the check result as JSON\n"
+    "\n"
+    "exit status: 0 written / the file matches the table, 1 the check found a difference,\n"
+    "2 bad usage or an unreadable / unwritable file (a failed run leaves no --output file)\n";
 
 std::uint16_t parse_base(const std::string& text) {
   std::size_t used = 0;
@@ -92,7 +96,7 @@ std::size_t first_difference(const std::string& a, const std::string& b) {
   return line;
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, uavcli::OutputFiles& files) {
   const uavcli::Args args(argc, argv, {"base", "output", "check"}, {"markdown", "json"});
   if (args.help_requested()) {
     std::cout << kUsage;
@@ -100,6 +104,10 @@ int run(int argc, char** argv) {
   }
   args.expect_positional(0, 0, "");
   args.exclusive("output", "check");
+  if (const auto path = args.value("output")) {
+    files.add("output", *path, uavcli::Keep::kOnSuccess);
+  }
+  files.check();
   const std::uint16_t base = args.value("base") ? parse_base(*args.value("base")) : hal::native::kDefaultIdBase;
   const bool markdown = args.flag("markdown");
   const std::string text = markdown ? hal::dbc::native_markdown_tables(base) : hal::dbc::native_dbc_text(base);
@@ -128,12 +136,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (const auto path = args.value("output")) {
-    std::ofstream out(*path, std::ios::binary);
-    out << text;
-    if (!out) {
-      std::cerr << "gen_dbc: error: cannot write " << *path << "\n";
-      return 2;
-    }
+    files.write(*path, text);  // put in place by files.finish_with(0)
     return 0;
   }
   std::cout << text;
@@ -143,10 +146,14 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  uavcli::OutputFiles files("gen_dbc", std::cerr);
+  int status = 2;
   try {
-    return run(argc - 1, argv + 1);
+    status = run(argc - 1, argv + 1, files);
   } catch (const uavcli::UsageError& e) {
     std::cerr << "gen_dbc: error: " << e.what() << "\n" << kUsage;
-    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gen_dbc: error: " << e.what() << "\n";
   }
+  return files.finish_with(status);
 }

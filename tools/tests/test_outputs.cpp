@@ -2,13 +2,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "render/plan_outputs.hpp"
 #include "render/png.hpp"
 #include "seed_scenario.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -83,7 +86,15 @@ TEST_F(Outputs, WritesEveryRequestedFile) {
   if (rsvg_available()) {
     o.png_path = path("plan.png");
   }
-  const render::PlanOutputsResult res = render::write_plan_outputs(po, o);
+  std::ostringstream err;
+  uavcli::OutputFiles files("test", err);
+  render::add_plan_output_files(files, o);
+  files.check();
+  const render::PlanOutputsResult res = render::write_plan_outputs(po, o, files);
+  for (const auto& f : res.written) {
+    EXPECT_FALSE(std::filesystem::exists(f.path)) << f.kind << ": in place before the run ended";
+  }
+  files.finish(uavcli::Outcome::kSucceeded);
   EXPECT_EQ(res.written.size(), o.png_path ? 4U : 3U);
   EXPECT_TRUE(res.skipped_no_route.empty());
   for (const auto& f : res.written) {
@@ -107,18 +118,26 @@ TEST_F(Outputs, ExportsNeedAnOriginAndARoute) {
   render::PlanOutputOptions o;
   o.svg_path = path("p.svg");
   o.qgc_path = path("p.waypoints");
+  // Bad input found before any work: no origin for the export.
   try {
-    (void)render::write_plan_outputs(po, o);
+    render::check_plan_output_inputs(o, false);
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("origin_lat_deg"), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(std::filesystem::exists(*o.svg_path));  // the picture comes first
+  std::ostringstream err;
+  uavcli::OutputFiles files("test", err);
+  render::add_plan_output_files(files, o);
+  files.check();
+  EXPECT_THROW((void)render::write_plan_outputs(po, o, files), std::invalid_argument);
   po.scene.route.clear();
   po.origin = uavexport::GeodeticOrigin{47.0, 8.0, 400.0, 0.0};
-  const auto res = render::write_plan_outputs(po, o);
+  const auto res = render::write_plan_outputs(po, o, files);
   ASSERT_EQ(res.skipped_no_route.size(), 1U);
   EXPECT_EQ(res.skipped_no_route[0].kind, "qgc");
+  // The plan failed (exit 1): the picture shows it and is kept, the export is not.
+  files.finish(uavcli::Outcome::kRanButFailed);
+  EXPECT_TRUE(std::filesystem::exists(*o.svg_path));
   EXPECT_FALSE(std::filesystem::exists(*o.qgc_path));
 }
 
@@ -165,3 +184,143 @@ TEST_F(Outputs, PngReportsAMissingToolOrABadSvg) {
 }
 
 }  // namespace
+
+// ---- uavcli::OutputFiles, the one helper behind every command's outputs
+
+namespace {
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> listing(const std::filesystem::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    v.push_back(e.path().filename().string());
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::string check_error(uavcli::OutputFiles& f) {
+  try {
+    f.check();
+  } catch (const uavcli::UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_F(Outputs, OutputPathsAreCheckedBeforeAnyWork) {
+  std::ostringstream err;
+  {
+    uavcli::OutputFiles f("t", err);
+    f.add("json", path("nodir/x.json"), uavcli::Keep::kWhenRan);
+    EXPECT_NE(check_error(f).find("--json: cannot write '" + path("nodir/x.json") + "': directory"), std::string::npos)
+        << check_error(f);
+  }
+  {
+    uavcli::OutputFiles f("t", err);
+    f.add("svg", dir_.string(), uavcli::Keep::kWhenRan);
+    EXPECT_NE(check_error(f).find("is a directory"), std::string::npos);
+  }
+  {
+    std::ofstream(path("in.toml")) << "x = 1\n";
+    uavcli::OutputFiles f("t", err);
+    f.add_input(path("in.toml"));
+    f.add("json", dir_.string() + "/../" + dir_.filename().string() + "/in.toml", uavcli::Keep::kWhenRan);
+    EXPECT_NE(check_error(f).find("is an input file"), std::string::npos);
+  }
+  {
+    uavcli::OutputFiles f("t", err);
+    f.add("svg", path("a.out"), uavcli::Keep::kWhenRan);
+    f.add("png", path("a.out"), uavcli::Keep::kWhenRan);
+    EXPECT_NE(check_error(f).find("--png: names the same file as --svg"), std::string::npos) << check_error(f);
+  }
+  {
+    uavcli::OutputFiles f("t", err);
+    f.add("json", "-", uavcli::Keep::kWhenRan);
+    EXPECT_NE(check_error(f).find("stdout"), std::string::npos);
+  }
+  {
+    uavcli::OutputFiles f("t", err);
+    f.add("json", "/dev/null", uavcli::Keep::kWhenRan);  // renaming over a device would replace it
+    EXPECT_NE(check_error(f).find("not a regular file"), std::string::npos);
+  }
+  EXPECT_EQ(listing(dir_), std::vector<std::string>{"in.toml"});  // no temporary files left
+}
+
+TEST_F(Outputs, FilesAppearOnlyWhenTheRunEndsAndOnlyWhatTheOutcomeKeeps) {
+  for (const uavcli::Outcome outcome :
+       {uavcli::Outcome::kSucceeded, uavcli::Outcome::kRanButFailed, uavcli::Outcome::kBadInput}) {
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    std::ofstream(path("report.json")) << "old report\n";
+    std::ofstream(path("route.plan")) << "old route\n";
+    std::ostringstream err;
+    {
+      uavcli::OutputFiles f("prog", err);
+      f.add("json", path("report.json"), uavcli::Keep::kWhenRan);
+      f.add("qgc", path("route.plan"), uavcli::Keep::kOnSuccess);
+      f.check();
+      f.write(path("report.json"), "new report\n");
+      f.write(path("route.plan"), "new route\n");
+      // Nothing in place yet: the old files are untouched until the end.
+      EXPECT_EQ(slurp(path("report.json")), "old report\n");
+      EXPECT_EQ(slurp(path("route.plan")), "old route\n");
+      f.finish(outcome);
+    }
+    const int n = static_cast<int>(outcome);
+    switch (outcome) {
+      case uavcli::Outcome::kSucceeded:
+        EXPECT_EQ(slurp(path("report.json")), "new report\n");
+        EXPECT_EQ(slurp(path("route.plan")), "new route\n");
+        EXPECT_EQ(err.str(), "");
+        break;
+      case uavcli::Outcome::kRanButFailed:
+        EXPECT_EQ(slurp(path("report.json")), "new report\n");
+        EXPECT_FALSE(std::filesystem::exists(path("route.plan")));
+        EXPECT_NE(err.str().find("prog: removed '" + path("route.plan") + "' (--qgc)"), std::string::npos)
+            << err.str();
+        break;
+      case uavcli::Outcome::kBadInput:
+        EXPECT_FALSE(std::filesystem::exists(path("report.json")));
+        EXPECT_FALSE(std::filesystem::exists(path("route.plan")));
+        break;
+    }
+    const std::size_t files_left = listing(dir_).size();
+    EXPECT_EQ(files_left, outcome == uavcli::Outcome::kSucceeded ? 2U : (outcome == uavcli::Outcome::kBadInput ? 0U : 1U))
+        << n;
+  }
+}
+
+TEST_F(Outputs, AnExceptionEndsTheRunWithNothingKept) {
+  std::ofstream(path("x.json")) << "stale\n";
+  std::ostringstream err;
+  try {
+    uavcli::OutputFiles f("prog", err);
+    f.add("json", path("x.json"), uavcli::Keep::kWhenRan);
+    f.check();
+    f.write(path("x.json"), "half");
+    throw std::runtime_error("the run failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(listing(dir_), std::vector<std::string>{});
+  EXPECT_NE(err.str().find("removed"), std::string::npos);
+  // An output that was never written is not kept either (no empty file).
+  {
+    uavcli::OutputFiles f("prog", err);
+    f.add("svg", path("never.svg"), uavcli::Keep::kWhenRan);
+    f.check();
+    EXPECT_EQ(f.finish_with(0), 0);
+  }
+  EXPECT_FALSE(std::filesystem::exists(path("never.svg")));
+  // An exit status maps to the outcome; an unknown one is bad input.
+  EXPECT_EQ(uavcli::outcome_of_exit_status(0), uavcli::Outcome::kSucceeded);
+  EXPECT_EQ(uavcli::outcome_of_exit_status(1), uavcli::Outcome::kRanButFailed);
+  EXPECT_EQ(uavcli::outcome_of_exit_status(2), uavcli::Outcome::kBadInput);
+  EXPECT_EQ(uavcli::outcome_of_exit_status(134), uavcli::Outcome::kBadInput);
+}

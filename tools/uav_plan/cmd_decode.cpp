@@ -17,6 +17,7 @@
 #include "export/progress.hpp"
 #include "hal/candump.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -42,7 +43,8 @@ constexpr const char* kHelp =
     "\n"
     "exit status: 0 the log is clean, 1 integrity problems were found (bad CRC, wrong DLC,\n"
     "counter gaps or repeats, stale periods, error frames, failed route transfers, recorder\n"
-    "drops), 2 bad usage, unreadable or malformed log (the message names the line).\n";
+    "drops, frames with unknown ids), 2 bad usage, unreadable or malformed log (the message\n"
+    "names the line), a DBC without messages, or a DBC / id base that matches no frame.\n";
 
 std::uint16_t parse_id_base(const std::string& text) {
   std::string t = text;
@@ -60,7 +62,7 @@ std::uint16_t parse_id_base(const std::string& text) {
 
 }  // namespace
 
-int cmd_decode(int argc, char** argv) {
+int cmd_decode(int argc, char** argv, uavcli::OutputFiles& /*files: writes only to stdout*/) {
   const uavcli::Args args(argc, argv, {"dbc", "id-base"}, {"json", "summary-only"});
   if (args.help_requested()) {
     std::cout << kHelp;
@@ -75,7 +77,13 @@ int cmd_decode(int argc, char** argv) {
   uavexport::bus::MessageSet set;
   if (const auto dbc = args.value("dbc")) {
     try {
-      set = uavexport::bus::dbc_message_set(uavexport::load_dbc(*dbc));
+      const uavexport::DbcDatabase db = uavexport::load_dbc(*dbc);
+      if (db.messages.empty()) {
+        std::cerr << "uav-plan decode: error: " << *dbc << ": the DBC defines no messages (no BO_ lines): nothing "
+                  << "to decode with\n";
+        return 2;
+      }
+      set = uavexport::bus::dbc_message_set(db);
     } catch (const uavexport::DbcError& e) {
       std::cerr << "uav-plan decode: error: " << e.what() << "\n";
       return 2;
@@ -171,6 +179,14 @@ int cmd_decode(int argc, char** argv) {
       std::cout << "[" << n << "]\n";
     }
     std::cout << uavexport::bus::format_summary_text(sum);
+  }
+  if (sum.nothing_matched()) {
+    // Decoding with a set that knows none of the log's ids is bad input (a
+    // wrong DBC or id base), not a log with problems.
+    std::cerr << "uav-plan decode: error: no frame of " << log_path << " matches a message of the "
+              << set.description << " (" << sum.unknown_ids << " frames with unknown ids): wrong "
+              << (args.value("dbc") ? "DBC" : "--id-base") << "?\n";
+    return 2;
   }
   return healthy ? 0 : 1;
 }

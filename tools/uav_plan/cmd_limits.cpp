@@ -11,6 +11,7 @@
 #include "engine_monitor/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -47,7 +48,8 @@ constexpr const char* kHelp =
     "  --json               JSON on stdout instead of text\n"
     "\n"
     "Exit status: 0 limits computed, 1 computed but the aircraft cannot climb or cannot\n"
-    "sustain a turn there (status no_climb / no_sustained_turn), 2 bad usage or input.\n";
+    "sustain a turn there (status no_climb / no_sustained_turn), or the model's result there is\n"
+    "implausible (status implausible: top speed at or above Mach 0.5), 2 bad usage or input.\n";
 
 std::string fault_option(InputFault f) {
   switch (f) {
@@ -210,6 +212,10 @@ void write_text(std::ostream& os, const std::string& path, const Profile& p, con
   if (L.is_fallback) {
     os << "  (fallback table, not a model result)";
   }
+  if (L.status == LimitsStatus::kImplausible) {
+    os << "  (the model's top speed " << fx(L.v_max_mps, 1) << " m/s is at or above Mach "
+       << fx(engine_monitor::kMaxPlausibleMach, 1) << ": every limit is the most restrictive value)";
+  }
   os << "\n\n";
   os << "condition  pressure altitude " << fx(L.pressure_altitude_m, 1) << " m, static pressure "
      << fx(L.static_pressure_pa, 1) << " Pa, OAT " << fx(L.oat_k, 2) << " K (ISA" << (L.isa_offset_k < 0 ? "" : "+")
@@ -244,7 +250,7 @@ void write_text(std::ostream& os, const std::string& path, const Profile& p, con
 
 }  // namespace
 
-int cmd_limits(int argc, char** argv) {
+int cmd_limits(int argc, char** argv, uavcli::OutputFiles& /*files: writes only to stdout*/) {
   const uavcli::Args args(argc, argv,
                           {"profile", "pressure-pa", "altitude-m", "oat-k", "isa-offset-k", "airspeed-mps", "mass-kg",
                            "fuel-kg", "power-kw", "lapse"},
@@ -308,6 +314,7 @@ int cmd_limits(int argc, char** argv) {
   } else {
     write_text(std::cout, *path, profile, limits);
   }
-  const bool degraded = limits.status == LimitsStatus::kNoClimb || limits.status == LimitsStatus::kNoSustainedTurn;
+  const bool degraded = limits.status == LimitsStatus::kNoClimb || limits.status == LimitsStatus::kNoSustainedTurn ||
+                        limits.status == LimitsStatus::kImplausible;
   return degraded ? 1 : 0;
 }

@@ -18,6 +18,7 @@
 #include "render/plan_outputs.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -142,7 +143,7 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
 
 }  // namespace
 
-int cmd_plan(int argc, char** argv) {
+int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
   std::set<std::string> values = {"samples", "seed", "sampler", "json"};
   std::set<std::string> flags;
   render::add_plan_output_options(values, flags);
@@ -153,7 +154,14 @@ int cmd_plan(int argc, char** argv) {
   }
   args.expect_positional(1, 1, "one SCENARIO file");
   const render::PlanOutputOptions out_opts = render::plan_output_options_from_args(args);
+  // Every output path is checked before any work (issue 12).
+  files.add_input(args.positional()[0]);
+  render::add_plan_output_files(files, out_opts);
+  const std::optional<std::string> json_path = uavplan::add_json_output(args, files);
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
+  files.add_input(s.profile_path);
+  files.check();
+  render::check_plan_output_inputs(out_opts, s.origin.has_value());
   uavplan::apply_planner_options(args, s);
 
   auto planner_ptr = std::make_unique<Planner>();  // ~120 KB: not on the stack
@@ -178,16 +186,32 @@ int cmd_plan(int argc, char** argv) {
     render::PlanOutputs po;
     po.scene = make_scene(s, p, res.route, out_opts.show_roadmap);
     po.origin = s.origin;
-    written = render::write_plan_outputs(po, out_opts);
+    // A route the plan or the checker did not accept is never exported (a
+    // script could upload it); the pictures still show what happened.
+    render::PlanOutputOptions opts = out_opts;
+    if (!ok && !res.route.empty()) {
+      for (const auto& [kind, path] : {std::pair{"qgc", &opts.qgc_path}, std::pair{"geojson", &opts.geojson_path}}) {
+        if (*path) {
+          written.skipped_no_route.push_back({kind, **path});
+          path->reset();
+        }
+      }
+    }
+    const render::PlanOutputsResult w = render::write_plan_outputs(po, opts, files);
+    written.written = w.written;
+    written.skipped_no_route.insert(written.skipped_no_route.end(), w.skipped_no_route.begin(),
+                                    w.skipped_no_route.end());
   }
 
-  const std::optional<std::string> json_path = args.value("json");
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
     uavexport::JsonWriter w;
     w.begin_object();
     w.key("scenario").string(s.path);
     w.key("status").string(planner::to_string(res.status));
+    if (s.limits_unusable) {
+      w.key("limits_unusable").string(*s.limits_unusable);
+    }
     if (res.status == planner::PlanStatus::kStartInvalid) {
       w.key("start_fault").string(planner::to_string(res.start_fault));
     }
@@ -248,7 +272,7 @@ int cmd_plan(int argc, char** argv) {
       render::write_outputs_json(w, written);
     }
     w.end_object();
-    uavplan::write_json(*json_path, w.str());
+    uavplan::write_json(files, *json_path, w.str());
   }
 
   if (!json_stdout) {
@@ -261,6 +285,9 @@ int cmd_plan(int argc, char** argv) {
     }
     if (res.status == planner::PlanStatus::kGoalInvalid) {
       os << " (" << planner::to_string(res.goal_fault) << ")";
+    }
+    if (s.limits_unusable) {
+      os << " (" << *s.limits_unusable << ")";
     }
     os << "\n";
     os << "planner    samples " << s.config.samples << ", seed " << s.config.seed << ", "
@@ -291,7 +318,8 @@ int cmd_plan(int argc, char** argv) {
       os << "wrote      " << f.kind << " " << f.path << "\n";
     }
     for (const auto& f : written.skipped_no_route) {
-      os << "skipped    " << f.kind << " " << f.path << " (no route)\n";
+      os << "skipped    " << f.kind << " " << f.path << (res.route.empty() ? " (no route)" : " (route rejected)")
+         << "\n";
     }
   }
   return ok ? 0 : 1;

@@ -100,7 +100,7 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-int cmd_sweep(int argc, char** argv) {
+int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
   const uavcli::Args args(argc, argv, {"seeds", "samples", "sampler", "best-known", "json"}, {});
   if (args.help_requested()) {
     std::cout << kHelp;
@@ -114,7 +114,11 @@ int cmd_sweep(int argc, char** argv) {
   std::uint64_t seed_lo = 0;
   std::uint64_t seed_hi = 0;
   parse_seeds(*seeds_text, seed_lo, seed_hi);
+  files.add_input(args.positional()[0]);
+  const std::optional<std::string> json_path = uavplan::add_json_output(args, files);
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
+  files.add_input(s.profile_path);
+  files.check();
   uavplan::apply_planner_options(args, s);  // --samples, --sampler (the seed comes from --seeds)
   const std::optional<double> best_known = args.number("best-known");
   if (best_known && !(*best_known > 0.0)) {
@@ -177,7 +181,6 @@ int cmd_sweep(int argc, char** argv) {
   const double mean = costs.empty() ? std::nan("") : sum / static_cast<double>(costs.size());
   const bool ok = !costs.empty() && checker_failures == 0;
 
-  const std::optional<std::string> json_path = args.value("json");
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
     uavexport::JsonWriter w;
@@ -228,7 +231,7 @@ int cmd_sweep(int argc, char** argv) {
     }
     w.end_array();
     w.end_object();
-    uavplan::write_json(*json_path, w.str());
+    uavplan::write_json(files, *json_path, w.str());
   }
   if (!json_stdout) {
     std::ostream& os = std::cout;

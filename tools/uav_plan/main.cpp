@@ -9,16 +9,20 @@
 
 #include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
-int cmd_limits(int argc, char** argv);
-int cmd_plan(int argc, char** argv);
-int cmd_decode(int argc, char** argv);
-int cmd_sweep(int argc, char** argv);
+// Each command declares its output files in `files` before any work and
+// returns its exit status; main() then keeps or removes them
+// (uavcli::OutputFiles::finish_with), also when a command throws.
+int cmd_limits(int argc, char** argv, uavcli::OutputFiles& files);
+int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files);
+int cmd_decode(int argc, char** argv, uavcli::OutputFiles& files);
+int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files);
 
 namespace {
 struct Subcommand {
   const char* name;
-  int (*fn)(int, char**);
+  int (*fn)(int, char**, uavcli::OutputFiles&);
   const char* summary;
 };
 constexpr Subcommand kSubcommands[] = {
@@ -44,19 +48,19 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   for (const auto& s : kSubcommands) {
     if (name == s.name) {
+      uavcli::OutputFiles files("uav-plan " + name, std::cerr);
+      int status = 2;
       try {
-        return s.fn(argc - 2, argv + 2);
+        status = s.fn(argc - 2, argv + 2, files);
       } catch (const uavcli::UsageError& e) {
         std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n(see uav-plan " << name
                   << " --help)\n";
-        return 2;
       } catch (const uavcfg::ConfigError& e) {
         std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n";
-        return 2;
       } catch (const std::exception& e) {
         std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n";
-        return 2;
       }
+      return files.finish_with(status);
     }
   }
   std::cerr << "uav-plan: unknown command '" << name << "'\n";

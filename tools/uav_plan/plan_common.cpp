@@ -1,7 +1,6 @@
 #include "plan_common.hpp"
 
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -48,17 +47,17 @@ TimedPlan timed_plan(planner::DefaultPlanner& p, const uavcfg::Scenario& s) {
   return {res, std::chrono::duration<double, std::micro>(t1 - t0).count()};
 }
 
-void write_json(const std::string& path, const std::string& json) {
-  if (path == "-") {
-    std::cout << json << "\n";
-    return;
+std::optional<std::string> add_json_output(const uavcli::Args& args, uavcli::OutputFiles& files) {
+  std::optional<std::string> path = args.value("json");
+  if (path) {
+    files.add("json", *path, uavcli::Keep::kWhenRan, true);
   }
-  std::ofstream f(path);
-  f << json << "\n";
-  f.flush();
-  if (!f) {
-    throw std::runtime_error("cannot write '" + path + "'");
-  }
+  files.check();
+  return path;
+}
+
+void write_json(uavcli::OutputFiles& files, const std::string& path, const std::string& json) {
+  files.write(path, json + "\n");
 }
 
 }  // namespace uavplan

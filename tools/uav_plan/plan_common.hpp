@@ -2,11 +2,13 @@
 // What `uav-plan plan` and `uav-plan sweep` share: the planner options that
 // override a scenario's [planner] table, the checker options for a route of
 // the scenario's query, one timed plan() and writing a JSON result.
+#include <optional>
 #include <string>
 
 #include "planner/config.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace uavplan {
 
@@ -27,8 +29,14 @@ struct TimedPlan {
 };
 [[nodiscard]] TimedPlan timed_plan(planner::DefaultPlanner& p, const uavcfg::Scenario& s);
 
-// `json` and a newline to stdout when `path` is "-", else to the file; throws
-// std::runtime_error naming the file when it cannot be written.
-void write_json(const std::string& path, const std::string& json);
+// Declares --json OUT|- (a report: kept when the command ran, also when its
+// result is a failure, which the JSON states) and checks every output path.
+// Returns the path if --json was given.
+std::optional<std::string> add_json_output(const uavcli::Args& args, uavcli::OutputFiles& files);
+
+// `json` and a newline to stdout when `path` is "-", else to the output
+// file (put in place when the command ends); throws std::runtime_error naming
+// the file when it cannot be written.
+void write_json(uavcli::OutputFiles& files, const std::string& path, const std::string& json);
 
 }  // namespace uavplan

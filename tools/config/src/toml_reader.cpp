@@ -1,6 +1,12 @@
 #include "uavcfg/toml_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <toml++/toml.h>
@@ -8,6 +14,10 @@
 namespace uavcfg {
 
 namespace {
+// Scenario, profile and fault files are a few kB; a larger file is a wrong
+// path (a log, a binary), and reading it whole would only waste memory.
+constexpr std::size_t kMaxFileBytes = 16U * 1024U * 1024U;
+
 std::string describe_type(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::table: return "a table";
@@ -234,11 +244,42 @@ void TableReader::finish() const {
 }
 
 Document::Document(const std::string& path) : path_(path) {
-  if (!std::filesystem::exists(path)) {
-    throw ConfigError(path + ": file not found");
+  // Read the file here, not through toml::parse_file: a directory or an
+  // unreadable file is then an error with the operating system's reason, not
+  // an empty document (a directory read as no faults at all).
+  std::string text;
+  {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+      throw ConfigError(path + ": cannot read: " + std::strerror(errno));
+    }
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
+      const int err = S_ISDIR(st.st_mode) ? EISDIR : errno;
+      ::close(fd);
+      throw ConfigError(path + ": cannot read: " + std::strerror(err));
+    }
+    char buf[8192];
+    for (;;) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n > 0) {
+        text.append(buf, static_cast<std::size_t>(n));
+        if (text.size() > kMaxFileBytes) {
+          ::close(fd);
+          throw ConfigError(path + ": larger than " + std::to_string(kMaxFileBytes) + " bytes: not a configuration file");
+        }
+      } else if (n == 0) {
+        break;
+      } else if (errno != EINTR) {
+        const int err = errno;
+        ::close(fd);
+        throw ConfigError(path + ": cannot read: " + std::strerror(err));
+      }
+    }
+    ::close(fd);
   }
   try {
-    table_ = std::make_unique<toml::table>(toml::parse_file(path));
+    table_ = std::make_unique<toml::table>(toml::parse(text, path));
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "

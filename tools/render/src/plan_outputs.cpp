@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace render {
 namespace {
@@ -68,21 +69,47 @@ const char* plan_output_help() {
          "  --geojson FILE      write the route as GeoJSON (LineString + waypoint Points; same origin)\n";
 }
 
-PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutputOptions& options) {
+void add_plan_output_files(uavcli::OutputFiles& files, const PlanOutputOptions& options) {
+  using uavcli::Keep;
+  if (options.svg_path) {
+    files.add("svg", *options.svg_path, Keep::kWhenRan);
+  }
+  if (options.png_path) {
+    files.add("png", *options.png_path, Keep::kWhenRan);
+  }
+  if (options.qgc_path) {
+    files.add("qgc", *options.qgc_path, Keep::kOnSuccess);
+  }
+  if (options.geojson_path) {
+    files.add("geojson", *options.geojson_path, Keep::kOnSuccess);
+  }
+}
+
+void check_plan_output_inputs(const PlanOutputOptions& options, bool scenario_has_origin) {
+  if ((options.qgc_path || options.geojson_path) && !scenario_has_origin) {
+    throw std::invalid_argument(
+        "--qgc/--geojson need the scenario's geodetic origin: add origin_lat_deg, origin_lon_deg and origin_alt_m "
+        "to its [mission] table");
+  }
+}
+
+PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutputOptions& options,
+                                     uavcli::OutputFiles& files) {
   PlanOutputsResult result;
+  check_plan_output_inputs(options, outputs.origin.has_value());
   if (options.svg_path || options.png_path) {
     PlanPictureOptions pic = options.picture;
     pic.show_roadmap = options.show_roadmap;
     const std::string svg = render_plan_svg(outputs.scene, pic);
     if (options.svg_path) {
-      uavexport::write_text_file(*options.svg_path, svg);
+      files.write(*options.svg_path, svg);
       result.written.push_back({"svg", *options.svg_path});
     }
     if (options.png_path) {
       if (options.svg_path) {
-        svg_file_to_png(*options.svg_path, *options.png_path, options.png);
+        svg_file_to_png(files.temp_path(*options.svg_path), files.temp_path(*options.png_path), options.png);
       } else {
-        svg_text_to_png(svg, *options.png_path, options.png);
+        svg_text_to_png(svg, files.temp_path(*options.png_path), options.png);
       }
       result.written.push_back({"png", *options.png_path});
     }
@@ -99,18 +126,13 @@ PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutpu
     }
     return result;
   }
-  if (!outputs.origin) {
-    throw std::invalid_argument(
-        "--qgc/--geojson need the scenario's geodetic origin: add origin_lat_deg, origin_lon_deg and origin_alt_m "
-        "to its [mission] table");
-  }
   uavexport::ScenarioGeoreference geo;
   const uavexport::GeoStatus st = uavexport::ScenarioGeoreference::make(*outputs.origin, geo);
   if (st != uavexport::GeoStatus::kOk) {
     throw std::invalid_argument(std::string("scenario origin: ") + uavexport::to_string(st));
   }
   if (options.qgc_path) {
-    uavexport::write_text_file(*options.qgc_path, uavexport::qgc_wpl_text(outputs.scene.route, geo, options.qgc));
+    files.write(*options.qgc_path, uavexport::qgc_wpl_text(outputs.scene.route, geo, options.qgc));
     result.written.push_back({"qgc", *options.qgc_path});
   }
   if (options.geojson_path) {
@@ -119,7 +141,7 @@ PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutpu
     if (std::isfinite(outputs.scene.turn_radius_m)) {
       gj.turn_radius_m = outputs.scene.turn_radius_m;
     }
-    uavexport::write_text_file(*options.geojson_path, uavexport::geojson_text(outputs.scene.route, geo, gj));
+    files.write(*options.geojson_path, uavexport::geojson_text(outputs.scene.route, geo, gj));
     result.written.push_back({"geojson", *options.geojson_path});
   }
   return result;

@@ -156,9 +156,17 @@ struct Summary {
   std::vector<MessageStats> per_message;                         // MessageSet order
   std::vector<std::pair<std::uint32_t, std::uint64_t>> unknown;  // raw id (with EFF flag) -> frames, ascending
 
+  // Frames of an id the message set does not know are not clean either: the
+  // log holds traffic nobody checked (a wrong id base, a wrong DBC, a foreign
+  // node on the bus).
   [[nodiscard]] bool healthy() const {
     return bad_crc == 0 && wrong_dlc == 0 && counter_gaps == 0 && counter_repeats == 0 && stale_periods == 0 &&
-           error_frames == 0 && routes_failed == 0 && recorder_drops == 0;
+           error_frames == 0 && routes_failed == 0 && recorder_drops == 0 && unknown_ids == 0;
+  }
+  // No data frame of the log belongs to the message set: the set (a DBC, an
+  // id base) does not describe this log at all.
+  [[nodiscard]] bool nothing_matched() const {
+    return unknown_ids > 0 && unknown_ids + error_frames + remote_frames == frames;
   }
 };
 

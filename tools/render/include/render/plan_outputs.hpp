@@ -8,9 +8,12 @@
 //   render::add_plan_output_options(values, flags);
 //   uavcli::Args args(argc, argv, values, flags);
 //   const render::PlanOutputOptions out = render::plan_output_options_from_args(args);
+//   render::add_plan_output_files(files, out);  files.check();   // before any work
+//   render::check_plan_output_inputs(out, scenario.origin.has_value());
 //   ... plan ...
 //   render::PlanOutputs po;  // fill po.scene (world, start, goal, route, r_min, roadmap) and po.origin
-//   const render::PlanOutputsResult written = render::write_plan_outputs(po, out);
+//   const render::PlanOutputsResult written = render::write_plan_outputs(po, out, files);
+//   ... files.finish(...) keeps the pictures of a failed plan, never its exports
 //
 // --help text for these options: render::plan_output_help().
 #include <optional>
@@ -26,6 +29,7 @@
 
 namespace uavcli {
 class Args;
+class OutputFiles;
 }
 
 namespace render {
@@ -70,12 +74,21 @@ void add_plan_output_options(std::set<std::string>& value_options, std::set<std:
 // Option lines for the command's --help (each ends with '\n').
 [[nodiscard]] const char* plan_output_help();
 
-// Writes every requested output. Pictures first, so a failed export still
-// leaves the picture. Throws std::runtime_error / std::invalid_argument with a
-// clear message: --qgc/--geojson without a scenario origin, unwritable file,
-// rsvg-convert missing. When the route is empty the exports are listed in
+// Declares the requested files: the pictures are reports (kept when the plan
+// ran but failed: they show the failure), the route exports are results
+// (kept only when the plan succeeded, so a failed plan never leaves a route a
+// script could upload).
+void add_plan_output_files(uavcli::OutputFiles& files, const PlanOutputOptions& options);
+// Bad input found before planning: --qgc/--geojson need the scenario's
+// geodetic origin. Throws std::invalid_argument with the fix.
+void check_plan_output_inputs(const PlanOutputOptions& options, bool scenario_has_origin);
+// Writes every requested output through `files` (to their temporary files;
+// files.finish() puts them in place). Throws std::runtime_error /
+// std::invalid_argument with a clear message: unwritable file, rsvg-convert
+// missing, no origin. When the route is empty the exports are listed in
 // skipped_no_route (the command itself reports the planning failure).
-PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutputOptions& options);
+PlanOutputsResult write_plan_outputs(const PlanOutputs& outputs, const PlanOutputOptions& options,
+                                     uavcli::OutputFiles& files);
 
 // Adds "outputs": {"svg": "...", "png": "...", ..., "skipped_no_route": [...]} to the
 // JSON object being written (the command's summary).

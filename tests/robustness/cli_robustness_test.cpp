@@ -1,0 +1,382 @@
+// Issue 12 through the command lines, as a hostile or careless user runs them:
+//  - outputs only from runs that succeeded (D2, D4): every output path is
+//    checked before any work, files appear atomically, a failed run leaves no
+//    file at a requested path that could pass for its result (a stale one is
+//    removed, and stderr says so);
+//  - bad input is exit 2 with the reason (D3): --faults DIR, a scenario that is
+//    a directory or cannot be read (the OS reason), start equal to goal, an
+//    output naming an input file;
+//  - a DBC that matches nothing is bad input, unknown ids make a log not clean (D5);
+//  - implausible values are rejected, an unflyable start is a named outcome (D6);
+//  - values outside the planner's supported ranges are file errors, not crashes (D1).
+// Each expectation states what a user must see; the before/after of each is in
+// the commit that fixed it.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <set>
+#include <vector>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using uavtest::Capture;
+using uavtest::CliResult;
+using uavtest::contains;
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string src(const std::string& rel) { return uavtest::source_dir() + "/" + rel; }
+
+// `text` with the first line starting with `key` replaced by `line`.
+std::string with_line(const std::string& text, const std::string& key, const std::string& line) {
+  std::istringstream in(text);
+  std::string out;
+  std::string l;
+  bool done = false;
+  while (std::getline(in, l)) {
+    if (!done && l.rfind(key, 0) == 0) {
+      out += line + "\n";
+      done = true;
+    } else {
+      out += l + "\n";
+    }
+  }
+  EXPECT_TRUE(done) << key;
+  return out;
+}
+
+std::string with_origin(const std::string& scenario_text) {
+  const std::string key = "[mission]\n";
+  const auto at = scenario_text.find(key);
+  EXPECT_NE(at, std::string::npos);
+  std::string s = scenario_text;
+  s.insert(at + key.size(), "origin_lat_deg = 47.397742\norigin_lon_deg = 8.545594\norigin_alt_m = 488\n");
+  return s;
+}
+
+class CliRobustness : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("uav_robust_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  [[nodiscard]] std::string path(const std::string& n) const { return (dir_ / n).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return path(name);
+  }
+  static std::string q(const std::string& s) { return uavtest::shell_quote(s); }
+  static CliResult plan(const std::string& args) {
+    return uavtest::run_cli(uavtest::bin_path("uav-plan"), "plan " + args, Capture::kSeparate);
+  }
+  static CliResult sim(const std::string& args) {
+    return uavtest::run_cli(uavtest::bin_path("uav-sim"), args, Capture::kSeparate);
+  }
+  [[nodiscard]] std::string seed_with_origin() const {
+    return write("seed.toml", with_origin(slurp(src("scenarios/paper-uav1.toml"))));
+  }
+  // Files in the test directory other than the given ones (temporary files left behind).
+  [[nodiscard]] std::vector<std::string> others(const std::set<std::string>& expected) const {
+    std::vector<std::string> v;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      if (expected.count(e.path().filename().string()) == 0U) {
+        v.push_back(e.path().filename().string());
+      }
+    }
+    return v;
+  }
+  fs::path dir_;
+};
+
+std::string lockstep_args(const std::string& extra, const std::string& scenario = src("scenarios/paper-uav1.toml"),
+                          const std::string& profile = src("profiles/uav1.toml"), int duration_s = 30) {
+  return "--lockstep --scenario " + uavtest::shell_quote(scenario) + " --profile " + uavtest::shell_quote(profile) +
+         " --duration-s " + std::to_string(duration_s) + " --quiet " + extra;
+}
+
+// ---------------------------------------------------------------- outputs (D2, D4)
+
+// D2: a plan that fails (walled-in goal, exit 1) must not leave the previous
+// run's route exports at the same paths: a script could upload them.
+TEST_F(CliRobustness, FailedPlanRemovesThePreviousRouteExport) {
+  const std::string good = seed_with_origin();
+  const std::string walled = write("walled.toml", with_origin(slurp(src("scenarios/goal-walled.toml"))));
+  const std::string outs = " --qgc " + q(path("r.plan")) + " --geojson " + q(path("r.geojson"));
+  const CliResult ok = plan(q(good) + outs);
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  ASSERT_TRUE(fs::exists(path("r.plan")));
+  ASSERT_TRUE(fs::exists(path("r.geojson")));
+  const CliResult bad = plan(q(walled) + outs + " --json " + q(path("r.json")));
+  EXPECT_EQ(bad.status, 1) << bad.err;
+  EXPECT_FALSE(fs::exists(path("r.plan"))) << "the first route is still there";
+  EXPECT_FALSE(fs::exists(path("r.geojson")));
+  EXPECT_TRUE(contains(bad.err, "r.plan")) << bad.err;  // says it removed the stale file
+  EXPECT_TRUE(contains(bad.err, "removed")) << bad.err;
+  // The JSON reports the failure itself, so it is written (and says so).
+  EXPECT_TRUE(contains(slurp(path("r.json")), "\"status\": \"no_route\"")) << slurp(path("r.json"));
+  EXPECT_EQ(others({"seed.toml", "walled.toml", "r.json"}), std::vector<std::string>{});
+}
+
+// D4: an unusable output path is found before any work: nothing is written.
+TEST_F(CliRobustness, BadJsonPathIsFoundBeforeAnyFileIsWritten) {
+  const std::string good = seed_with_origin();
+  const CliResult r = plan(q(good) + " --svg " + q(path("a.svg")) + " --qgc " + q(path("a.plan")) + " --json " +
+                           q(path("nodir/x.json")));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "--json")) << r.err;
+  EXPECT_TRUE(contains(r.err, "nodir")) << r.err;
+  EXPECT_FALSE(fs::exists(path("a.svg")));
+  EXPECT_FALSE(fs::exists(path("a.plan")));
+}
+
+// D4: the missing geodetic origin is bad input found before the picture is written.
+TEST_F(CliRobustness, MissingOriginIsFoundBeforeThePictureIsWritten) {
+  const CliResult r =
+      plan(q(src("scenarios/paper-uav1.toml")) + " --svg " + q(path("h.svg")) + " --qgc " + q(path("h.plan")));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "origin")) << r.err;
+  EXPECT_FALSE(fs::exists(path("h.svg")));
+  EXPECT_FALSE(fs::exists(path("h.plan")));
+}
+
+// D4: uav-sim with one unusable output writes none (before: s.json said "passed").
+TEST_F(CliRobustness, SimWithAnUnusableOutputWritesNone) {
+  const CliResult r = sim(lockstep_args("--svg " + q(path("nodir/x.svg")) + " --json " + q(path("s.json")) +
+                                        " --log " + q(path("s.log"))));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--svg")) << r.err;
+  EXPECT_FALSE(fs::exists(path("s.json")));
+  EXPECT_FALSE(fs::exists(path("s.log")));
+}
+
+// A run that fails with bad usage removes a stale file at a requested output
+// path and says so; an input file is never touched.
+TEST_F(CliRobustness, StaleOutputOfAnEarlierRunIsRemovedWhenTheRunFails) {
+  const std::string good = seed_with_origin();
+  write("old.json", "{\"status\": \"ok\"}\n");
+  const CliResult r = plan(q(good) + " --samples 0 --json " + q(path("old.json")));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(fs::exists(path("old.json")));
+  EXPECT_TRUE(contains(r.err, "old.json")) << r.err;
+  EXPECT_TRUE(fs::exists(good));
+}
+
+TEST_F(CliRobustness, OutputNamingAnInputFileIsBadUsage) {
+  const std::string good = seed_with_origin();
+  const std::string before = slurp(good);
+  CliResult r = plan(q(good) + " --json " + q(good));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "input")) << r.err;
+  EXPECT_EQ(slurp(good), before);
+  // The same file through another spelling of its path.
+  r = plan(q(good) + " --svg " + q(dir_.string() + "/./seed.toml"));
+  EXPECT_EQ(r.status, 2);
+  const std::string profile = write("p.toml", slurp(src("profiles/uav1.toml")));
+  r = sim(lockstep_args("--json " + q(profile), src("scenarios/paper-uav1.toml"), profile));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "input")) << r.err;
+  EXPECT_EQ(slurp(profile), slurp(src("profiles/uav1.toml")));
+}
+
+// Successful runs leave exactly the requested files (no temporaries), each
+// complete; uav-sim's log and picture included.
+TEST_F(CliRobustness, SuccessfulRunsLeaveExactlyTheRequestedFiles) {
+  const std::string good = seed_with_origin();
+  CliResult r = plan(q(good) + " --svg " + q(path("p.svg")) + " --qgc " + q(path("p.plan")) + " --geojson " +
+                     q(path("p.geojson")) + " --json " + q(path("p.json")));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(others({"seed.toml", "p.svg", "p.plan", "p.geojson", "p.json"}), std::vector<std::string>{});
+  EXPECT_TRUE(contains(slurp(path("p.svg")), "</svg>"));
+  r = sim(lockstep_args("--json " + q(path("s.json")) + " --log " + q(path("s.log")) + " --app-log " +
+                        q(path("s.app.log")) + " --svg " + q(path("s.svg"))));
+  EXPECT_LE(r.status, 1) << r.err;  // 30 s do not reach the goal: the mission "failed", its report is written
+  EXPECT_EQ(others({"seed.toml", "p.svg", "p.plan", "p.geojson", "p.json", "s.json", "s.log", "s.app.log", "s.svg"}),
+            std::vector<std::string>{});
+  EXPECT_TRUE(contains(slurp(path("s.json")), "\"passed\": false"));
+  EXPECT_GT(fs::file_size(path("s.log")), 1000U);
+}
+
+TEST_F(CliRobustness, GenDbcFailedRunLeavesNoOutput) {
+  write("x.dbc", "stale\n");
+  const CliResult r = uavtest::run_cli(uavtest::bin_path("gen_dbc"), "--base 0x301 --output " + q(path("x.dbc")),
+                                       Capture::kSeparate);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(fs::exists(path("x.dbc")));
+  const CliResult d = uavtest::run_cli(uavtest::bin_path("gen_dbc"), "--output " + q(dir_.string()), Capture::kSeparate);
+  EXPECT_EQ(d.status, 2);
+  EXPECT_TRUE(contains(d.err, "directory")) << d.err;
+  EXPECT_TRUE(fs::is_directory(dir_));
+  const CliResult ok = uavtest::run_cli(uavtest::bin_path("gen_dbc"), "--output " + q(path("y.dbc")), Capture::kSeparate);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(contains(slurp(path("y.dbc")), "BO_ "));
+  EXPECT_EQ(others({"y.dbc"}), std::vector<std::string>{});
+}
+
+// uav-planner checks --json before it opens the CAN interface (this machine
+// has no CAN: the open fails, exit 2) and leaves no stale summary behind.
+TEST_F(CliRobustness, FlightProcessChecksItsJsonPathFirstAndLeavesNoStaleSummary) {
+  const std::string common = "--profile " + q(src("profiles/uav1.toml")) + " --scenario " +
+                             q(src("scenarios/paper-uav1.toml")) + " --no-mlock --duration-s 1";
+  CliResult r = uavtest::run_cli(uavtest::bin_path("uav-planner"),
+                                 common + " --can vcan0 --json " + q(path("nodir/x.json")), Capture::kSeparate);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "--json")) << r.err;
+  write("old.json", "{}\n");
+  r = uavtest::run_cli(uavtest::bin_path("uav-planner"), common + " --can uav_no_such_if0 --json " + q(path("old.json")),
+                       Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_FALSE(fs::exists(path("old.json")));
+}
+
+// ---------------------------------------------------------------- bad input (D3)
+
+TEST_F(CliRobustness, FaultsDirectoryIsBadInput) {
+  const CliResult r = sim(lockstep_args("--faults " + q(dir_.string())));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "directory")) << r.err;
+  EXPECT_FALSE(contains(r.err + r.out, "PASSED"));
+}
+
+TEST_F(CliRobustness, ScenarioThatIsADirectoryOrUnreadableGivesTheOsReason) {
+  CliResult r = plan(q(dir_.string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "Is a directory")) << r.err;
+  fs::create_symlink(path("missing.toml"), path("dangling.toml"));
+  r = plan(q(path("dangling.toml")));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "No such file or directory")) << r.err;
+  const std::string f = write("f.toml", "x = 1\n");
+  r = plan(q(f + "/y.toml"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "Not a directory")) << r.err;
+  if (::geteuid() != 0) {  // root reads any file
+    const std::string locked = write("locked.toml", slurp(src("scenarios/paper-uav1.toml")));
+    ::chmod(locked.c_str(), 0);
+    r = plan(q(locked));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_TRUE(contains(r.err, "Permission denied")) << r.err;
+  }
+  r = sim(lockstep_args("", dir_.string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "Is a directory")) << r.err;
+}
+
+TEST_F(CliRobustness, StartEqualToGoalIsBadInput) {
+  const std::string s = write("same.toml", with_line(slurp(src("scenarios/paper-uav1.toml")), "goal_m",
+                                                     "goal_m = [2000, 1000, 500]"));
+  const CliResult r = plan(q(s));
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "mission.goal_m")) << r.err;
+}
+
+// ---------------------------------------------------------------- DBC and unknown ids (D5)
+
+TEST_F(CliRobustness, EmptyOrUnrelatedDbcIsBadInputAndUnknownIdsMakeTheLogNotClean) {
+  const std::string log = write("bus.log", "(1.000000) vcan0 7FF#0102\n(1.100000) vcan0 7FF#0102\n");
+  const std::string empty = write("empty.dbc", "VERSION \"\"\n");
+  CliResult r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "decode " + q(log) + " --dbc " + q(empty),
+                                 Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "no messages")) << r.err;
+  const std::string unrelated = write("other.dbc", "VERSION \"\"\nBO_ 100 Other: 2 X\n SG_ s : 0|16@1+ (1,0) [0|65535] \"\" X\n");
+  r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "decode " + q(log) + " --dbc " + q(unrelated),
+                       Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "no frame")) << r.err;
+  EXPECT_FALSE(contains(r.out, "log is clean"));
+  // The built-in table on an unrelated log: bad input too (wrong id base).
+  r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "decode " + q(log) + " --summary-only", Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.out;
+  // A clean simulator log with 2 frames of an id the table does not know
+  // (at the last frame's time, so nothing goes stale): counted, not clean.
+  const CliResult s = sim(lockstep_args("--log " + q(path("sim.log")), src("scenarios/paper-uav1.toml"),
+                                        src("profiles/uav1.toml"), 2));
+  ASSERT_LE(s.status, 1) << s.err;
+  r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "decode " + q(path("sim.log")) + " --summary-only",
+                       Capture::kSeparate);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::string text = slurp(path("sim.log"));
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  const std::string stamp = last.substr(0, last.find(' '));
+  text += stamp + " vcan0 7FF#0102\n" + stamp + " vcan0 7FF#0102\n";
+  write("sim.log", text);
+  r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "decode " + q(path("sim.log")) + " --summary-only",
+                       Capture::kSeparate);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "2 frames with unknown ids")) << r.out;
+  EXPECT_FALSE(contains(r.out, "log is clean"));
+}
+
+// ---------------------------------------------------------------- implausible values (D6)
+
+TEST_F(CliRobustness, ImplausibleProfileValuesAreRejectedNamingTheKey) {
+  const std::string profile = slurp(src("profiles/uav1.toml"));
+  // issue 12: cd0 = 1e-12 gave v_max 165 765 m/s with status ok.
+  const std::string tiny_drag = write("drag.toml", with_line(profile, "cd0", "cd0 = 1e-12"));
+  CliResult r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "limits --profile " + q(tiny_drag),
+                                 Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "airframe.cd0")) << r.err;
+  // Every field plausible on its own, together 5 MW on a light airframe: the
+  // model's top speed is far above Mach 0.5.
+  const std::string rocket = write(
+      "rocket.toml", with_line(with_line(profile, "power_sl_kw", "power_sl_kw = 4000.0"), "cd0", "cd0 = 0.006"));
+  r = uavtest::run_cli(uavtest::bin_path("uav-plan"), "limits --profile " + q(rocket), Capture::kSeparate);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "Mach 0.5")) << r.err;
+  // issue 12: a profile l_min of 1e-4 m crashed uav-sim --lockstep inside step().
+  const std::string short_seg = write("seg.toml", with_line(profile, "min_segment_m", "min_segment_m = 1e-4"));
+  r = sim(lockstep_args("", src("scenarios/paper-uav1.toml"), short_seg));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "limits.min_segment_m")) << r.err;
+}
+
+TEST_F(CliRobustness, ScenarioValuesOutsideThePlannersRangesAreFileErrors) {
+  const std::string seed = slurp(src("scenarios/paper-uav1.toml"));
+  struct Case {
+    std::string key, line, named;
+  };
+  for (const Case& c : {Case{"min_segment_m", "min_segment_m = 5e-4", "limits.min_segment_m"},  // crashed plan
+                        Case{"x_m = [0", "x_m = [0, 1e12]", "world.x_m"},                   // crashed plan
+                        Case{"spread_m = 1500", "spread_m = 1e-200", "world.peak[0].spread_m"},  // NaN terrain
+                        Case{"z_m", "z_m = [0, 50000]", "world.z_m"}}) {
+    const std::string s = write("s.toml", with_line(seed, c.key, c.line));
+    const CliResult r = plan(q(s));
+    EXPECT_EQ(r.status, 2) << c.line << ": " << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, c.named)) << c.line << ": " << r.err;
+  }
+}
+
+// issue 12: a start where the engine gives no climb (and no level flight)
+// exited 2 "limits not usable", as if the file were bad. It is what the
+// aircraft can do there: a named outcome, exit 1.
+TEST_F(CliRobustness, StartWithoutClimbIsANamedOutcomeNotBadInput) {
+  std::string s = slurp(src("scenarios/paper-uav1-profile.toml"));
+  s = with_line(s, "z_m", "z_m = [0, 10000]");
+  s = with_line(s, "start_m", "start_m = [2000, 1000, 9000]");
+  s = with_line(s, "isa_offset_k", "isa_offset_k = 40");
+  s = with_line(s, "profile", "profile = " + std::string("\"") + src("profiles/uav1.toml") + "\"");
+  const std::string f = write("high.toml", s);
+  const CliResult r = plan(q(f) + " --json -");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "no_climb")) << r.out;
+  EXPECT_TRUE(contains(r.out, "\"status\": \"invalid_limits\"")) << r.out;
+}
+
+}  // namespace
