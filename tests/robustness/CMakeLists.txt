@@ -9,3 +9,10 @@ if(TARGET uav-plan AND TARGET uav-sim AND TARGET gen_dbc)
     add_dependencies(robustness_cli_test uav-planner)
   endif()
 endif()
+
+# Random scenarios and profiles across the validated ranges, extremes
+# included, through the loaders into the planner (also under ASan + UBSan).
+if(TARGET uav_tools_common)
+  uav_add_gtest(NAME robustness_property_test SOURCES property_test.cpp LIBS uav_tools_common LABELS unit
+                TIMEOUT 600)
+endif()
