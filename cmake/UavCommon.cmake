@@ -14,7 +14,14 @@ target_compile_definitions(uav_eigen INTERFACE EIGEN_DONT_VECTORIZE EIGEN_MPL2_O
 
 function(uav_common_flags target)
   target_compile_options(${target} PRIVATE ${UAV_WARNINGS} -ffp-contract=off)
-  if(UAV_SANITIZE)
+  if(UAV_FUZZ)
+    # The fuzz build (fuzz/): every target instrumented for libFuzzer's
+    # coverage and checked by ASan + UBSan; the fuzz executables add the
+    # libFuzzer driver (-fsanitize=fuzzer) themselves.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                           -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  elseif(UAV_SANITIZE)
     # vptr checks need RTTI, which flight libraries do not have.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
@@ -36,6 +43,8 @@ function(uav_add_gtest)
   add_executable(${A_NAME} ${A_SOURCES})
   uav_host_target(${A_NAME})
   target_link_libraries(${A_NAME} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main)
+  # tests/support/require.hpp (UAV_SKIP_OR_FAIL) for every test.
+  target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   set_target_properties(${A_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME ${A_NAME} COMMAND ${A_NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   if(NOT A_TIMEOUT)

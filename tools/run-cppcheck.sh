@@ -23,8 +23,9 @@ while [[ $# -gt 0 ]]; do
 done
 
 if ! command -v cppcheck >/dev/null 2>&1; then
-  echo "run-cppcheck.sh: cppcheck is not installed (Debian: apt-get install cppcheck); skipped"
-  exit 77
+  # A skip, or a failure where UAV_REQUIRE_STATIC_ANALYSIS=1 (CI).
+  . "$(dirname "${BASH_SOURCE[0]}")/../tests/support/skip_or_fail.sh"
+  skip_or_fail UAV_REQUIRE_STATIC_ANALYSIS "run-cppcheck.sh: cppcheck is not installed (Debian: apt-get install cppcheck)"
 fi
 
 cd "$root"

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "alloc_probe.hpp"
+#include "require.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_harness.hpp"
 
@@ -344,7 +345,7 @@ TEST(Simulation, RejectsBadConfiguration) {
 
 TEST(Simulation, SummaryJsonParsesAndCarriesTheRun) {
   if (std::system("/usr/bin/python3 -c 'import json' 2>/dev/null") != 0) {
-    GTEST_SKIP() << "needs /usr/bin/python3 to parse the JSON independently";
+    UAV_SKIP_OR_FAIL("UAV_REQUIRE_TOOLS", "needs /usr/bin/python3 to parse the JSON independently");
   }
   Harness h;
   sim_bus::FaultSchedule sched;
@@ -448,7 +449,7 @@ TEST(Simulation, TheLogDecodesWithTheProjectsDbcInPythonCan) {
   const std::string root = src != nullptr ? src : ".";
   const std::string dbc = root + "/hal/dbc/uav_native.dbc";
   if (std::system("/usr/bin/python3 -c 'import can, canmatrix' 2>/dev/null") != 0 || !std::filesystem::exists(dbc)) {
-    GTEST_SKIP() << "needs /usr/bin/python3 with python3-can and python3-canmatrix, and " << dbc;
+    UAV_SKIP_OR_FAIL("UAV_REQUIRE_TOOLS", "needs /usr/bin/python3 with python3-can and python3-canmatrix, and " << dbc);
   }
   const auto path = (std::filesystem::temp_directory_path() / "sim_dbc_check.log").string();
   Harness h;

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 
+#include "require.hpp"
+
 namespace {
 
 struct Result {
@@ -148,7 +150,7 @@ TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
   EXPECT_TRUE(contains(svg, "fault-event"));
   EXPECT_TRUE(contains(read(d + "/m.log"), "(0000000000.000000) vcan0 "));
   if (access("/usr/bin/python3", X_OK) != 0) {
-    GTEST_SKIP() << "needs /usr/bin/python3 to parse the JSON independently";
+    UAV_SKIP_OR_FAIL("UAV_REQUIRE_TOOLS", "needs /usr/bin/python3 to parse the JSON independently");
   }
   // An independent parser reads the JSON; the figures agree with the text.
   const std::string py =

@@ -128,7 +128,11 @@ def require_modules(*names):
         try:
             __import__(n)
         except ImportError:
-            print("SKIP: python module %s missing (apt-get install python3-%s)" % (n, n.split(".")[0]))
+            why = "python module %s missing (apt-get install python3-%s)" % (n, n.split(".")[0])
+            if os.environ.get("UAV_REQUIRE_TOOLS") == "1":  # CI: a skip is a failure
+                print("FAILED (UAV_REQUIRE_TOOLS=1 requires this test to run): " + why)
+                sys.exit(1)
+            print("SKIP: " + why)
             sys.exit(SKIP)
 
 

@@ -14,4 +14,11 @@ if(NOT UAV_SANITIZE AND CMAKE_EXPORT_COMPILE_COMMANDS AND UAV_CLANG_TIDY AND UAV
   add_test(NAME static_analysis_clang_tidy
            COMMAND bash ${CMAKE_SOURCE_DIR}/tools/run-clang-tidy.sh ${CMAKE_BINARY_DIR} -j 2)
   set_tests_properties(static_analysis_clang_tidy PROPERTIES LABELS unit TIMEOUT 900)
+elseif(NOT UAV_SANITIZE)
+  # Registered anyway, so that a machine without clang-tidy-14 shows a skip,
+  # and CI (UAV_REQUIRE_STATIC_ANALYSIS=1) a failure, instead of no test.
+  add_test(NAME static_analysis_clang_tidy
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/support/skip_or_fail.sh UAV_REQUIRE_STATIC_ANALYSIS
+                   "clang-tidy-14 / run-clang-tidy-14 not found at configure time (apt-get install clang-tidy-14)")
+  set_tests_properties(static_analysis_clang_tidy PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()

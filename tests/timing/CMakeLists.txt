@@ -93,10 +93,12 @@ set(PROBE $<TARGET_FILE:uav_timing_probe>)
 set(RUNNER bash ${UAV_TIMING_DIR}/callgrind_budget.sh)
 set(EXPECT_FAIL bash ${UAV_TIMING_DIR}/expect_runner_failure.sh)
 # uav_timing_test(NAME COMMAND...): registered as is, or, when the budgets
-# cannot apply here, as an explicit skip (exit 77) that says why.
+# cannot apply here, as an explicit skip (exit 77) that says why, and fails
+# instead where UAV_REQUIRE_TIMING=1 (CI).
 function(uav_timing_test name)
   if(UAV_TIMING_SKIP)
-    add_test(NAME ${name} COMMAND sh -c "echo 'SKIP: ${UAV_TIMING_SKIP}'; exit 77")
+    add_test(NAME ${name} COMMAND bash ${CMAKE_SOURCE_DIR}/tests/support/skip_or_fail.sh UAV_REQUIRE_TIMING
+             "${UAV_TIMING_SKIP}")
   else()
     add_test(NAME ${name} COMMAND ${ARGN})
   endif()

@@ -25,8 +25,9 @@ if [ -z "$name" ] || [ -z "$entry" ] || [ $# -eq 0 ] || { [ -z "$budgets" ] && [
   exit 2
 fi
 if ! command -v valgrind >/dev/null 2>&1; then
-  echo "SKIP: valgrind not installed (apt-get install valgrind)"
-  exit 77
+  # shellcheck source=../support/skip_or_fail.sh
+  . "$(dirname "${BASH_SOURCE[0]}")/../support/skip_or_fail.sh"
+  skip_or_fail UAV_REQUIRE_TIMING "valgrind not installed (apt-get install valgrind)"
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -9,6 +9,7 @@
 
 #include "render/plan_outputs.hpp"
 #include "render/png.hpp"
+#include "require.hpp"
 #include "seed_scenario.hpp"
 #include "uavcli/args.hpp"
 #include "uavcli/outputs.hpp"
@@ -143,7 +144,7 @@ TEST_F(Outputs, ExportsNeedAnOriginAndARoute) {
 
 TEST_F(Outputs, PngHasTheSvgSize) {
   if (!rsvg_available()) {
-    GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
+    UAV_SKIP_OR_FAIL("UAV_REQUIRE_TOOLS", "rsvg-convert (librsvg2-bin) not installed");
   }
   const std::string svg =
       "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"120\" height=\"80\" "

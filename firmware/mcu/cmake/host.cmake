@@ -48,7 +48,9 @@ if(UAV_MCU_MISSING)
   message(STATUS "MCU: not found: ${_missing}; the `mcu` tests will be skipped "
                  "(apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)")
   foreach(t ${UAV_MCU_TESTS})
-    add_test(NAME ${t} COMMAND sh -c "echo 'SKIP: Cortex-M7 tools not found (${_missing}) at configure time'; exit 77")
+    # A skip, or a failure where UAV_REQUIRE_MCU=1 (CI).
+    add_test(NAME ${t} COMMAND bash ${CMAKE_SOURCE_DIR}/tests/support/skip_or_fail.sh UAV_REQUIRE_MCU
+             "Cortex-M7 tools not found (${_missing}) at configure time")
     set_tests_properties(${t} PROPERTIES LABELS mcu SKIP_RETURN_CODE 77)
   endforeach()
   return()
