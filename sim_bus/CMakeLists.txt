@@ -3,7 +3,7 @@
 # only), and the loaders that read the project's TOML files into it (library
 # sim_bus_config: + uavcfg from tools/, + engine_monitor's profile struct).
 # Host-only: exceptions and heap at init; the per-step loop does not allocate.
-if(CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING OR UAV_FUZZ)  # the fuzz build (fuzz/) needs no simulator
   return()
 endif()
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

@@ -73,7 +73,12 @@ class TableReader {
 // Parses a TOML file; syntax errors become ConfigError with line and column.
 class Document {
  public:
+  // Reads and parses the file; ConfigError with the OS reason when it cannot
+  // be read (missing, a directory, no permission) or with line and column
+  // when it is not TOML.
   explicit Document(const std::string& path);
+  // Parses `text` as if it were the file `name` (fuzzing, tests).
+  [[nodiscard]] static Document from_text(const std::string& name, std::string_view text);
   ~Document();
   Document(Document&&) noexcept;
   Document& operator=(Document&&) noexcept;
@@ -81,6 +86,8 @@ class Document {
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:
+  Document() = default;
+  void parse(std::string_view text);
   std::string path_;
   std::unique_ptr<toml::table> table_;
 };
