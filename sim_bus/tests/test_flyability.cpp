@@ -190,3 +190,13 @@ TEST(Flyability, RouteShapeMeasuresClimbAndTurn) {
   EXPECT_NEAR(s.max_climb_deg, std::atan2(3.0, 4.0) * 57.29577951308232, 1e-9);
   EXPECT_NEAR(s.max_turn_deg, 90.0, 1e-9);
 }
+
+// issue 12: "0.50 (49.7 % less)" next to "met in 0 of 4" read as a
+// contradiction: the ratio is printed with three decimals.
+TEST(Flyability, RatioTextDoesNotRoundOntoTheGoal) {
+  EXPECT_EQ(sim_runner::cross_track_ratio_text(0.503), "0.503 (49.7 % less)");
+  EXPECT_EQ(sim_runner::cross_track_ratio_text(0.5), "0.500 (50.0 % less)");
+  EXPECT_EQ(sim_runner::cross_track_ratio_text(1.06), "1.060 (6.0 % more)");
+  EXPECT_EQ(sim_runner::cross_track_ratio_text(1.0), "1.000 (the same)");
+  EXPECT_EQ(sim_runner::cross_track_ratio_text(std::nan("")), "n/a");
+}

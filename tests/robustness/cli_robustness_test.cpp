@@ -15,6 +15,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <vector>
@@ -377,6 +379,108 @@ TEST_F(CliRobustness, StartWithoutClimbIsANamedOutcomeNotBadInput) {
   EXPECT_EQ(r.status, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "no_climb")) << r.out;
   EXPECT_TRUE(contains(r.out, "\"status\": \"invalid_limits\"")) << r.out;
+}
+
+// ---------------------------------------------------------------- what a newcomer tripped on
+
+// The number after `prefix` in `text` (NaN when missing).
+double number_after(const std::string& text, const std::string& prefix) {
+  const auto at = text.find(prefix);
+  return at == std::string::npos ? std::nan("") : std::strtod(text.c_str() + at + prefix.size(), nullptr);
+}
+
+std::string line_with(const std::string& text, const std::string& what) {
+  const auto at = text.find(what);
+  if (at == std::string::npos) {
+    return "";
+  }
+  const auto b = text.rfind('\n', at);
+  const auto e = text.find('\n', at);
+  return text.substr(b == std::string::npos ? 0 : b + 1, e == std::string::npos ? std::string::npos : e - b - 1);
+}
+
+std::string mission_args(const std::string& faults, const std::string& extra = "") {
+  return "--lockstep --scenario " + uavtest::shell_quote(src("scenarios/paper-uav1.toml")) + " --profile " +
+         uavtest::shell_quote(src("profiles/uav1.toml")) + " --faults " +
+         uavtest::shell_quote(src("scenarios/faults/" + faults)) + " " + extra;
+}
+
+// Item 2: two goal times in one summary, the 2 s between them unexplained.
+TEST_F(CliRobustness, TheSummaryExplainsTheTimeAfterTheGoal) {
+  const CliResult r = sim(mission_args("hot-day-power-loss.toml"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string stopped = line_with(r.out, "stopped:");
+  const double goal = number_after(r.out, "goal: reached at ");
+  ASSERT_TRUE(std::isfinite(goal)) << r.out;
+  // "stopped: at 229.5 s mission time, 2.0 s after the goal was reached (--after-goal-s)"
+  EXPECT_TRUE(contains(stopped, "after the goal was reached")) << stopped;
+  EXPECT_NEAR(number_after(stopped, "stopped: at ") - number_after(stopped, "mission time, "), goal, 0.051)
+      << stopped;
+}
+
+// Item 4: after an engine failure the summary showed 0.00 kW "after" and
+// 19.90 kW "at the end" for the same limits, and the JSON 19896.9 W.
+TEST_F(CliRobustness, EngineFailureSummaryAgreesWithItself) {
+  const CliResult r = sim(mission_args("engine-failure.toml", "--json " + q(path("f.json"))));
+  EXPECT_EQ(r.status, 1) << r.err;  // the aircraft glides into the terrain: a failed mission
+  const std::string after = line_with(r.out, "after  (");
+  const std::string last = line_with(r.out, "last limits received");
+  ASSERT_FALSE(after.empty()) << r.out;
+  ASSERT_FALSE(last.empty()) << r.out;
+  // A failed engine gives no power: both say 0, and the last set is marked unusable.
+  EXPECT_DOUBLE_EQ(number_after(after, "available power "), 0.0) << after;
+  EXPECT_DOUBLE_EQ(number_after(last, "available power "), 0.0) << last;
+  EXPECT_TRUE(contains(last, "NOT VALID")) << last;
+  const std::string json = slurp(path("f.json"));
+  const auto at = json.find("\"last\"");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_DOUBLE_EQ(uavtest::json_number(std::string_view(json).substr(at), "power_available_w"), 0.0);
+}
+
+// Item 7: "NOT seen" next to PASSED read as a failure.
+TEST_F(CliRobustness, AFaultWithoutAVisibleReactionDoesNotReadAsAFailure) {
+  const CliResult r = sim(mission_args("flood.toml"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "result: PASSED"));
+  EXPECT_FALSE(contains(r.out, "NOT seen")) << r.out;
+  EXPECT_TRUE(contains(line_with(r.out, "fault[0] flood"), "no visible reaction")) << r.out;
+}
+
+// Item 7: the limits epoch wraps mod 16 on the bus without a word.
+TEST_F(CliRobustness, WrappedLimitsEpochsAreExplained) {
+  const CliResult r = sim(mission_args("cht-overheat.toml"));
+  ASSERT_LE(r.status, 1) << r.err;
+  const double epochs = number_after(line_with(r.out, "onboard application:"), "new roadmaps, ");
+  ASSERT_GE(epochs, 16.0) << r.out;  // this schedule changes the limits often enough to wrap
+  EXPECT_TRUE(contains(r.out, "mod 16")) << r.out;
+}
+
+// Item 7: the roadmap legend said "3689 edges", the text "edges 7137".
+TEST_F(CliRobustness, RoadmapCountsAgreeBetweenPictureAndText) {
+  const CliResult r = plan(q(src("scenarios/paper-uav1.toml")) + " --show-roadmap --svg " + q(path("r.svg")));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const double directed = number_after(r.out, "directed edges ");
+  ASSERT_GT(directed, 1000.0) << r.out;
+  const std::string svg = slurp(path("r.svg"));
+  EXPECT_TRUE(contains(svg, "(" + std::to_string(static_cast<int>(directed)) + " directed edges)")) << r.out;
+}
+
+// Item 6: the route-export example of docs/tools.md runs as written (from the
+// repository root, into out/).
+TEST_F(CliRobustness, TheDocumentedRouteExportExampleRuns) {
+  const std::string doc = slurp(src("docs/tools.md"));
+  const std::string cmd =
+      "uav-plan plan scenarios/paper-uav1-georeferenced.toml --qgc out/route.waypoints --geojson out/route.geojson";
+  ASSERT_TRUE(contains(doc, cmd)) << "docs/tools.md no longer shows the command this test runs";
+  fs::create_directories(path("out"));
+  fs::create_directories(path("scenarios"));
+  fs::copy_file(src("scenarios/paper-uav1-georeferenced.toml"), path("scenarios/paper-uav1-georeferenced.toml"));
+  const CliResult r = uavtest::run_cli(fs::absolute(uavtest::bin_path("uav-plan")).string(),
+                                       cmd.substr(std::string("uav-plan ").size()),
+                                       Capture::kSeparate, dir_.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(path("out/route.waypoints")).rfind("QGC WPL 110\n", 0), 0U);
+  EXPECT_TRUE(contains(slurp(path("out/route.geojson")), "\"LineString\""));
 }
 
 }  // namespace

@@ -129,14 +129,18 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
       const planner::Vec3 n = p.node(i);
       scene.roadmap.nodes.push_back({n.x(), n.y(), n.z()});
     }
+    // Every pair with an edge in either direction, once: an edge i -> j with
+    // i > j whose reverse j -> i is not stored is drawn too.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::size_t i = 0; i < p.node_count(); ++i) {
       for (std::size_t k = 0; k < p.out_degree(i); ++k) {
-        const std::size_t j = p.neighbor(i, k);
-        if (i < j) {
-          scene.roadmap.edges.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        }
+        const auto from = static_cast<std::uint32_t>(i);
+        const auto to = static_cast<std::uint32_t>(p.neighbor(i, k));
+        pairs.insert(from < to ? std::pair{from, to} : std::pair{to, from});
+        ++scene.roadmap.directed_edges;
       }
     }
+    scene.roadmap.edges.assign(pairs.begin(), pairs.end());
   }
   return scene;
 }
@@ -310,7 +314,7 @@ int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
       os << "checker    " << (checked_ok ? "ok" : "REJECTED: " + violations_text(chk.violations)) << "\n";
     }
     const planner::WorkCounters& c = res.work;
-    os << "work       samples " << c.samples_drawn << ", nodes " << c.nodes_accepted << ", edges " << c.edges_stored
+    os << "work       samples " << c.samples_drawn << ", nodes " << c.nodes_accepted << ", directed edges " << c.edges_stored
        << ", checked " << c.edges_checked << " (" << c.edges_blocked << " blocked), expansions "
        << c.search_expansions << ", refinement " << c.refine_accepted << "/" << c.refine_candidates << ", ops "
        << c.ops << "\n";

@@ -449,6 +449,15 @@ void row_md(std::ostream& os, const FlyabilityRow& r, const std::string& label) 
 }
 }  // namespace
 
+std::string cross_track_ratio_text(double q) {
+  if (!std::isfinite(q)) {
+    return "n/a";
+  }
+  return uavexport::fixed(q, 3) + (q < 1.0   ? " (" + uavexport::fixed((1.0 - q) * 100.0, 1) + " % less)"
+                                   : q > 1.0 ? " (" + uavexport::fixed((q - 1.0) * 100.0, 1) + " % more)"
+                                             : std::string(" (the same)"));
+}
+
 void write_flyability_markdown(const FlyabilityStudy& s, std::ostream& os) {
   os << "| start | day | limits | theta / beta planned (deg) | route (cost, waypoints, max climb / turn deg) | largest "
         "turn: bank limit (deg) / r (m) / arc offset (m) | max cross-track (m) | mean cross-track (m) | max vertical (m) | "
@@ -476,13 +485,8 @@ void write_flyability_markdown(const FlyabilityStudy& s, std::ostream& os) {
         continue;
       }
       const double q = max_cross_track_ratio(s, r.c.start_altitude_m, r.c.isa_offset_k, addendum);
-      std::string how = "n/a";
-      if (std::isfinite(q)) {
-        how = uavexport::fixed(q, 2) + (q < 1.0 ? " (" + uavexport::fixed((1.0 - q) * 100.0, 1) + " % less)"
-                                      : q > 1.0 ? " (" + uavexport::fixed((q - 1.0) * 100.0, 1) + " % more)"
-                                                : std::string(" (the same)"));
-        met += q <= 0.5 ? 1 : 0;
-      }
+      const std::string how = cross_track_ratio_text(q);
+      met += std::isfinite(q) && q <= 0.5 ? 1 : 0;
       ++conditions;
       os << (first ? " " : "; ") << uavexport::fixed(r.c.start_altitude_m, 0) << " m " << day(r.c.isa_offset_k) << " "
          << how;

@@ -169,11 +169,15 @@ MissionReport build_report(const ReportInputs& in) {
         break;
       }
     }
-    r.limits_first = snap(first != nullptr ? *first : s.limits.front(), in.recorder);
-    r.limits_last = snap(s.limits.back(), in.recorder);
+    // The engine's power shown with a set of limits is the truth's just after
+    // the set was published (a fault applied at t shows from the next physics
+    // step on): the same rule for every snapshot, so "after" and "at the end"
+    // cannot disagree about the same moment.
+    r.limits_first = snap(first != nullptr ? *first : s.limits.front(), in.recorder, true);
+    r.limits_last = snap(s.limits.back(), in.recorder, true);
     for (std::size_t i = 0; i < s.limits.size(); ++i) {
       if (i == 0 || s.limits[i].a.limits_epoch != s.limits[i - 1].a.limits_epoch) {
-        r.limits_epochs.push_back(snap(s.limits[i], in.recorder));
+        r.limits_epochs.push_back(snap(s.limits[i], in.recorder, true));
       }
     }
   }
@@ -265,7 +269,7 @@ MissionReport build_report(const ReportInputs& in) {
     }
     if (before != nullptr) {
       ev.has_before = true;
-      ev.before = snap(*before, in.recorder);
+      ev.before = snap(*before, in.recorder, true);
     }
     if (after != nullptr) {
       ev.has_after = true;
@@ -335,7 +339,14 @@ void limits_line(std::ostream& os, const LimitsSnapshot& l) {
 void write_report_text(const MissionReport& r, std::ostream& os) {
   os << "uav-sim " << r.mode << ": scenario " << r.scenario << ", profile " << r.profile << ", faults "
      << (r.faults.empty() ? std::string("none") : r.faults) << ", seed " << r.seed << "\n";
-  os << "  stopped: " << r.stop << " at " << fx(r.mission_time_s, 1) << " s mission time";
+  if (r.goal_reached && r.stop == "goal reached") {
+    // The run goes on for --after-goal-s after the goal: say so, or the end
+    // time and the goal time below read as a contradiction.
+    os << "  stopped: at " << fx(r.mission_time_s, 1) << " s mission time, "
+       << fx(r.mission_time_s - r.time_to_goal_s, 1) << " s after the goal was reached (--after-goal-s)";
+  } else {
+    os << "  stopped: " << r.stop << " at " << fx(r.mission_time_s, 1) << " s mission time";
+  }
   if (r.cpu_time_s > 0.0) {
     os << " (" << fx(r.cpu_time_s, 3) << " s CPU)";
   } else if (r.wall_time_s > 0.0) {
@@ -375,7 +386,8 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
     }
   }
   if (r.has_limits) {
-    os << "  limits at the end (" << fx(r.limits_last.t_s, 2) << " s, epoch " << int{r.limits_last.epoch} << "): ";
+    os << "  last limits received (" << fx(r.limits_last.t_s, 2) << " s, epoch " << int{r.limits_last.epoch}
+       << (r.limits_last.valid ? "" : ", NOT VALID: unusable for planning") << "): ";
     limits_line(os, r.limits_last);
     os << "\n";
   }
@@ -400,9 +412,13 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
   for (const FaultReport& f : r.faults_report) {
     seen += f.seen ? 1U : 0U;
   }
-  os << "  faults: " << r.faults_report.size() << " scheduled, " << seen << " seen\n";
+  // "Seen" is whether the onboard application showed any reaction on the bus;
+  // it is reported, not judged (the result below does not depend on it).
+  os << "  faults: " << r.faults_report.size() << " scheduled, " << seen
+     << " with a visible reaction of the onboard application\n";
   for (const FaultReport& f : r.faults_report) {
-    os << "    " << f.label << " at " << fx(f.start_s, 1) << " s: " << (f.seen ? "seen" : "NOT seen");
+    os << "    " << f.label << " at " << fx(f.start_s, 1) << " s: "
+       << (f.seen ? "reaction seen" : "no visible reaction (expected for faults it rides through)");
     if (!f.evidence.empty()) {
       os << " (";
       for (std::size_t i = 0; i < f.evidence.size(); ++i) {
@@ -422,6 +438,10 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
        << fw.routes_kept << " kept the route in force, " << fw.roadmap_reseeds << " new roadmaps, "
        << fw.limits_epochs
        << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
+    if (fw.limits_epochs >= 16U) {
+      os << "    (the bus numbers limits epochs mod 16: with " << fw.limits_epochs
+         << " epochs in this flight the epoch numbers above repeat)\n";
+    }
   }
   os << "  result: " << (r.passed ? "PASSED" : "FAILED");
   for (std::size_t i = 0; i < r.failures.size(); ++i) {
@@ -657,6 +677,7 @@ render::FlightScene make_flight_scene(const MissionReport& r, const Mission& m, 
     render::PlannedRoute pr;
     pr.time_s = rt.t_s;
     pr.label = rt.reason;
+    pr.id = rt.route_id;  // the id the summary and the JSON give
     for (const auto& p : rt.points) {
       pr.waypoints.push_back({p.east_m, p.north_m, p.up_m});
     }

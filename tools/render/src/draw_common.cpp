@@ -494,6 +494,16 @@ double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, con
     case Symbol::kStart:
       svg.leaf("circle", {{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", "6"}, {"fill", "#2b8a3e"}});
       break;
+    case Symbol::kDiamond: {
+      PathData d;
+      d.move_to(x0 + 13.0, cy - 6.0).line_to(x0 + 19.0, cy).line_to(x0 + 13.0, cy + 6.0).line_to(x0 + 7.0, cy).close();
+      svg.leaf("path", {{"d", d.str()}, {"fill", colour}, {"stroke", "#ffffff"}, {"stroke-width", "1"}});
+      break;
+    }
+    case Symbol::kRing:
+      svg.leaf("circle", {{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", "6"}, {"fill", "none"}, {"stroke", colour},
+                          {"stroke-width", "2"}});
+      break;
     case Symbol::kGoal:
       svg.leaf("rect",
                {{"x", num(x0 + 7.0)}, {"y", num(cy - 6.0)}, {"width", "12"}, {"height", "12"}, {"fill", "#c92a2a"}});

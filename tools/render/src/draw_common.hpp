@@ -72,7 +72,7 @@ void draw_chart_axes(SvgDocument& svg, const ChartAxes& a, double x_step, double
                      const std::string& y_label, double x_label_scale, bool draw_x_labels);
 
 // Legend line: a symbol drawn by `kind` and a text. Returns the next y.
-enum class Symbol { kLine, kDashedLine, kArc, kDot, kStart, kGoal, kPeak, kNoFly, kCross, kSwatch, kFaint };
+enum class Symbol { kLine, kDashedLine, kArc, kDot, kStart, kGoal, kPeak, kNoFly, kCross, kSwatch, kFaint, kDiamond, kRing };
 double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, const std::string& colour,
                     const std::string& text);
 

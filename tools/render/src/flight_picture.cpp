@@ -25,6 +25,7 @@ constexpr double kMapTop = 70.0;
 constexpr double kLegendWidth = 330.0;
 constexpr const char* kTrackColour = "#111111";
 constexpr const char* kEventColour = "#c92a2a";
+constexpr double kPanelGap = 30.0;  // between panels: room for the next panel's title
 
 bool finite3(double a, double b, double c) {
   return std::isfinite(a) && std::isfinite(b) && std::isfinite(c);
@@ -107,6 +108,171 @@ std::string time_label(double t_s) {
   return std::string("t = ") + fixed(t_s, 1) + " s";
 }
 
+// Each route its own look: ten well-separated colours (none the events' red
+// or the track's black), then the next dash pattern, so a long flight's
+// routes stay apart (30 before anything repeats).
+constexpr const char* kRouteColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
+                                         "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#1a237e"};
+constexpr const char* kRouteDashes[] = {"8 4", "2 3", "10 3 2 3"};
+constexpr std::size_t kRouteColourCount = std::size(kRouteColours);
+
+std::string route_colour(std::size_t r) { return kRouteColours[r % kRouteColourCount]; }
+std::string route_dash(std::size_t r) {
+  return kRouteDashes[(r / kRouteColourCount) % std::size(kRouteDashes)];
+}
+// The name a reader sees: the bus route id (as in the summary and the JSON).
+std::string route_name(const FlightScene& s, std::size_t r) {
+  const int id = s.routes[r].id;
+  return std::string("route ") + std::to_string(id >= 0 ? static_cast<std::size_t>(id) : r);
+}
+
+// Panel title above the plot area (never on the data).
+void panel_title(SvgDocument& svg, double left, double top, const char* colour, const std::string& text) {
+  svg.text_element("text",
+                   {{"class", "panel-title"},
+                    {"x", num(left)},
+                    {"y", num(top - 5.0)},
+                    {"font-size", "11"},
+                    {"font-weight", "bold"},
+                    {"fill", colour}},
+                   text);
+}
+
+// Altitude of a route under the horizontal position (x, y): the closest
+// point of its horizontal polyline, the altitude interpolated along that
+// segment (the altitude the route asks for there).
+double route_altitude_at(const uavexport::LocalRoute& w, double x, double y) {
+  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_z = w.front().z_m;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const double dx = w[i + 1].x_m - w[i].x_m;
+    const double dy = w[i + 1].y_m - w[i].y_m;
+    const double l2 = dx * dx + dy * dy;
+    double f = l2 > 0.0 ? ((x - w[i].x_m) * dx + (y - w[i].y_m) * dy) / l2 : 0.0;
+    f = std::clamp(f, 0.0, 1.0);
+    const double ex = w[i].x_m + f * dx - x;
+    const double ey = w[i].y_m + f * dy - y;
+    const double d2 = ex * ex + ey * ey;
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_z = w[i].z_m + f * (w[i + 1].z_m - w[i].z_m);
+    }
+  }
+  return best_z;
+}
+
+constexpr const char* kTerrainColour = "#8c6d46";
+constexpr const char* kClearanceColour = "#c92a2a";
+
+void draw_event_lines(SvgDocument& svg, const FlightScene& s, const ChartAxes& a, double ptop, double ph,
+                      bool labels);
+
+// The altitude panel: flown altitude, the planned altitude of the route in
+// force at each track sample, the terrain under the aircraft and the
+// clearance line (terrain + the required clearance). Returns its height.
+double draw_altitude(SvgDocument& svg, const FlightScene& s, double left, double top, double width, double ph,
+                     double t_lo, double t_hi) {
+  std::vector<double> terrain(s.track.size());
+  std::vector<double> planned(s.track.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::size_t> planned_by(s.track.size(), 0);
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  auto widen = [&](double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (std::size_t i = 0; i < s.track.size(); ++i) {
+    const TrackSample& t = s.track[i];
+    terrain[i] = s.world.terrain_at(t.x_m, t.y_m);
+    widen(terrain[i]);
+    widen(terrain[i] + s.world.clearance_m);
+    widen(t.z_m);
+    // The route in force: the last one adopted at or before this sample.
+    for (std::size_t r = s.routes.size(); r-- > 0;) {
+      if (s.routes[r].time_s <= t.time_s) {
+        planned[i] = route_altitude_at(s.routes[r].waypoints, t.x_m, t.y_m);
+        planned_by[i] = r;
+        widen(planned[i]);
+        break;
+      }
+    }
+  }
+  if (!std::isfinite(lo)) {
+    lo = s.world.z_min_m;
+    hi = s.world.z_max_m;
+  }
+  lo = std::min(lo, 0.0);
+  hi = hi > lo ? hi + 0.08 * (hi - lo) : lo + 1.0;
+  const double ystep = nice_step(hi - lo, 4);
+  hi = std::ceil(hi / ystep) * ystep;
+  lo = std::floor(lo / ystep) * ystep;
+  const ChartAxes a{left, top, width, ph, t_lo, t_hi, lo, hi};
+  svg.open("g", {{"id", "altitude"},
+                 {"uav:value-min", num(lo, 6)},
+                 {"uav:value-max", num(hi, 6)},
+                 {"uav:top-px", num(top, 4)},
+                 {"uav:height-px", num(ph, 4)},
+                 {"uav:left-px", num(left, 4)},
+                 {"uav:width-px", num(width, 4)}});
+  detail::draw_chart_axes(svg, a, nice_step(t_hi - t_lo, 10), ystep, "", "m", 1.0, false);
+  panel_title(svg, left, top, "#222222",
+              "altitude along the track: flown, planned (route in force), terrain under the aircraft, "
+              "clearance line (+" + fixed(s.world.clearance_m, 0) + " m)");
+  if (!s.track.empty()) {
+    std::vector<std::pair<double, double>> area;
+    std::vector<std::pair<double, double>> ground;
+    std::vector<std::pair<double, double>> clear;
+    std::vector<std::pair<double, double>> flown;
+    area.emplace_back(a.px(s.track.front().time_s), a.py(lo));
+    for (std::size_t i = 0; i < s.track.size(); ++i) {
+      const double x = a.px(s.track[i].time_s);
+      ground.emplace_back(x, a.py(terrain[i]));
+      clear.emplace_back(x, a.py(terrain[i] + s.world.clearance_m));
+      flown.emplace_back(x, a.py(s.track[i].z_m));
+    }
+    area.insert(area.end(), ground.begin(), ground.end());
+    area.emplace_back(a.px(s.track.back().time_s), a.py(lo));
+    svg.leaf("polygon", {{"class", "terrain-area"}, {"points", points_attr(area)}, {"fill", kTerrainColour},
+                         {"fill-opacity", "0.35"}, {"stroke", "none"}});
+    svg.leaf("polyline", {{"class", "terrain-under-track"}, {"points", points_attr(ground)}, {"fill", "none"},
+                          {"stroke", kTerrainColour}, {"stroke-width", "1.2"}});
+    svg.leaf("polyline", {{"class", "clearance-under-track"}, {"points", points_attr(clear)}, {"fill", "none"},
+                          {"stroke", kClearanceColour}, {"stroke-width", "1.2"}, {"stroke-dasharray", "5 3"}});
+    // Flown altitude wide and light, the planned altitude over it (as on the map).
+    svg.leaf("polyline", {{"class", "flown-altitude"}, {"points", points_attr(flown)}, {"fill", "none"},
+                          {"stroke", kTrackColour}, {"stroke-width", "4"}, {"stroke-opacity", "0.35"},
+                          {"stroke-linejoin", "round"}});
+    // One run per route in force, in that route's colour and dashes.
+    std::vector<std::pair<double, double>> run;
+    std::size_t run_route = 0;
+    auto flush = [&]() {
+      if (run.size() > 1) {
+        svg.leaf("polyline", {{"class", "planned-altitude"},
+                              {"uav:route-index", std::to_string(run_route + 1)},
+                              {"points", points_attr(run)},
+                              {"fill", "none"},
+                              {"stroke", route_colour(run_route)},
+                              {"stroke-width", "2"},
+                              {"stroke-dasharray", route_dash(run_route)}});
+      }
+      run.clear();
+    };
+    for (std::size_t i = 0; i < s.track.size(); ++i) {
+      if (!std::isfinite(planned[i]) || (!run.empty() && planned_by[i] != run_route)) {
+        flush();
+      }
+      if (std::isfinite(planned[i])) {
+        run_route = planned_by[i];
+        run.emplace_back(a.px(s.track[i].time_s), a.py(planned[i]));
+      }
+    }
+    flush();
+  }
+  draw_event_lines(svg, s, a, top, ph, true);
+  svg.close("g");
+  return ph;
+}
+
 struct Quantity {
   const char* key;
   const char* title;
@@ -128,11 +294,7 @@ void draw_limits(SvgDocument& svg, const FlightScene& s, const FlightPictureOpti
                  double t_lo, double t_hi) {
   const double width = o.chart_width_px;
   const double ph = o.panel_height_px;
-  const double gap = 26.0;
-  svg.text_element(
-      "text",
-      {{"x", num(left)}, {"y", num(top - 30.0)}, {"font-size", "13"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-      "Limits over time");
+  const double gap = kPanelGap;
   svg.open("g", {{"id", "limits"}, {"uav:time-min-s", num(t_lo, 4)}, {"uav:time-max-s", num(t_hi, 4)}});
   const std::size_t nq = std::size(kQuantities);
   for (std::size_t q = 0; q < nq; ++q) {
@@ -166,13 +328,7 @@ void draw_limits(SvgDocument& svg, const FlightScene& s, const FlightPictureOpti
     const bool last = q + 1 == nq;
     detail::draw_chart_axes(svg, a, nice_step(t_hi - t_lo, 10), ystep, last ? "time (s)" : "", std::string(Q.unit), 1.0,
                             last);
-    svg.text_element("text",
-                     {{"x", num(left + 6.0)},
-                      {"y", num(ptop + 14.0)},
-                      {"font-size", "11"},
-                      {"font-weight", "bold"},
-                      {"fill", Q.colour}},
-                     Q.title);
+    panel_title(svg, left, ptop, Q.colour, Q.title);
     // One polyline per run of available samples: a NaN is a gap, not a zero.
     std::vector<std::pair<double, double>> run;
     auto flush = [&]() {
@@ -201,50 +357,55 @@ void draw_limits(SvgDocument& svg, const FlightScene& s, const FlightPictureOpti
       }
     }
     flush();
-    for (std::size_t r = 0; r < s.routes.size(); ++r) {
-      const double x = a.px(s.routes[r].time_s);
-      svg.leaf("line", {{"class", "replan-tick"},
-                        {"uav:time-s", num(s.routes[r].time_s, 3)},
-                        {"x1", num(x)},
-                        {"y1", num(ptop + ph - 7.0)},
-                        {"x2", num(x)},
-                        {"y2", num(ptop + ph)},
-                        {"stroke", series_colour(r)},
-                        {"stroke-width", "3"}});
-    }
-    for (std::size_t e = 0; e < s.events.size(); ++e) {
-      const double x = a.px(s.events[e].time_s);
-      svg.open("line", {{"class", "fault-event"},
-                        {"uav:time-s", num(s.events[e].time_s, 3)},
-                        {"uav:event-index", std::to_string(e + 1)},
-                        {"x1", num(x)},
-                        {"y1", num(ptop)},
-                        {"x2", num(x)},
-                        {"y2", num(ptop + ph)},
-                        {"stroke", kEventColour},
-                        {"stroke-width", "1.3"},
-                        {"stroke-dasharray", "5 3"}});
-      svg.text_element(
-          "title", {},
-          std::string("E") + std::to_string(e + 1) + " " + time_label(s.events[e].time_s) + ": " + s.events[e].label);
-      svg.close("line");
-      if (q == 0) {
-        // Event labels above the first panel, staggered in two rows.
-        const double ly = ptop - 6.0 - (e % 2 == 1 ? 11.0 : 0.0);
-        svg.text_element("text",
-                         {{"class", "fault-event-label"},
-                          {"x", num(x)},
-                          {"y", num(ly)},
-                          {"text-anchor", "middle"},
-                          {"font-size", "10"},
-                          {"font-weight", "bold"},
-                          {"fill", kEventColour}},
-                         std::string("E") + std::to_string(e + 1));
-      }
-    }
+    draw_event_lines(svg, s, a, ptop, ph, false);
     svg.close("g");
   }
   svg.close("g");
+}
+
+void draw_event_lines(SvgDocument& svg, const FlightScene& s, const ChartAxes& a, double ptop, double ph,
+                      bool labels) {
+  for (std::size_t r = 0; r < s.routes.size(); ++r) {
+    const double x = a.px(s.routes[r].time_s);
+    svg.leaf("line", {{"class", "replan-tick"},
+                      {"uav:time-s", num(s.routes[r].time_s, 3)},
+                      {"x1", num(x)},
+                      {"y1", num(ptop + ph - 7.0)},
+                      {"x2", num(x)},
+                      {"y2", num(ptop + ph)},
+                      {"stroke", route_colour(r)},
+                      {"stroke-width", "3"}});
+  }
+  for (std::size_t e = 0; e < s.events.size(); ++e) {
+    const double x = a.px(s.events[e].time_s);
+    svg.open("line", {{"class", "fault-event"},
+                      {"uav:time-s", num(s.events[e].time_s, 3)},
+                      {"uav:event-index", std::to_string(e + 1)},
+                      {"x1", num(x)},
+                      {"y1", num(ptop)},
+                      {"x2", num(x)},
+                      {"y2", num(ptop + ph)},
+                      {"stroke", kEventColour},
+                      {"stroke-width", "1.3"},
+                      {"stroke-dasharray", "5 3"}});
+    svg.text_element(
+        "title", {},
+        std::string("E") + std::to_string(e + 1) + " " + time_label(s.events[e].time_s) + ": " + s.events[e].label);
+    svg.close("line");
+    if (labels) {
+      // Event labels above the top panel's title row, staggered in two rows.
+      const double ly = ptop - 20.0 - (e % 2 == 1 ? 11.0 : 0.0);
+      svg.text_element("text",
+                       {{"class", "fault-event-label"},
+                        {"x", num(x)},
+                        {"y", num(ly)},
+                        {"text-anchor", "middle"},
+                        {"font-size", "10"},
+                        {"font-weight", "bold"},
+                        {"fill", kEventColour}},
+                       std::string("E") + std::to_string(e + 1));
+    }
+  }
 }
 
 }  // namespace
@@ -254,8 +415,11 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
   const MapTransform t = detail::fit_map(s.world, kMarginLeft, kMapTop, o.map_width_px, o.map_max_height_px);
   const double legend_x = t.left_px + t.width_px + 34.0;
   const double width = std::max(legend_x + kLegendWidth, kMarginLeft + o.chart_width_px + 24.0);
-  const double chart_top = kMapTop + t.height_px + 96.0;
-  const double chart_h = 3.0 * o.panel_height_px + 2.0 * 26.0;
+  // Heading, event labels and the first title above the altitude panel; the
+  // altitude panel is taller than a limits panel (it carries four series).
+  const double chart_top = kMapTop + t.height_px + 110.0;
+  const double alt_h = 1.6 * o.panel_height_px;
+  const double chart_h = alt_h + kPanelGap + 3.0 * o.panel_height_px + 2.0 * kPanelGap;
   const double height = chart_top + chart_h + 50.0;
 
   // Shared time axis over everything that has a time.
@@ -293,33 +457,8 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
   const detail::TerrainLegend tl = detail::draw_terrain(svg, s.world, t, o.contour_interval_m, o.grid_cells);
   detail::draw_no_fly(svg, s.world, t);
   svg.open("g", {{"id", "routes"}, {"clip-path", "url(#map-clip)"}});
-  for (std::size_t r = 0; r < s.routes.size(); ++r) {
-    std::vector<std::pair<double, double>> pts;
-    for (const Point3& p : s.routes[r].waypoints) {
-      pts.emplace_back(t.px(p.x_m), t.py(p.y_m));
-    }
-    svg.open("polyline", {{"class", "planned-route"},
-                          {"uav:route-index", std::to_string(r + 1)},
-                          {"uav:time-s", num(s.routes[r].time_s, 3)},
-                          {"points", points_attr(pts)},
-                          {"fill", "none"},
-                          {"stroke", series_colour(r)},
-                          {"stroke-width", "2"},
-                          {"stroke-dasharray", "7 4"},
-                          {"stroke-opacity", "0.9"}});
-    svg.text_element("title", {},
-                     std::string("route ") + std::to_string(r + 1) + ", " + time_label(s.routes[r].time_s) +
-                         (s.routes[r].label.empty() ? "" : std::string(" (") + s.routes[r].label + ")"));
-    svg.close("polyline");
-    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
-      svg.leaf("circle", {{"cx", num(pts[i].first)},
-                          {"cy", num(pts[i].second)},
-                          {"r", "3"},
-                          {"fill", "#ffffff"},
-                          {"stroke", series_colour(r)},
-                          {"stroke-width", "1.3"}});
-    }
-  }
+  // The flown track first, wide and light, so that the planned routes drawn
+  // over it stay visible where the aircraft flew them exactly.
   if (!s.track.empty()) {
     std::vector<std::pair<double, double>> pts;
     pts.reserve(s.track.size());
@@ -331,26 +470,37 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
                           {"points", points_attr(pts)},
                           {"fill", "none"},
                           {"stroke", kTrackColour},
-                          {"stroke-width", "2.2"},
+                          {"stroke-width", "4"},
+                          {"stroke-opacity", "0.35"},
                           {"stroke-linejoin", "round"}});
   }
-  // Where the aircraft was at each replan and each event.
   for (std::size_t r = 0; r < s.routes.size(); ++r) {
-    double x = 0.0;
-    double y = 0.0;
-    if (!position_at(s.track, s.routes[r].time_s, x, y)) {
-      x = s.routes[r].waypoints.front().x_m;
-      y = s.routes[r].waypoints.front().y_m;
+    std::vector<std::pair<double, double>> pts;
+    for (const Point3& p : s.routes[r].waypoints) {
+      pts.emplace_back(t.px(p.x_m), t.py(p.y_m));
     }
-    const double px = t.px(x);
-    const double py = t.py(y);
-    svg.open("g", {{"class", "replan-marker"}, {"uav:route-index", std::to_string(r + 1)}});
+    svg.open("polyline", {{"class", "planned-route"},
+                          {"uav:route-index", std::to_string(r + 1)},
+                          {"uav:route-id", std::to_string(s.routes[r].id >= 0 ? s.routes[r].id : static_cast<int>(r))},
+                          {"uav:time-s", num(s.routes[r].time_s, 3)},
+                          {"points", points_attr(pts)},
+                          {"fill", "none"},
+                          {"stroke", route_colour(r)},
+                          {"stroke-width", "2"},
+                          {"stroke-dasharray", route_dash(r)},
+                          {"stroke-opacity", "0.95"}});
     svg.text_element("title", {},
-                     std::string("route ") + std::to_string(r + 1) + " adopted at " + time_label(s.routes[r].time_s));
-    PathData d;
-    d.move_to(px, py - 6.0).line_to(px + 6.0, py).line_to(px, py + 6.0).line_to(px - 6.0, py).close();
-    svg.leaf("path", {{"d", d.str()}, {"fill", series_colour(r)}, {"stroke", "#ffffff"}, {"stroke-width", "1"}});
-    svg.close("g");
+                     route_name(s, r) + ", " + time_label(s.routes[r].time_s) +
+                         (s.routes[r].label.empty() ? "" : std::string(" (") + s.routes[r].label + ")"));
+    svg.close("polyline");
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+      svg.leaf("circle", {{"cx", num(pts[i].first)},
+                          {"cy", num(pts[i].second)},
+                          {"r", "3"},
+                          {"fill", "#ffffff"},
+                          {"stroke", route_colour(r)},
+                          {"stroke-width", "1.3"}});
+    }
   }
   for (std::size_t e = 0; e < s.events.size(); ++e) {
     double x = 0.0;
@@ -366,17 +516,37 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
         std::string("E") + std::to_string(e + 1) + " " + time_label(s.events[e].time_s) + ": " + s.events[e].label);
     svg.leaf("circle", {{"cx", num(px)},
                         {"cy", num(py)},
-                        {"r", "5"},
-                        {"fill", kEventColour},
-                        {"stroke", "#ffffff"},
-                        {"stroke-width", "1.2"}});
+                        {"r", "9"},
+                        {"fill", "none"},
+                        {"stroke", kEventColour},
+                        {"stroke-width", "2"}});
     detail::halo_text(svg,
-                      {{"x", num(px + 8.0)},
-                       {"y", num(py - 6.0)},
+                      {{"x", num(px - 12.0)},
+                       {"y", num(py + 16.0)},
+                       {"text-anchor", "end"},
                        {"font-size", "10"},
                        {"font-weight", "bold"},
                        {"fill", kEventColour}},
                       std::string("E") + std::to_string(e + 1));
+    svg.close("g");
+  }
+  // Where the aircraft was at each replan: drawn after the event markers, as
+  // a replan often follows an event at once (same place).
+  for (std::size_t r = 0; r < s.routes.size(); ++r) {
+    double x = 0.0;
+    double y = 0.0;
+    if (!position_at(s.track, s.routes[r].time_s, x, y)) {
+      x = s.routes[r].waypoints.front().x_m;
+      y = s.routes[r].waypoints.front().y_m;
+    }
+    const double px = t.px(x);
+    const double py = t.py(y);
+    svg.open("g", {{"class", "replan-marker"}, {"uav:route-index", std::to_string(r + 1)}});
+    svg.text_element("title", {},
+                     route_name(s, r) + " adopted at " + time_label(s.routes[r].time_s));
+    PathData d;
+    d.move_to(px, py - 7.0).line_to(px + 7.0, py).line_to(px, py + 7.0).line_to(px - 7.0, py).close();
+    svg.leaf("path", {{"d", d.str()}, {"fill", route_colour(r)}, {"stroke", "#ffffff"}, {"stroke-width", "1.2"}});
     svg.close("g");
   }
   svg.close("g");
@@ -390,12 +560,19 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
   const double bar_h = std::min(150.0, std::max(100.0, t.height_px - 380.0));
   double y = detail::draw_terrain_colour_bar(svg, tl, legend_x, kMapTop + 4.0, bar_h);
   y += 6.0;
-  y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, kTrackColour,
+  y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, "#a0a0a0",  // the track is drawn light, under the routes
                            std::string("flown track (") + std::to_string(s.track.size()) + " samples)");
   for (std::size_t r = 0; r < s.routes.size(); ++r) {
-    y = detail::legend_entry(svg, legend_x, y, Symbol::kDashedLine, series_colour(r),
-                             std::string("route ") + std::to_string(r + 1) + ", " + time_label(s.routes[r].time_s) +
+    y = detail::legend_entry(svg, legend_x, y, Symbol::kDashedLine, route_colour(r),
+                             route_name(s, r) + ", " + time_label(s.routes[r].time_s) +
                                  (s.routes[r].label.empty() ? "" : std::string(" (") + s.routes[r].label + ")"));
+  }
+  if (!s.routes.empty()) {
+    y = detail::legend_entry(svg, legend_x, y, Symbol::kDiamond, route_colour(0),
+                             "where a route was adopted (its colour)");
+  }
+  if (!s.events.empty()) {
+    y = detail::legend_entry(svg, legend_x, y, Symbol::kRing, kEventColour, "where an event happened (E1 ...)");
   }
   y = detail::legend_entry(svg, legend_x, y, Symbol::kStart, "", "start");
   y = detail::legend_entry(svg, legend_x, y, Symbol::kGoal, "", "goal");
@@ -419,7 +596,15 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
   }
   svg.close("g");
 
-  draw_limits(svg, s, o, kMarginLeft, chart_top, t_lo, t_hi);
+  svg.text_element("text",
+                   {{"x", num(kMarginLeft)},
+                    {"y", num(chart_top - 48.0)},
+                    {"font-size", "13"},
+                    {"font-weight", "bold"},
+                    {"fill", "#222222"}},
+                   "Along the flight: altitude and limits over time");
+  draw_altitude(svg, s, kMarginLeft, chart_top, o.chart_width_px, alt_h, t_lo, t_hi);
+  draw_limits(svg, s, o, kMarginLeft, chart_top + alt_h + kPanelGap, t_lo, t_hi);
   svg.close("g");
   return svg.finish();
 }

@@ -176,6 +176,10 @@ struct FlyabilityStudy {
                                            bool addendum = false);
 
 void write_flyability_markdown(const FlyabilityStudy& s, std::ostream& os);
+// A max cross-track error ratio (engine model / generic) as the study prints
+// it: three decimals (so 0.503 does not read as the goal's 0.50) and the
+// change in percent.
+[[nodiscard]] std::string cross_track_ratio_text(double ratio);
 void write_flyability_json(const FlyabilityStudy& s, std::ostream& os);
 
 // Largest |heading change| at an interior waypoint and steepest |climb| of a

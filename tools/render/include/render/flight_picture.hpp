@@ -1,17 +1,26 @@
 #pragma once
 // The flight picture (uav-sim --svg): the flown track against every planned
-// route (each replan in its own colour, labelled with its time), over the
-// terrain; and the limits over time (theta_max, beta_max, available power)
-// on a shared time axis with the fault events as labelled vertical lines.
+// route (each replan in its own colour and dash pattern, drawn over the
+// track, labelled with its bus id and time), over the terrain; then, on one
+// time axis with the fault events as labelled vertical lines, the altitude
+// along the track (flown, planned by the route in force, terrain under the
+// aircraft, clearance line) and the limits (theta_max, beta_max, available
+// power).
 //
 // Structure a reader (or test) can rely on:
 //   <g id="map" uav:...>  <g id="terrain">, <g id="no-fly">,
-//                     polyline.planned-route[uav:route-index][uav:time-s] (one per route),
-//                     polyline.flown-track, g.replan-marker, g.event-marker[uav:event-index]
-//   <g id="limits">   g.limits-panel[uav:quantity = theta_max | beta_max | power_available]
-//                     each with polyline.limits-series (one per run of available samples),
-//                     line.fault-event[uav:time-s] (one per event and panel),
-//                     line.replan-tick[uav:time-s]
+//                     polyline.flown-track, then on top
+//                     polyline.planned-route[uav:route-index (1-based)][uav:route-id][uav:time-s] (one per route),
+//                     g.event-marker[uav:event-index], then on top g.replan-marker
+//   <g id="altitude" uav:top-px uav:height-px uav:left-px uav:width-px uav:value-min uav:value-max>
+//                     text.panel-title, polygon.terrain-area, polyline.terrain-under-track,
+//                     polyline.clearance-under-track, polyline.planned-altitude (one per route
+//                     in force), polyline.flown-altitude
+//   <g id="limits" uav:time-min-s uav:time-max-s>
+//                     g.limits-panel[uav:quantity = theta_max | beta_max | power_available]
+//                     each with text.panel-title, polyline.limits-series (one per run of
+//                     available samples), line.fault-event[uav:time-s] (one per event and
+//                     panel), line.replan-tick[uav:time-s]
 //   <g id="legend">
 #include <string>
 #include <vector>
@@ -31,6 +40,7 @@ struct PlannedRoute {
   double time_s = 0.0;  // when the route was adopted
   std::string label;    // e.g. "LIMITS_CHANGED"; optional
   uavexport::LocalRoute waypoints;
+  int id = -1;          // the route id on the bus (as the summary and JSON give it); < 0: its index
 };
 
 // NaN in a field = not available at that time (drawn as a gap).

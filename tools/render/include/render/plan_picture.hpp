@@ -32,7 +32,12 @@ namespace render {
 
 struct Roadmap {
   std::vector<Point3> nodes;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;  // indices into nodes
+  // Node pairs joined by an edge in either direction, each once (what is
+  // drawn); indices into nodes.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  // The planner's directed edge slots (each node keeps its own nearest
+  // neighbours, so a pair may be one or two of them); 0 = not given.
+  std::size_t directed_edges = 0;
 };
 
 struct PlanScene {
