@@ -118,7 +118,15 @@ run_tests() {
   if [ $fuzz = 1 ]; then
     require_labels build-fuzz fuzz:UAV_REQUIRE_FUZZ || rc=1
     echo "=== ctest: fuzz (libFuzzer, ${UAV_FUZZ_SECONDS:-60} s per target) ==="
-    (cd build-fuzz && ctest --output-on-failure -j "$JOBS" -L fuzz) || rc=1
+    # Each target's result line ("fuzz: NAME: N runs in S s, 0 crashes"); the
+    # whole output (with a crash's stack and input) in build-fuzz/fuzz-ctest.log.
+    local frc=0
+    (cd build-fuzz && ctest -V -j "$JOBS" -L fuzz >fuzz-ctest.log 2>&1) || frc=1
+    grep -E "^[0-9]+: fuzz: |tests passed|tests failed" build-fuzz/fuzz-ctest.log || true
+    if [ $frc -ne 0 ]; then
+      tail -n 80 build-fuzz/fuzz-ctest.log
+      rc=1
+    fi
   fi
   return $rc
 }
