@@ -51,5 +51,5 @@ if [ $rc -ne 0 ]; then
   echo "fuzz: $name: FAILED (exit $rc) after ${runs:-?} runs; reproduce with: $fuzzer $artifacts/$name-<crash file>"
   exit 1
 fi
-grep -E "^#[0-9]+ +DONE|stat::" "$work/log" | tail -n 8
+grep -E "^#[0-9]+[[:space:]]+DONE|stat::" "$work/log" | tail -n 8
 echo "fuzz: $name: ${runs:-?} runs in $seconds s, 0 crashes ($(find "$work/corpus" -type f | wc -l) new corpus inputs)"

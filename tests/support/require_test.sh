@@ -10,12 +10,17 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 
-path_without() {  # tool -> a PATH directory without it
-  local d="$tmp/without-$1"
+# The programs the scripts use up to their skip; a PATH of only these (not a
+# copy of /usr/bin: that took 25 s) hides every other tool.
+basic_tools="bash sh env dirname basename sed grep awk cat mktemp rm mkdir ls printf readlink realpath tr head tail wc"
+
+path_without() {  # tool -> a PATH directory with the basic tools but not it
+  local d="$tmp/without-$1" t
   mkdir -p "$d"
-  for f in /usr/bin/* /usr/local/bin/*; do
-    [ -e "$f" ] || continue
-    [ "$(basename "$f")" = "$1" ] || ln -sf "$f" "$d/"
+  for t in $basic_tools; do
+    if [ "$t" != "$1" ] && command -v "$t" >/dev/null 2>&1; then
+      ln -sf "$(command -v "$t")" "$d/$t"
+    fi
   done
   echo "$d"
 }
