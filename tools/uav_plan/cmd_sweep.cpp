@@ -109,7 +109,7 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-int cmd_sweep(int argc, char** argv) {
+int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
   const uavcli::Args args(argc, argv, {"seeds", "labels", "best-known", "json", "family", "reference", "tune"}, {});
   if (args.help_requested()) {
     std::cout << kHelp;
@@ -125,13 +125,21 @@ int cmd_sweep(int argc, char** argv) {
   std::uint64_t seed_hi = 0;
   parse_seeds(*seeds_text, seed_lo, seed_hi);
   if (family) {
-    return uavplan::sweep_family(*family, seed_lo, seed_hi, args.value("reference"), args.value("json"), args);
+    if (args.value("reference")) {
+      files.add_input(*args.value("reference"));
+    }
+    const std::optional<std::string> fam_json = uavplan::add_json_output(args, files);
+    return uavplan::sweep_family(*family, seed_lo, seed_hi, args.value("reference"), fam_json, args, files);
   }
   if (args.value("reference")) {
     throw uavcli::UsageError("--reference needs --family");
   }
+  files.add_input(args.positional()[0]);
+  const std::optional<std::string> json_path = uavplan::add_json_output(args, files);
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
-  uavplan::apply_planner_options(args, s);  // --labels (the seed comes from --seeds)
+  files.add_input(s.profile_path);
+  files.check();
+  uavplan::apply_planner_options(args, s);  // --labels, --tune (the seed comes from --seeds)
   const std::optional<double> best_known = args.number("best-known");
   if (best_known && !(*best_known > 0.0)) {
     throw uavcli::UsageError("--best-known must be > 0");
@@ -193,7 +201,6 @@ int cmd_sweep(int argc, char** argv) {
   const double mean = costs.empty() ? std::nan("") : sum / static_cast<double>(costs.size());
   const bool ok = !costs.empty() && checker_failures == 0;
 
-  const std::optional<std::string> json_path = args.value("json");
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
     uavexport::JsonWriter w;
@@ -243,7 +250,7 @@ int cmd_sweep(int argc, char** argv) {
     }
     w.end_array();
     w.end_object();
-    uavplan::write_json(*json_path, w.str());
+    uavplan::write_json(files, *json_path, w.str());
   }
   if (!json_stdout) {
     std::ostream& os = std::cout;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace uavplan {
 
@@ -13,6 +14,6 @@ namespace uavplan {
 // was found; 1 otherwise). Throws UsageError / ConfigError on bad input.
 int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t seed_hi,
                  const std::optional<std::string>& reference_path, const std::optional<std::string>& json_path,
-                 const uavcli::Args& args);
+                 const uavcli::Args& args, uavcli::OutputFiles& files);
 
 }  // namespace uavplan

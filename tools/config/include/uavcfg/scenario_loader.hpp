@@ -26,11 +26,13 @@
 // Unknown keys, missing keys and impossible values (empty box, start outside
 // the box, negative clearance, out-of-range angles, ...) are ConfigErrors that
 // name the file and the dotted key.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine_monitor/flight_limits.hpp"
+#include "engine_monitor/profile.hpp"
 #include "export/geodetic.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/toml_reader.hpp"
@@ -51,9 +53,20 @@ struct Scenario {
   std::optional<engine_monitor::FlightLimits> engine_limits;
   // Keys accepted for compatibility but without effect (dotted names).
   std::vector<std::string> ignored_keys;
+  // Set (with the reason) when the profile's limits at the start condition
+  // cannot be planned with: no climb and no level flight, or an implausible
+  // model result. `limits` is then left unusable (the planner reports
+  // invalid_limits); commands report this as a named outcome, exit 1.
+  std::optional<std::string> limits_unusable;
 };
 
 // Reads and validates a scenario file. Throws ConfigError.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
+
+// The same from a parsed document; a [limits] profile is read through
+// `load_profile_file` (given the resolved path), so callers can supply the
+// profile from memory (the fuzz targets).
+using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
+[[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
 
 }  // namespace uavcfg
