@@ -53,10 +53,36 @@ TEST(PlannerRobustness, LargestBoxWithShortestSegmentEndsWithANamedStatus) {
   q.goal_m = ptest::Vec3(900000.0, 0.0, 100.0);
   const auto& r = p->plan(q, l);
   EXPECT_TRUE(named(r.status));
-  // 1.8e6 m in segments of about 1 m cannot be planned in 400 000 operations.
-  EXPECT_EQ(r.status, PlanStatus::kWorkBudgetExhausted);
+  // 1.8e6 m in segments of about 1 m: no route within the work budget, and
+  // the bins (at most 512 cells per axis, here 4 km wide) thin the lattice
+  // out; either way a named status and no route.
+  EXPECT_TRUE(r.status == PlanStatus::kWorkBudgetExhausted || r.status == PlanStatus::kNoRoute)
+      << planner::to_string(r.status);
   EXPECT_TRUE(r.route.empty());
-  EXPECT_GT(r.work.labels_evicted + r.work.labels_collected, 0U);  // the store was full
+  EXPECT_LE(r.work.ops, c.work_budget_ops + 10000);
+}
+
+// A full label store: a problem that needs far more labels than 64 (a
+// start heading pointing away, a 20 deg turn limit) evicts and collects and
+// still ends with a named status, or a route the checker accepts.
+TEST(PlannerRobustness, AFullLabelStoreEvictsAndEndsWithANamedStatus) {
+  auto p = ptest::make_planner();
+  planner::PlannerConfig c = ptest::config(2);
+  c.max_labels = 64;
+  ASSERT_EQ(p->reset(ptest::seed_world(), c), PlanStatus::kNotStarted);
+  planner::Limits l = ptest::uav1_limits();
+  l.beta_max_rad = 20.0 * ptest::kDeg;
+  planner::Query q = ptest::seed_query();
+  q.has_start_heading = true;
+  q.start_heading_rad = 135.0 * ptest::kDeg;
+  const auto& r = p->plan(q, l);
+  ASSERT_TRUE(named(r.status));
+  EXPECT_GT(r.work.labels_evicted + r.work.labels_collected, 0U);
+  if (r.status == PlanStatus::kOk) {
+    EXPECT_TRUE(ptest::checked_route(ptest::seed_world(), r, l, q));
+  } else {
+    EXPECT_TRUE(r.route.empty());
+  }
 }
 
 // The smallest supported box and segment: everything in 10 m.

@@ -215,6 +215,55 @@ TEST(LabelStore, HeapOrderAndIndexAgreeWithStdContainers) {
   }
 }
 
+// collect() frees the dead branches of the search tree and nothing an open
+// label or the label being expanded still needs: a tree built by hand, with
+// the expected survivors worked out from its shape.
+TEST(LabelStore, CollectKeepsTheAncestryOfOpenLabelsAndTheLabelBeingExpanded) {
+  static LabelStore<64> store;
+  using S = LabelStore<64>;
+  auto add = [&](std::uint32_t key, std::uint16_t parent, bool close) {
+    const std::uint16_t i = store.alloc();
+    store[i].key = key;
+    store[i].parent = parent;
+    store[i].f = static_cast<float>(100 + key);
+    store.insert(key, i);
+    store.push(i);
+    if (close) {
+      EXPECT_EQ(store.pop(), i);  // the smallest f is the newest here
+    }
+    return i;
+  };
+  for (const bool with_live : {false, true}) {
+    store.reset(64);
+    // root(0) -> a(1) -> b(2) [closed, no children: the label being expanded]
+    //         -> c(3) -> d(4, open)
+    //         -> e(5) [closed, dead]
+    const std::uint16_t root = add(0, S::kNone, true);
+    const std::uint16_t a = add(1, root, true);
+    const std::uint16_t b = add(2, a, true);
+    const std::uint16_t c = add(3, root, true);
+    const std::uint16_t e = add(5, root, true);
+    const std::uint16_t d = add(4, c, false);
+    const std::size_t freed = store.collect(root, with_live ? b : S::kNone);
+    // Without `live`, a and b are dead branches too; with it they stay.
+    EXPECT_EQ(freed, with_live ? 1U : 3U);
+    EXPECT_EQ(store.find(5), S::kNone);
+    EXPECT_EQ(store.find(0), root);
+    EXPECT_EQ(store.find(3), c);
+    EXPECT_EQ(store.find(4), d);
+    EXPECT_EQ(store.find(1) == a, with_live);
+    EXPECT_EQ(store.find(2) == b, with_live);
+    // A freed slot is reused: never one that is still in the tree.
+    const std::uint16_t n = store.alloc();
+    EXPECT_NE(n, root);
+    EXPECT_NE(n, c);
+    EXPECT_NE(n, d);
+    if (with_live) {
+      EXPECT_EQ(n, e);
+    }
+  }
+}
+
 TEST(Lattice, BinsAndTurnFan) {
   LatticeParams p;
   p.bin_xy_m = 600.0;

@@ -172,7 +172,7 @@ TEST_F(CliRobustness, SimWithAnUnusableOutputWritesNone) {
 TEST_F(CliRobustness, StaleOutputOfAnEarlierRunIsRemovedWhenTheRunFails) {
   const std::string good = seed_with_origin();
   write("old.json", "{\"status\": \"ok\"}\n");
-  const CliResult r = plan(q(good) + " --samples 0 --json " + q(path("old.json")));
+  const CliResult r = plan(q(good) + " --labels 0 --json " + q(path("old.json")));
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(fs::exists(path("old.json")));
   EXPECT_TRUE(contains(r.err, "old.json")) << r.err;
@@ -455,14 +455,16 @@ TEST_F(CliRobustness, WrappedLimitsEpochsAreExplained) {
   EXPECT_TRUE(contains(r.out, "mod 16")) << r.out;
 }
 
-// Item 7: the roadmap legend said "3689 edges", the text "edges 7137".
-TEST_F(CliRobustness, RoadmapCountsAgreeBetweenPictureAndText) {
+// Item 7: the roadmap legend said "3689 edges", the text "edges 7137". The
+// lattice planner draws its explored segments: picture and text agree.
+TEST_F(CliRobustness, ExploredCountsAgreeBetweenPictureAndText) {
   const CliResult r = plan(q(src("scenarios/paper-uav1.toml")) + " --show-roadmap --svg " + q(path("r.svg")));
   ASSERT_EQ(r.status, 0) << r.err;
-  const double directed = number_after(r.out, "directed edges ");
-  ASSERT_GT(directed, 1000.0) << r.out;
+  const double drawn = number_after(r.out, "explored   ");
+  ASSERT_GT(drawn, 20.0) << r.out;
   const std::string svg = slurp(path("r.svg"));
-  EXPECT_TRUE(contains(svg, "(" + std::to_string(static_cast<int>(directed)) + " directed edges)")) << r.out;
+  EXPECT_TRUE(contains(svg, "explored by the search (" + std::to_string(static_cast<int>(drawn)) + " segments)"))
+      << r.out;
 }
 
 // Item 6: the route-export example of docs/tools.md runs as written (from the

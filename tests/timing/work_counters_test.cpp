@@ -24,16 +24,17 @@
 namespace {
 
 struct PlanPins {
-  std::uint32_t attempts, labels_pushed, labels_improved, labels_expanded, labels_blocked, labels_evicted,
-      goal_links_tried, goal_links_found, segments_certified, terrain_evals, bound_evals, refine_candidates,
-      refine_certified, refine_accepted, refine_removed;
+  std::uint32_t attempts, improvements, labels_pushed, labels_improved, labels_expanded, labels_blocked,
+      labels_evicted, labels_pruned, labels_collected, goal_links_tried, goal_links_found, segments_certified,
+      segments_bounded, terrain_evals, bound_evals, refine_candidates, refine_certified, refine_accepted,
+      refine_removed;
   std::uint64_t ops;
 };
 
 // Seed scenario, seed 1, Table 2 limits (uavw_plan_full).
-constexpr PlanPins kSeedPlan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+constexpr PlanPins kSeedPlan{3, 2, 6124, 1132, 601, 317, 0, 0, 0, 520, 3, 2872, 51, 13456, 6813, 1509, 924, 44, 8, 89928};
 // Replan with the degraded engine's limits (uavw_replan_limits).
-constexpr PlanPins kReplan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+constexpr PlanPins kReplan{4, 3, 3792, 633, 462, 194, 0, 0, 0, 350, 4, 3438, 33, 12069, 6708, 2459, 1529, 88, 8, 81134};
 // compute_limits at the design point: 17 bands; every point solves v_max
 // (UAV1 cruises at a fraction of v_max), theta_best needs no bisection there.
 constexpr std::uint32_t kLimitsPointEvaluations = 20;
@@ -45,32 +46,37 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // flight from the scripted nav state, 2000/1000/500 m heading 45 deg).
 constexpr std::uint64_t kStepTelemetryWork = 56;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
-constexpr std::uint64_t kAppFirstPlanOps = 36410;
-constexpr std::uint64_t kAppFirstPlanSteps = 4;
+constexpr std::uint64_t kAppFirstPlanOps = 92721;
+constexpr std::uint64_t kAppFirstPlanSteps = 10;
 constexpr std::size_t kAppRouteWaypoints = 4;
 
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {
   std::ostringstream o;
-  o << "{" << w.attempts << ", " << w.labels_pushed << ", " << w.labels_improved << ", " << w.labels_expanded << ", "
-    << w.labels_blocked << ", " << w.labels_evicted << ", " << w.goal_links_tried << ", " << w.goal_links_found
-    << ", " << w.segments_certified << ", " << w.terrain_evals << ", " << w.bound_evals << ", "
-    << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", " << w.refine_removed
-    << ", " << w.ops << "}";
+  o << "{" << w.attempts << ", " << w.improvements << ", " << w.labels_pushed << ", " << w.labels_improved << ", "
+    << w.labels_expanded << ", " << w.labels_blocked << ", " << w.labels_evicted << ", " << w.labels_pruned << ", "
+    << w.labels_collected << ", " << w.goal_links_tried << ", " << w.goal_links_found << ", "
+    << w.segments_certified << ", " << w.segments_bounded << ", " << w.terrain_evals << ", " << w.bound_evals
+    << ", " << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", "
+    << w.refine_removed << ", " << w.ops << "}";
   return o.str();
 }
 
 void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
   SCOPED_TRACE("counters now: " + as_pins(w));
   EXPECT_EQ(w.attempts, p.attempts);
+  EXPECT_EQ(w.improvements, p.improvements);
   EXPECT_EQ(w.labels_pushed, p.labels_pushed);
   EXPECT_EQ(w.labels_improved, p.labels_improved);
   EXPECT_EQ(w.labels_expanded, p.labels_expanded);
   EXPECT_EQ(w.labels_blocked, p.labels_blocked);
   EXPECT_EQ(w.labels_evicted, p.labels_evicted);
+  EXPECT_EQ(w.labels_pruned, p.labels_pruned);
+  EXPECT_EQ(w.labels_collected, p.labels_collected);
   EXPECT_EQ(w.goal_links_tried, p.goal_links_tried);
   EXPECT_EQ(w.goal_links_found, p.goal_links_found);
   EXPECT_EQ(w.segments_certified, p.segments_certified);
+  EXPECT_EQ(w.segments_bounded, p.segments_bounded);
   EXPECT_EQ(w.terrain_evals, p.terrain_evals);
   EXPECT_EQ(w.bound_evals, p.bound_evals);
   EXPECT_EQ(w.refine_candidates, p.refine_candidates);
@@ -83,7 +89,9 @@ void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
 // Bounds that hold for any correct run, from the configuration alone.
 void expect_consistent(const planner::WorkCounters& w, const planner::PlannerConfig& c) {
   EXPECT_GE(w.attempts, 1U);
-  EXPECT_LE(w.attempts, c.attempts);
+  EXPECT_LE(w.attempts, static_cast<std::uint32_t>(c.attempts) + c.improve_rounds);
+  EXPECT_LE(w.improvements, c.improve_rounds);
+  EXPECT_LE(w.segments_bounded, w.segments_certified);
   // Every expanded or blocked label was pushed first (the start label is not a push).
   EXPECT_LE(w.labels_expanded + w.labels_blocked, w.labels_pushed + w.attempts);
   EXPECT_LE(w.labels_evicted, w.labels_pushed);
@@ -104,7 +112,8 @@ TEST_F(WorkCounters, SeedPlanIsPinned) {
   uavw_plan_full();
   const auto& r = uavw::plan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  EXPECT_EQ(r.work.attempts, 1U);  // the first lattice holds a route
+  EXPECT_EQ(r.last_search, planner::SearchOutcome::kFound);
+  EXPECT_EQ(r.work.attempts, 1U + r.work.improvements);  // the first lattice holds a route
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kSeedPlan);
 }

@@ -138,7 +138,6 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
         scene.roadmap.nodes.push_back({a.x(), a.y(), a.z()});
         scene.roadmap.nodes.push_back({b2.x(), b2.y(), b2.z()});
         scene.roadmap.edges.emplace_back(k, k + 1U);
-        ++scene.roadmap.directed_edges;
       }
     }
   }
@@ -186,9 +185,11 @@ int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
   const bool ok = res.status == planner::PlanStatus::kOk && checked_ok;
 
   render::PlanOutputsResult written;
+  std::size_t explored_drawn = 0;
   if (out_opts.any()) {
     render::PlanOutputs po;
     po.scene = make_scene(s, p, res.route, out_opts.show_roadmap);
+    explored_drawn = po.scene.roadmap.edges.size();
     po.origin = s.origin;
     // A route the plan or the checker did not accept is never exported (a
     // script could upload it); the pictures still show what happened.
@@ -320,6 +321,9 @@ int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
        << " blocked, " << c.labels_evicted << " evicted; goal links " << c.goal_links_found << "/"
        << c.goal_links_tried << "; refinement " << c.refine_accepted << "/" << c.refine_candidates << "; ops "
        << c.ops << "\n";
+    if (out_opts.show_roadmap) {
+      os << "explored   " << explored_drawn << " segments drawn (the last search's expanded labels)\n";
+    }
     for (const std::string& k : s.ignored_keys) {
       os << "note       " << k << " is ignored (the lattice planner samples no roadmap)\n";
     }

@@ -316,7 +316,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     for (const auto& [k, n] : statuses) {
       os << "  " << k << " " << n;
     }
-    os << "\ncheker failures  " << checker_failures << "\n";
+    os << "\nchecker failures " << checker_failures << "\n";
     if (have_ref) {
       os << "reference        " << ref_file << "\n";
       os << "success          " << ref_found_ok << "/" << ref_found_runs << " runs where the reference found a route ("

@@ -109,15 +109,19 @@ void section_frames(Text& t, Checks& c) noexcept {
 void put_work(Text& t, const char* label, const planner::WorkCounters& w) noexcept {
   t.str(label).str(" work");
   kv(t, "attempts", w.attempts);
+  kv(t, "improvements", w.improvements);
   kv(t, "labels_pushed", w.labels_pushed);
   kv(t, "labels_improved", w.labels_improved);
   kv(t, "labels_expanded", w.labels_expanded);
   kv(t, "labels_blocked", w.labels_blocked);
   kv(t, "labels_evicted", w.labels_evicted);
+  kv(t, "labels_pruned", w.labels_pruned);
+  kv(t, "labels_collected", w.labels_collected);
   kv(t, "goal_links_tried", w.goal_links_tried);
   kv(t, "goal_links_found", w.goal_links_found).nl();
   t.str(label).str(" work");
   kv(t, "segments_certified", w.segments_certified);
+  kv(t, "segments_bounded", w.segments_bounded);
   kv(t, "terrain_evals", w.terrain_evals);
   kv(t, "bound_evals", w.bound_evals);
   kv(t, "refine_candidates", w.refine_candidates);
@@ -168,8 +172,10 @@ void section_plan(Text& t, Checks& c) noexcept {
   measure(t, "plan_full", [] { uavw_plan_full(); });
   const planner::DefaultPlanner::ResultType& r = uavw::plan_result();
   put_route(t, c, "plan:", r, uavw::table2_limits());
-  check(t, c, r.work.attempts == 1U && r.work.labels_expanded > 0U && r.work.goal_links_found > 0U,
-        "one search attempt reached the goal");
+  check(t, c,
+        r.last_search == planner::SearchOutcome::kFound && r.work.attempts == 1U + r.work.improvements &&
+            r.work.labels_expanded > 0U && r.work.goal_links_found > 0U,
+        "the first search reached the goal (then the improvement rounds)");
 
   const planner::Limits& l2 = uavw::replan_limits();
   put_limits(t, "degraded:", uavw::degraded_engine_limits());

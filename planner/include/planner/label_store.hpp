@@ -187,10 +187,11 @@ class LabelStore {
   // Frees the closed labels no open label descends from (dead branches of
   // the search tree): they are no one's parent any more, so only their bins'
   // memory of having been expanded is lost (a later push there opens the bin
-  // again). The root (the start) and the goal's ancestry are kept. Returns the
+  // again). The root (the start), `live` (the label being expanded) with its
+  // ancestry, and the goal's ancestry are kept. Returns the
   // number freed. Cost O(slots + open labels x depth), parent walks bounded by
   // the capacity.
-  std::size_t collect(std::uint16_t root) noexcept {
+  std::size_t collect(std::uint16_t root, std::uint16_t live = kNone) noexcept {
     for (auto& m : mark_) {
       m = 0;
     }
@@ -199,8 +200,9 @@ class LabelStore {
     if (root != kNone && root < MaxLabels) {
       mark(root);
     }
-    for (std::size_t k = 0; k < heap_size_; ++k) {
-      std::uint16_t c = labels_[heap_[k]].parent;
+    for (std::size_t k = 0; k <= heap_size_; ++k) {
+      // The open labels' ancestry, then (k == heap_size_) `live` and its own.
+      std::uint16_t c = k < heap_size_ ? labels_[heap_[k]].parent : live;
       for (std::size_t guard = 0; guard < MaxLabels && c != kNone && c < MaxLabels && !marked(c); ++guard) {
         mark(c);
         c = labels_[c].parent;

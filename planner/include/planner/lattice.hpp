@@ -63,12 +63,14 @@ struct LatticeParams {
   double offset_y_m = 0.0;
   double heading_phase = 0.0;  // fraction of a heading bin, [0, 1) (seeded)
   double fan_phase_rad = 0.0;  // rotation of the start fan (seeded)
-  double weight = 1.0;         // f = g + weight * h
-  std::uint8_t heading_bins = 24;
-  std::uint8_t turn_steps = 2;
-  std::uint8_t start_fan = 24;
-  std::uint8_t altitude_set = 0x0F;
-  std::uint8_t dogleg_steps = 6;  // directions per side of the turn cone tried by the dogleg
+  // (Every field defaults to zero: the planner object must be all-zero so
+  // that it lives in .bss, see planner.hpp; the planner sets every field.)
+  double weight = 0.0;         // f = g + weight * h
+  std::uint8_t heading_bins = 0;
+  std::uint8_t turn_steps = 0;
+  std::uint8_t start_fan = 0;
+  std::uint8_t altitude_set = 0;
+  std::uint8_t dogleg_steps = 0;  // directions per side of the turn cone tried by the dogleg
   // Arrival constraint at the goal (a backward search: the route's first
   // segment, reversed, must keep the start heading's turn limit): the last
   // segment's horizontal direction v must satisfy v . a >= cos(beta) |v|,
@@ -77,7 +79,7 @@ struct LatticeParams {
   double arrival_x = 0.0;
   double arrival_y = 0.0;
   std::uint32_t escalate_after = 0;  // expansions between weight escalations (0: never)
-  double escalate_factor = 1.5;
+  double escalate_factor = 0.0;
   std::uint32_t max_escalations = 0;
 };
 
@@ -145,9 +147,9 @@ class LatticeBins {
   double offset_x_m_ = 0.0;
   double offset_y_m_ = 0.0;
   double phase_ = 0.0;
-  double cell_m_ = 1.0;
-  double zbin_m_ = 1.0;
-  std::uint32_t hbins_ = 4;
+  double cell_m_ = 0.0;  // set by setup(); zero so that the planner stays all-zero
+  double zbin_m_ = 0.0;
+  std::uint32_t hbins_ = 0;
 };
 
 // Unit horizontal directions a point's turn allows.
@@ -169,7 +171,7 @@ class TurnFan {
   // Forget the cached rotations (the limits may have changed).
   void reset() noexcept {
     for (RotationTable& t : cache_) {
-      t.beta = -1.0;
+      t.n = 0;  // no table has n = 0
     }
   }
 
@@ -199,8 +201,8 @@ class TurnFan {
   // cos/sin of the turns beta k/n, cached for the last two (beta, n) pairs:
   // the band, and so beta, rarely changes between expansions.
   struct RotationTable {
-    double beta = -1.0;
-    std::size_t n = 0;
+    double beta = 0.0;
+    std::size_t n = 0;  // 0: empty
     std::array<double, 2 * kMaxDirSteps + 1> c{};
     std::array<double, 2 * kMaxDirSteps + 1> s{};
   };

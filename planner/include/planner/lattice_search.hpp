@@ -276,11 +276,14 @@ class LatticeSearch {
   // Makes room by evicting the worst open labels (label_store.hpp); later
   // pushes at or above the cut would only be dropped again, so they are
   // refused at once. Returns false when nothing can be freed.
-  bool evict(const RouteRules<WorldT>& rules) noexcept {
+  // `expanding` is the label whose children are being pushed: it may have no
+  // open child yet, and it must survive the collection (its slot would
+  // otherwise be reused for its own child).
+  bool evict(const RouteRules<WorldT>& rules, std::uint16_t expanding) noexcept {
     // A deep search (few open labels, most slots closed) first frees its dead
     // branches (closed labels no open label descends from; every open label
     // and its ancestry stay); a wide one drops its worst open labels.
-    if (store_.open_count() < store_.capacity() / 4 && collect(rules) >= store_.capacity() / 16) {
+    if (store_.open_count() < store_.capacity() / 4 && collect(rules, expanding) >= store_.capacity() / 16) {
       return true;
     }
     float cut_f = 0.0F;
@@ -292,11 +295,11 @@ class LatticeSearch {
       prune_f_ = cut_f < prune_f_ ? cut_f : prune_f_;
       return true;
     }
-    return collect(rules) > 0;
+    return collect(rules, expanding) > 0;
   }
 
-  std::size_t collect(const RouteRules<WorldT>& rules) noexcept {
-    const std::size_t dead = store_.collect(start_index_);
+  std::size_t collect(const RouteRules<WorldT>& rules, std::uint16_t expanding) noexcept {
+    const std::size_t dead = store_.collect(start_index_, expanding);
     rules.work().ops += store_.slots_used() + store_.open_count() * 4;
     rules.work().labels_collected += static_cast<std::uint32_t>(dead);
     if (dead > 0) {
@@ -352,7 +355,7 @@ class LatticeSearch {
     }
     i = store_.alloc();
     if (i == Store::kNone) {
-      if (!evict(rules)) {
+      if (!evict(rules, parent)) {
         capacity_hit_ = true;
         return;
       }
@@ -655,9 +658,9 @@ class LatticeSearch {
   double tan_hi_ = 0.0;
   double inv_tan_hi_ = 0.0;
   double rho_ = 0.0;
-  double cos_beta_hi_ = 1.0;
+  double cos_beta_hi_ = 0.0;
   double sin_beta_hi_ = 0.0;
-  double weight_ = 1.0;
+  double weight_ = 0.0;
   std::uint32_t expanded_ = 0;
   std::uint32_t escalations_ = 0;
   std::uint32_t next_escalation_ = 0;
@@ -671,7 +674,7 @@ class LatticeSearch {
   bool goal_closed_ = false;
   bool capacity_hit_ = false;
   bool evicted_any_ = false;
-  float prune_f_ = 3.0e38F;  // pushes with f at or above are refused (set by evictions)
+  float prune_f_ = 0.0F;  // pushes with f at or above are refused (set by begin() and evictions)
   SearchOutcome outcome_ = SearchOutcome::kRunning;
   Store store_{};
 };

@@ -107,8 +107,8 @@ class TerrainBounds {
   std::array<float, N * N> cell_{};
   double x0_ = 0.0;
   double y0_ = 0.0;
-  double cw_ = 1.0;
-  double ch_ = 1.0;
+  double cw_ = 0.0;  // set by build(); zero so that the planner stays all-zero
+  double ch_ = 0.0;
   bool valid_ = false;
 };
 

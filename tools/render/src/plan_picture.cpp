@@ -503,11 +503,8 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   }
   if (roadmap) {
     y = detail::legend_entry(svg, legend_x, y, Symbol::kFaint, kRoadmapColour,
-                             std::string("roadmap, ") + std::to_string(s.roadmap.nodes.size()) + " nodes, " +
-                                 std::to_string(s.roadmap.edges.size()) + " linked pairs" +
-                                 (s.roadmap.directed_edges > 0
-                                      ? " (" + std::to_string(s.roadmap.directed_edges) + " directed edges)"
-                                      : std::string()));
+                             std::string("explored by the search (") + std::to_string(s.roadmap.edges.size()) +
+                                 " segments)");
   }
   if (s.route.size() >= 2) {
     y += 8.0;

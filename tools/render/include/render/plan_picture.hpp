@@ -30,14 +30,12 @@
 
 namespace render {
 
+// What the planner explored, drawn under the route (--show-roadmap): the
+// segments of the search's expanded labels (each joins a label to its
+// parent); indices into nodes.
 struct Roadmap {
   std::vector<Point3> nodes;
-  // Node pairs joined by an edge in either direction, each once (what is
-  // drawn); indices into nodes.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  // The planner's directed edge slots (each node keeps its own nearest
-  // neighbours, so a pair may be one or two of them); 0 = not given.
-  std::size_t directed_edges = 0;
 };
 
 struct PlanScene {
