@@ -33,3 +33,5 @@ add_dependencies(model_cli_test uav-plan)
 # Issue 12, D6: physically implausible fields and model results are named statuses.
 uav_add_gtest(NAME model_plausibility_test SOURCES model_plausibility_test.cpp LIBS engine_monitor uav_tools_common
               LABELS unit)
+# Engine-out glide performance: closed forms from the polar and the ICAO table.
+uav_add_gtest(NAME model_glide_test SOURCES model_glide_test.cpp LIBS engine_monitor uav_tools_common LABELS unit)
