@@ -1,6 +1,7 @@
 #include "planner/limits.hpp"
 
 #include "planner/det_math.hpp"
+#include "planner/supported_ranges.hpp"
 #include "planner/world.hpp"
 
 namespace planner {
@@ -10,7 +11,7 @@ const char* to_string(LimitsStatus s) noexcept {
     case LimitsStatus::kOk: return "ok";
     case LimitsStatus::kInvalidClimb: return "invalid climb limit (theta_max must be in [0, 90) deg)";
     case LimitsStatus::kInvalidTurn: return "invalid turn limit (beta_max must be in [0, 180] deg)";
-    case LimitsStatus::kInvalidSegment: return "invalid minimum segment length (must be > 0)";
+    case LimitsStatus::kInvalidSegment: return "invalid minimum segment length (must be in [1, 1e5] m)";
     case LimitsStatus::kInvalidRange: return "invalid range (must be > 0)";
     case LimitsStatus::kInvalidBands: return "invalid altitude band table";
   }
@@ -25,10 +26,11 @@ double tan_with_margin(double theta) noexcept {
   const double t = theta - PreparedLimits::kAngleMarginRad;
   return t > 0.0 ? det::tan(t) : 0.0;
 }
-double cos_with_margin(double beta) noexcept {
+double beta_with_margin(double beta) noexcept {
   const double b = beta - PreparedLimits::kAngleMarginRad;
-  return det::cos(b > 0.0 ? b : 0.0);
+  return b > 0.0 ? b : 0.0;
 }
+double cos_with_margin(double beta) noexcept { return det::cos(beta_with_margin(beta)); }
 }  // namespace
 
 LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
@@ -38,7 +40,7 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
   if (!valid_beta(limits.beta_max_rad)) {
     return LimitsStatus::kInvalidTurn;
   }
-  if (!detail::finite(limits.min_segment_m) || limits.min_segment_m <= 0.0) {
+  if (!supported::in_range(limits.min_segment_m, supported::kMinSegmentM, supported::kMaxSegmentM)) {
     return LimitsStatus::kInvalidSegment;
   }
   if (!detail::finite(limits.range_m) || limits.range_m <= 0.0) {
@@ -61,6 +63,7 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
     band_count_ = 1;
     tan_theta_[0] = tan_with_margin(limits.theta_max_rad);
     cos_beta_[0] = cos_with_margin(limits.beta_max_rad);
+    beta_rad_[0] = beta_with_margin(limits.beta_max_rad);
     base_m_ = 0.0;
     inv_step_ = 0.0;
   } else {
@@ -68,9 +71,16 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
     for (std::size_t i = 0; i < band_count_; ++i) {
       tan_theta_[i] = tan_with_margin(limits.bands[i].theta_max_rad);
       cos_beta_[i] = cos_with_margin(limits.bands[i].beta_max_rad);
+      beta_rad_[i] = beta_with_margin(limits.bands[i].beta_max_rad);
     }
     base_m_ = limits.band_base_m;
     inv_step_ = 1.0 / limits.band_step_m;
+  }
+  tan_max_ = 0.0;
+  beta_max_ = 0.0;
+  for (std::size_t i = 0; i < band_count_; ++i) {
+    tan_max_ = tan_theta_[i] > tan_max_ ? tan_theta_[i] : tan_max_;
+    beta_max_ = beta_rad_[i] > beta_max_ ? beta_rad_[i] : beta_max_;
   }
   min_segment_m_ = limits.min_segment_m + kLengthMarginM;
   range_m_ = limits.range_m;

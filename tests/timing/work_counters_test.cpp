@@ -24,16 +24,17 @@
 namespace {
 
 struct PlanPins {
-  std::uint32_t samples_drawn, nodes_accepted, pairs_examined, edges_stored, query_edges, edges_checked,
-      edges_blocked, cache_hits, terrain_evals, bound_evals, search_pushes, search_expansions, refine_candidates,
-      refine_certified, refine_accepted, refine_removed;
+  std::uint32_t attempts, improvements, labels_pushed, labels_improved, labels_expanded, labels_blocked,
+      labels_evicted, labels_pruned, labels_collected, goal_links_tried, goal_links_found, segments_certified,
+      segments_bounded, terrain_evals, bound_evals, refine_candidates, refine_certified, refine_accepted,
+      refine_removed;
   std::uint64_t ops;
 };
 
-// Seed scenario, N = 300, seed 1, Table 2 limits (uavw_plan_full).
-constexpr PlanPins kSeedPlan{377, 300, 25891, 7137, 58, 25, 2, 0, 1472, 456, 119, 22, 301, 266, 19, 1, 34074};
+// Seed scenario, seed 1, Table 2 limits (uavw_plan_full).
+constexpr PlanPins kSeedPlan{3, 2, 6124, 1132, 601, 317, 0, 0, 0, 520, 3, 2872, 51, 13456, 6813, 1509, 924, 44, 8, 89928};
 // Replan with the degraded engine's limits (uavw_replan_limits).
-constexpr PlanPins kReplan{0, 0, 600, 0, 30, 6, 0, 0, 1234, 931, 31, 5, 321, 236, 15, 1, 8514};
+constexpr PlanPins kReplan{4, 3, 3792, 633, 462, 194, 0, 0, 0, 350, 4, 3438, 33, 12069, 6708, 2459, 1529, 88, 8, 81134};
 // compute_limits at the design point: 17 bands; every point solves v_max
 // (UAV1 cruises at a fraction of v_max), theta_best needs no bisection there.
 constexpr std::uint32_t kLimitsPointEvaluations = 20;
@@ -46,35 +47,39 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // 58 since the wind (AIR_SPEED.WindEast/North): one more offer and one more resolved quantity.
 constexpr std::uint64_t kStepTelemetryWork = 58;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
-constexpr std::uint64_t kAppFirstPlanOps = 36410;
-constexpr std::uint64_t kAppFirstPlanSteps = 4;
+constexpr std::uint64_t kAppFirstPlanOps = 92721;
+constexpr std::uint64_t kAppFirstPlanSteps = 10;
 constexpr std::size_t kAppRouteWaypoints = 4;
 
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {
   std::ostringstream o;
-  o << "{" << w.samples_drawn << ", " << w.nodes_accepted << ", " << w.pairs_examined << ", " << w.edges_stored
-    << ", " << w.query_edges << ", " << w.edges_checked << ", " << w.edges_blocked << ", " << w.cache_hits << ", "
-    << w.terrain_evals << ", " << w.bound_evals << ", " << w.search_pushes << ", " << w.search_expansions << ", "
-    << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", " << w.refine_removed
-    << ", " << w.ops << "}";
+  o << "{" << w.attempts << ", " << w.improvements << ", " << w.labels_pushed << ", " << w.labels_improved << ", "
+    << w.labels_expanded << ", " << w.labels_blocked << ", " << w.labels_evicted << ", " << w.labels_pruned << ", "
+    << w.labels_collected << ", " << w.goal_links_tried << ", " << w.goal_links_found << ", "
+    << w.segments_certified << ", " << w.segments_bounded << ", " << w.terrain_evals << ", " << w.bound_evals
+    << ", " << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", "
+    << w.refine_removed << ", " << w.ops << "}";
   return o.str();
 }
 
 void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
   SCOPED_TRACE("counters now: " + as_pins(w));
-  EXPECT_EQ(w.samples_drawn, p.samples_drawn);
-  EXPECT_EQ(w.nodes_accepted, p.nodes_accepted);
-  EXPECT_EQ(w.pairs_examined, p.pairs_examined);
-  EXPECT_EQ(w.edges_stored, p.edges_stored);
-  EXPECT_EQ(w.query_edges, p.query_edges);
-  EXPECT_EQ(w.edges_checked, p.edges_checked);
-  EXPECT_EQ(w.edges_blocked, p.edges_blocked);
-  EXPECT_EQ(w.cache_hits, p.cache_hits);
+  EXPECT_EQ(w.attempts, p.attempts);
+  EXPECT_EQ(w.improvements, p.improvements);
+  EXPECT_EQ(w.labels_pushed, p.labels_pushed);
+  EXPECT_EQ(w.labels_improved, p.labels_improved);
+  EXPECT_EQ(w.labels_expanded, p.labels_expanded);
+  EXPECT_EQ(w.labels_blocked, p.labels_blocked);
+  EXPECT_EQ(w.labels_evicted, p.labels_evicted);
+  EXPECT_EQ(w.labels_pruned, p.labels_pruned);
+  EXPECT_EQ(w.labels_collected, p.labels_collected);
+  EXPECT_EQ(w.goal_links_tried, p.goal_links_tried);
+  EXPECT_EQ(w.goal_links_found, p.goal_links_found);
+  EXPECT_EQ(w.segments_certified, p.segments_certified);
+  EXPECT_EQ(w.segments_bounded, p.segments_bounded);
   EXPECT_EQ(w.terrain_evals, p.terrain_evals);
   EXPECT_EQ(w.bound_evals, p.bound_evals);
-  EXPECT_EQ(w.search_pushes, p.search_pushes);
-  EXPECT_EQ(w.search_expansions, p.search_expansions);
   EXPECT_EQ(w.refine_candidates, p.refine_candidates);
   EXPECT_EQ(w.refine_certified, p.refine_certified);
   EXPECT_EQ(w.refine_accepted, p.refine_accepted);
@@ -84,15 +89,14 @@ void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
 
 // Bounds that hold for any correct run, from the configuration alone.
 void expect_consistent(const planner::WorkCounters& w, const planner::PlannerConfig& c) {
-  const std::uint64_t n = c.samples;
-  const std::uint64_t k = planner::kDefaultEdgesPerNode;
-  EXPECT_LE(w.nodes_accepted, n);
-  EXPECT_LE(w.samples_drawn, n * c.attempts_per_sample);
-  EXPECT_GE(w.samples_drawn, w.nodes_accepted);
-  EXPECT_LE(w.edges_stored, n * k);
-  EXPECT_LE(w.query_edges, 4 * k);  // start + goal slots (kQueryEdges each)
-  EXPECT_LE(w.edges_blocked, w.edges_checked);
-  EXPECT_LE(w.search_expansions, w.search_pushes);
+  EXPECT_GE(w.attempts, 1U);
+  EXPECT_LE(w.attempts, static_cast<std::uint32_t>(c.attempts) + c.improve_rounds);
+  EXPECT_LE(w.improvements, c.improve_rounds);
+  EXPECT_LE(w.segments_bounded, w.segments_certified);
+  // Every expanded or blocked label was pushed first (the start label is not a push).
+  EXPECT_LE(w.labels_expanded + w.labels_blocked, w.labels_pushed + w.attempts);
+  EXPECT_LE(w.labels_evicted, w.labels_pushed);
+  EXPECT_LE(w.goal_links_found, w.goal_links_tried);
   EXPECT_LE(w.refine_certified, w.refine_candidates);
   EXPECT_LE(w.refine_accepted, w.refine_candidates);
   EXPECT_LE(w.refine_candidates, c.refine_max_candidates);
@@ -109,7 +113,8 @@ TEST_F(WorkCounters, SeedPlanIsPinned) {
   uavw_plan_full();
   const auto& r = uavw::plan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  EXPECT_EQ(r.work.nodes_accepted, uavw::seed_config().samples);  // the roadmap holds N = 300 nodes
+  EXPECT_EQ(r.last_search, planner::SearchOutcome::kFound);
+  EXPECT_EQ(r.work.attempts, 1U + r.work.improvements);  // the first lattice holds a route
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kSeedPlan);
 }
@@ -119,10 +124,6 @@ TEST_F(WorkCounters, ReplanAfterLimitsChangeIsPinned) {
   uavw_replan_limits();
   const auto& r = uavw::replan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  // The replan reuses the roadmap: no sampling, no connection work.
-  EXPECT_EQ(r.work.samples_drawn, 0U);
-  EXPECT_EQ(r.work.nodes_accepted, 0U);
-  EXPECT_EQ(r.work.edges_stored, 0U);
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kReplan);
 }

@@ -18,22 +18,24 @@
 #include "render/plan_outputs.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
 constexpr double kRadToDeg = 180.0 / planner::det::kPi;
 
 constexpr const char* kHelpHead =
-    "usage: uav-plan plan SCENARIO [--samples N] [--seed S] [--sampler random|halton]\n"
-    "                     [--json OUT|-] [picture and export options]\n"
+    "usage: uav-plan plan SCENARIO [--seed S] [--labels N] [--json OUT|-]\n"
+    "                     [picture and export options]\n"
     "\n"
-    "Plans a 3-D route for the scenario (fixed-memory PRM: roadmap, edge-state A*,\n"
-    "refinement) and checks it with the independent route checker.\n"
+    "Plans a 3-D route for the scenario with the onboard planner (fixed memory: lattice\n"
+    "A* with heading and altitude, its retry attempts, refinement; the same policy the\n"
+    "aircraft runs) and checks it with the independent route checker.\n"
     "\n"
     "  SCENARIO           scenario file (TOML), e.g. scenarios/paper-uav1.toml\n"
-    "  --samples N        roadmap nodes (overrides [planner] samples; 1..300)\n"
-    "  --seed S           sampling seed (overrides [planner] seed)\n"
-    "  --sampler KIND     random | halton (overrides [planner] sampler)\n"
+    "  --seed S           lattice seed (overrides [planner] seed)\n"
+    "  --labels N         search labels to use (64..capacity; default: the capacity)\n"
+    "  --tune K=V,...     planner settings for experiments (see uav-plan sweep --help)\n"
     "  --json OUT         write the result as JSON to OUT ('-' = stdout, then no text summary)\n";
 
 constexpr const char* kHelpTail =
@@ -58,18 +60,21 @@ std::string violations_text(std::uint32_t v) {
 
 void work_json(uavexport::JsonWriter& w, const planner::WorkCounters& c) {
   w.key("work").begin_object();
-  w.key("samples_drawn").unsigned_integer(c.samples_drawn);
-  w.key("nodes_accepted").unsigned_integer(c.nodes_accepted);
-  w.key("pairs_examined").unsigned_integer(c.pairs_examined);
-  w.key("edges_stored").unsigned_integer(c.edges_stored);
-  w.key("query_edges").unsigned_integer(c.query_edges);
-  w.key("edges_checked").unsigned_integer(c.edges_checked);
-  w.key("edges_blocked").unsigned_integer(c.edges_blocked);
-  w.key("cache_hits").unsigned_integer(c.cache_hits);
+  w.key("attempts").unsigned_integer(c.attempts);
+  w.key("labels_pushed").unsigned_integer(c.labels_pushed);
+  w.key("labels_improved").unsigned_integer(c.labels_improved);
+  w.key("labels_expanded").unsigned_integer(c.labels_expanded);
+  w.key("labels_blocked").unsigned_integer(c.labels_blocked);
+  w.key("labels_evicted").unsigned_integer(c.labels_evicted);
+  w.key("labels_pruned").unsigned_integer(c.labels_pruned);
+  w.key("labels_collected").unsigned_integer(c.labels_collected);
+  w.key("goal_links_tried").unsigned_integer(c.goal_links_tried);
+  w.key("goal_links_found").unsigned_integer(c.goal_links_found);
+  w.key("segments_certified").unsigned_integer(c.segments_certified);
+  w.key("segments_bounded").unsigned_integer(c.segments_bounded);
+  w.key("improvements").unsigned_integer(c.improvements);
   w.key("terrain_evals").unsigned_integer(c.terrain_evals);
   w.key("bound_evals").unsigned_integer(c.bound_evals);
-  w.key("search_pushes").unsigned_integer(c.search_pushes);
-  w.key("search_expansions").unsigned_integer(c.search_expansions);
   w.key("refine_candidates").unsigned_integer(c.refine_candidates);
   w.key("refine_certified").unsigned_integer(c.refine_certified);
   w.key("refine_accepted").unsigned_integer(c.refine_accepted);
@@ -124,16 +129,15 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
   }
   scene.subtitle = sub.str();
   if (with_roadmap) {
-    for (std::size_t i = 0; i < p.node_count(); ++i) {
-      const planner::Vec3 n = p.node(i);
-      scene.roadmap.nodes.push_back({n.x(), n.y(), n.z()});
-    }
-    for (std::size_t i = 0; i < p.node_count(); ++i) {
-      for (std::size_t k = 0; k < p.out_degree(i); ++k) {
-        const std::size_t j = p.neighbor(i, k);
-        if (i < j) {
-          scene.roadmap.edges.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        }
+    // The search's explored segments (closed labels and their parents).
+    planner::Vec3 a;
+    planner::Vec3 b2;
+    for (std::size_t i = 0; i < p.explored_capacity(); ++i) {
+      if (p.explored_segment(i, a, b2)) {
+        const auto k = static_cast<std::uint32_t>(scene.roadmap.nodes.size());
+        scene.roadmap.nodes.push_back({a.x(), a.y(), a.z()});
+        scene.roadmap.nodes.push_back({b2.x(), b2.y(), b2.z()});
+        scene.roadmap.edges.emplace_back(k, k + 1U);
       }
     }
   }
@@ -142,8 +146,8 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
 
 }  // namespace
 
-int cmd_plan(int argc, char** argv) {
-  std::set<std::string> values = {"samples", "seed", "sampler", "json"};
+int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
+  std::set<std::string> values = {"seed", "labels", "json", "tune"};
   std::set<std::string> flags;
   render::add_plan_output_options(values, flags);
   const uavcli::Args args(argc, argv, values, flags);
@@ -153,7 +157,14 @@ int cmd_plan(int argc, char** argv) {
   }
   args.expect_positional(1, 1, "one SCENARIO file");
   const render::PlanOutputOptions out_opts = render::plan_output_options_from_args(args);
+  // Every output path is checked before any work (issue 12).
+  files.add_input(args.positional()[0]);
+  render::add_plan_output_files(files, out_opts);
+  const std::optional<std::string> json_path = uavplan::add_json_output(args, files);
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
+  files.add_input(s.profile_path);
+  files.check();
+  render::check_plan_output_inputs(out_opts, s.origin.has_value());
   uavplan::apply_planner_options(args, s);
 
   auto planner_ptr = std::make_unique<Planner>();  // ~120 KB: not on the stack
@@ -174,29 +185,47 @@ int cmd_plan(int argc, char** argv) {
   const bool ok = res.status == planner::PlanStatus::kOk && checked_ok;
 
   render::PlanOutputsResult written;
+  std::size_t explored_drawn = 0;
   if (out_opts.any()) {
     render::PlanOutputs po;
     po.scene = make_scene(s, p, res.route, out_opts.show_roadmap);
+    explored_drawn = po.scene.roadmap.edges.size();
     po.origin = s.origin;
-    written = render::write_plan_outputs(po, out_opts);
+    // A route the plan or the checker did not accept is never exported (a
+    // script could upload it); the pictures still show what happened.
+    render::PlanOutputOptions opts = out_opts;
+    if (!ok && !res.route.empty()) {
+      for (const auto& [kind, path] : {std::pair{"qgc", &opts.qgc_path}, std::pair{"geojson", &opts.geojson_path}}) {
+        if (*path) {
+          written.skipped_no_route.push_back({kind, **path});
+          path->reset();
+        }
+      }
+    }
+    const render::PlanOutputsResult w = render::write_plan_outputs(po, opts, files);
+    written.written = w.written;
+    written.skipped_no_route.insert(written.skipped_no_route.end(), w.skipped_no_route.begin(),
+                                    w.skipped_no_route.end());
   }
 
-  const std::optional<std::string> json_path = args.value("json");
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
     uavexport::JsonWriter w;
     w.begin_object();
     w.key("scenario").string(s.path);
     w.key("status").string(planner::to_string(res.status));
+    if (s.limits_unusable) {
+      w.key("limits_unusable").string(*s.limits_unusable);
+    }
     if (res.status == planner::PlanStatus::kStartInvalid) {
       w.key("start_fault").string(planner::to_string(res.start_fault));
     }
     if (res.status == planner::PlanStatus::kGoalInvalid) {
       w.key("goal_fault").string(planner::to_string(res.goal_fault));
     }
-    w.key("samples").unsigned_integer(s.config.samples);
     w.key("seed").unsigned_integer(s.config.seed);
-    w.key("sampler").string(planner::to_string(s.config.sampler));
+    w.key("labels").unsigned_integer(s.config.max_labels == 0 ? Planner::kMaxLabels : s.config.max_labels);
+    w.key("last_search").string(planner::to_string(res.last_search));
     w.key("plan_time_us").number(plan_us, 1);
     w.key("refined").boolean(res.refined);
     if (res.route.empty()) {
@@ -248,7 +277,7 @@ int cmd_plan(int argc, char** argv) {
       render::write_outputs_json(w, written);
     }
     w.end_object();
-    uavplan::write_json(*json_path, w.str());
+    uavplan::write_json(files, *json_path, w.str());
   }
 
   if (!json_stdout) {
@@ -262,9 +291,13 @@ int cmd_plan(int argc, char** argv) {
     if (res.status == planner::PlanStatus::kGoalInvalid) {
       os << " (" << planner::to_string(res.goal_fault) << ")";
     }
+    if (s.limits_unusable) {
+      os << " (" << *s.limits_unusable << ")";
+    }
     os << "\n";
-    os << "planner    samples " << s.config.samples << ", seed " << s.config.seed << ", "
-       << planner::to_string(s.config.sampler) << " sampler, " << std::setprecision(0) << plan_us << " us\n";
+    os << "planner    seed " << s.config.seed << ", labels "
+       << (s.config.max_labels == 0 ? Planner::kMaxLabels : s.config.max_labels) << ", " << std::setprecision(0)
+       << plan_us << " us\n";
     if (!res.route.empty()) {
       os << "cost       " << std::setprecision(2) << res.route.cost_m << " m, " << res.route.count
          << " waypoints, min clearance " << chk.min_clearance_m << " m\n";
@@ -283,15 +316,23 @@ int cmd_plan(int argc, char** argv) {
       os << "checker    " << (checked_ok ? "ok" : "REJECTED: " + violations_text(chk.violations)) << "\n";
     }
     const planner::WorkCounters& c = res.work;
-    os << "work       samples " << c.samples_drawn << ", nodes " << c.nodes_accepted << ", edges " << c.edges_stored
-       << ", checked " << c.edges_checked << " (" << c.edges_blocked << " blocked), expansions "
-       << c.search_expansions << ", refinement " << c.refine_accepted << "/" << c.refine_candidates << ", ops "
+    os << "work       attempts " << c.attempts << " (last search " << planner::to_string(res.last_search)
+       << "), labels " << c.labels_pushed << " pushed, " << c.labels_expanded << " expanded, " << c.labels_blocked
+       << " blocked, " << c.labels_evicted << " evicted; goal links " << c.goal_links_found << "/"
+       << c.goal_links_tried << "; refinement " << c.refine_accepted << "/" << c.refine_candidates << "; ops "
        << c.ops << "\n";
+    if (out_opts.show_roadmap) {
+      os << "explored   " << explored_drawn << " segments drawn (the last search's expanded labels)\n";
+    }
+    for (const std::string& k : s.ignored_keys) {
+      os << "note       " << k << " is ignored (the lattice planner samples no roadmap)\n";
+    }
     for (const auto& f : written.written) {
       os << "wrote      " << f.kind << " " << f.path << "\n";
     }
     for (const auto& f : written.skipped_no_route) {
-      os << "skipped    " << f.kind << " " << f.path << " (no route)\n";
+      os << "skipped    " << f.kind << " " << f.path << (res.route.empty() ? " (no route)" : " (route rejected)")
+         << "\n";
     }
   }
   return ok ? 0 : 1;

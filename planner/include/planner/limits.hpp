@@ -36,7 +36,7 @@ struct BandLimits {
 struct Limits {
   double theta_max_rad = 0.0;  // [0, pi/2)
   double beta_max_rad = 0.0;   // [0, pi]
-  double min_segment_m = 0.0;  // > 0
+  double min_segment_m = 0.0;  // [1, 1e5] m (planner/supported_ranges.hpp)
   double range_m = 0.0;        // > 0
   std::array<BandLimits, kMaxLimitBands> bands{};
   std::uint8_t band_count = 0;
@@ -48,7 +48,7 @@ enum class LimitsStatus : std::uint8_t {
   kOk = 0,
   kInvalidClimb,    // theta not finite or outside [0, pi/2)
   kInvalidTurn,     // beta not finite or outside [0, pi]
-  kInvalidSegment,  // min segment not finite or <= 0
+  kInvalidSegment,  // min segment outside [supported::kMinSegmentM, kMaxSegmentM] (or NaN)
   kInvalidRange,    // range not finite or <= 0
   kInvalidBands,    // band count over capacity, step <= 0, or a band's angles invalid
 };
@@ -97,6 +97,12 @@ class PreparedLimits {
     return t;
   }
   [[nodiscard]] double cos_turn(double z_m) const noexcept { return cos_beta_[band_of(z_m)]; }
+  // The band's turn limit in radians, less the margin (what the search turns by).
+  [[nodiscard]] double turn_rad(double z_m) const noexcept { return beta_rad_[band_of(z_m)]; }
+  // The largest tan(theta_max) of any band (admissible climb heuristics).
+  [[nodiscard]] double max_tan_climb() const noexcept { return tan_max_; }
+  // The largest turn limit of any band, radians less the margin.
+  [[nodiscard]] double max_turn_rad() const noexcept { return beta_max_; }
   [[nodiscard]] double min_segment_m() const noexcept { return min_segment_m_; }
   [[nodiscard]] double range_m() const noexcept { return range_m_; }
   [[nodiscard]] const Limits& source() const noexcept { return source_; }
@@ -104,6 +110,9 @@ class PreparedLimits {
  private:
   std::array<double, kMaxLimitBands> tan_theta_{};
   std::array<double, kMaxLimitBands> cos_beta_{};
+  std::array<double, kMaxLimitBands> beta_rad_{};
+  double tan_max_ = 0.0;
+  double beta_max_ = 0.0;
   std::size_t band_count_ = 0;  // set by prepare(); 0 only before the first prepare()
   double base_m_ = 0.0;
   double inv_step_ = 0.0;

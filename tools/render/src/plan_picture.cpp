@@ -503,8 +503,8 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   }
   if (roadmap) {
     y = detail::legend_entry(svg, legend_x, y, Symbol::kFaint, kRoadmapColour,
-                             std::string("roadmap, ") + std::to_string(s.roadmap.nodes.size()) + " nodes, " +
-                                 std::to_string(s.roadmap.edges.size()) + " edges");
+                             std::string("explored by the search (") + std::to_string(s.roadmap.edges.size()) +
+                                 " segments)");
   }
   if (s.route.size() >= 2) {
     y += 8.0;

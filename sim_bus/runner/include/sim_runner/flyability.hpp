@@ -144,9 +144,6 @@ struct FlyabilityOptions {
   double generic_theta_deg = 45.0;
   double generic_beta_deg = 90.0;
   bool closed_loop = true;          // also fly each condition with the onboard application
-  // Roadmap nodes of the study's planner (planner::LargePlanner, <= 1000):
-  // the onboard 300-node roadmap finds no route from the 3000 m starts.
-  std::uint16_t samples = 1000;
   std::uint64_t seed = 1;
   // Addendum: the same conditions with a start heading this far to the
   // right (clockwise) of the bearing from the start to the goal; the
@@ -176,6 +173,10 @@ struct FlyabilityStudy {
                                            bool addendum = false);
 
 void write_flyability_markdown(const FlyabilityStudy& s, std::ostream& os);
+// A max cross-track error ratio (engine model / generic) as the study prints
+// it: three decimals (so 0.503 does not read as the goal's 0.50) and the
+// change in percent.
+[[nodiscard]] std::string cross_track_ratio_text(double ratio);
 void write_flyability_json(const FlyabilityStudy& s, std::ostream& os);
 
 // Largest |heading change| at an interior waypoint and steepest |climb| of a

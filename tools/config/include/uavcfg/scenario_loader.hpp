@@ -19,15 +19,20 @@
 //               or the working directory): limits from engine_monitor at the
 //               mission's start (start altitude, ISA + isa_offset_k), with the
 //               profile's altitude-band table
-//   [planner]   samples seed  sampler = "random" | "halton" (optional)
+//   [planner]   seed  labels (optional: search labels, 64..capacity)
+//               samples, sampler (optional, from the earlier roadmap planner:
+//               checked, then ignored and listed in ignored_keys)
 //
 // Unknown keys, missing keys and impossible values (empty box, start outside
 // the box, negative clearance, out-of-range angles, ...) are ConfigErrors that
 // name the file and the dotted key.
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine_monitor/flight_limits.hpp"
+#include "engine_monitor/profile.hpp"
 #include "export/geodetic.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/toml_reader.hpp"
@@ -46,9 +51,22 @@ struct Scenario {
   // Set when [limits] names a profile.
   std::string profile_path;  // resolved path; empty for fixed limits
   std::optional<engine_monitor::FlightLimits> engine_limits;
+  // Keys accepted for compatibility but without effect (dotted names).
+  std::vector<std::string> ignored_keys;
+  // Set (with the reason) when the profile's limits at the start condition
+  // cannot be planned with: no climb and no level flight, or an implausible
+  // model result. `limits` is then left unusable (the planner reports
+  // invalid_limits); commands report this as a named outcome, exit 1.
+  std::optional<std::string> limits_unusable;
 };
 
 // Reads and validates a scenario file. Throws ConfigError.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
+
+// The same from a parsed document; a [limits] profile is read through
+// `load_profile_file` (given the resolved path), so callers can supply the
+// profile from memory (the fuzz targets).
+using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
+[[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
 
 }  // namespace uavcfg
