@@ -59,7 +59,7 @@ struct Ctx {
   const GlideModel& model;
   const GlideState& state;
   const GlideConfig& cfg;
-  double clearance_req_m;  // world clearance + margin
+  double clearance_req_m;  // world clearance + margin (or less: required_clearance)
   std::uint32_t& terrain_evals;
   // The radius of turns over the ground: the still-air radius at the ground
   // speed a tailwind gives, ((v_h + |w|) / v_h)^2 larger, so that a turn the
@@ -977,6 +977,21 @@ double turn_extra(const GlideModel& m, const GlideConfig& cfg) noexcept {
   return (extra > 0.0 ? extra : 0.0) * cfg.height_loss_factor;
 }
 
+// The clearance the glide keeps: the world's plus the margin; when the
+// aircraft is already lower than that above the terrain (an engine failure
+// low over rising ground), the height it has now less 1 m, so that the
+// footprint holds the directions in which it does not get lower still.
+double required_clearance(const World& world, const GlideState& st, const GlideConfig& cfg,
+                          std::uint32_t& terrain_evals) noexcept {
+  const double req = world.clearance_m() + cfg.clearance_margin_m;
+  ++terrain_evals;
+  const double agl = st.position_m.z() - world.terrain_m(st.position_m.x(), st.position_m.y());
+  if (agl >= req + 1.0) {
+    return req;
+  }
+  return agl > 1.0 ? agl - 1.0 : 0.0;
+}
+
 }  // namespace
 
 double det_atan2(double y, double x) noexcept {
@@ -1094,8 +1109,8 @@ bool leg_loss_m(const GlideModel& model, const GlideState& state, const GlideCon
 
 void compute_footprint(const World& world, const GlideModel& model, const GlideState& state, const GlideConfig& cfg,
                        Footprint& out, std::uint32_t& terrain_evals) noexcept {
-  Ctx c{world, model, state, cfg, world.clearance_m() + cfg.clearance_margin_m, terrain_evals,
-        ground_radius(model, state), turn_extra(model, cfg)};
+  const double req = required_clearance(world, state, cfg, terrain_evals);
+  Ctx c{world, model, state, cfg, req, terrain_evals, ground_radius(model, state), turn_extra(model, cfg)};
   fill_arc_tables(c);
   footprint(c, out);
 }
@@ -1116,8 +1131,9 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
     out.status = GlideStatus::kInvalidModel;
     return out.status;
   }
-  Ctx c{world, model, state, cfg, world.clearance_m() + cfg.clearance_margin_m, out.terrain_evals,
-        ground_radius(model, state), turn_extra(model, cfg)};
+  out.clearance_kept_m = required_clearance(world, state, cfg, out.terrain_evals);
+  Ctx c{world, model, state, cfg, out.clearance_kept_m, out.terrain_evals, ground_radius(model, state),
+        turn_extra(model, cfg)};
   fill_arc_tables(c);
   footprint(c, out.footprint);
 

@@ -39,6 +39,20 @@ inline constexpr std::size_t kMaxRouteChecks = 24;
 // Off-field points tried: along every footprint direction at these fractions of its reach.
 inline constexpr std::size_t kOffFieldFractions = 3;
 
+// The worst case of one plan_glide call in terrain evaluations (each one
+// det::exp per peak), from the bounds above: the height above the terrain
+// at the start, the footprint (per direction
+// the turn's arc, the first point, the march, the bisection), one per
+// approach evaluated (all candidates, then again for each route checked),
+// per route checked its turn's arc and every leg, and the off-field points.
+// GlidePlan::terrain_evals counts them; tests check the bound holds.
+inline constexpr std::size_t kMaxRouteLegs = kMaxWaypoints - 1U;
+inline constexpr std::size_t kMaxTerrainEvalsPerPlan =
+    1U /* the clearance at the start */ + kFootprintDirections * (kMaxLegChecks + 1U + kMaxFootprintSteps + kFootprintBisections) +
+    (kMaxCandidates + kMaxRouteChecks) + kMaxRouteChecks * (kMaxLegChecks + kMaxRouteLegs * (kMaxLegChecks + 1U)) +
+    kFootprintDirections * kOffFieldFractions;
+static_assert(kMaxTerrainEvalsPerPlan < 4000000U, "the counter (uint32) and the cycle budget");
+
 using World = planner::DefaultWorld;
 using GlideRoute = planner::Route<kMaxWaypoints>;
 

@@ -15,7 +15,11 @@
 //    every 45 deg; later turns are fly-by turns at waypoints; the wind's
 //    drift in a turn is left to the replans;
 //  - the route keeps world.clearance_m() + clearance_margin_m above the
-//    terrain on every leg until the approach gate (sampled every 50 m).
+//    terrain on every leg until the approach gate (sampled every 50 m); an
+//    aircraft already lower than that (an engine failure low over rising
+//    ground) keeps the height it has above the terrain less 1 m instead
+//    (GlidePlan::clearance_kept_m), so the footprint and the routes are
+//    those that do not take it lower still.
 //
 // The footprint: along every one of kFootprintDirections ground tracks from
 // the aircraft (after the turn onto it), how far the glide keeps the
@@ -153,6 +157,7 @@ struct GlidePlan {
   std::uint32_t candidates = 0;    // approaches evaluated
   std::uint32_t candidates_checked = 0;  // routes checked against the terrain (variants included; <= kMaxRouteChecks)
   std::uint32_t terrain_evals = 0;
+  double clearance_kept_m = 0.0;   // above the terrain until the gate (see the model above)
 };
 
 // The footprint alone (see above). O(kFootprintDirections x reach / 100 m).
