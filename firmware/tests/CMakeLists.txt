@@ -7,6 +7,8 @@ target_link_libraries(firmware_test_support PUBLIC firmware_setup sim_bus)
 uav_host_target(firmware_test_support)
 
 uav_add_gtest(NAME firmware_unit_test SOURCES unit_test.cpp LIBS firmware_core LABELS unit)
+# Engine-out detection: debounce, one indication, spurious episodes, partial loss, stale inputs, restart.
+uav_add_gtest(NAME firmware_engine_out_test SOURCES engine_out_test.cpp LIBS firmware_core LABELS unit)
 # The Linux process's log sink (firmware/linux/stderr_log.cpp) on a pipe.
 uav_add_gtest(NAME firmware_stderr_log_test SOURCES stderr_log_test.cpp LIBS firmware_setup LABELS unit)
 uav_add_gtest(NAME firmware_lockstep_test SOURCES lockstep_test.cpp LIBS firmware_test_support LABELS sim)
