@@ -94,6 +94,9 @@ void apply_truth_options(SimConfig& cfg, const TruthOptions& truth) {
   if (truth.sea_level_pressure_pa) {
     cfg.atmosphere.sea_level_pressure_pa = *truth.sea_level_pressure_pa;
   }
+  if (truth.isa_offset_k) {
+    cfg.atmosphere.isa_offset_k = *truth.isa_offset_k;
+  }
   if (truth.air_data) {
     cfg.air_data = *truth.air_data;
   }

@@ -287,28 +287,44 @@ TEST(LockstepFaults, RefusedTransmissionsAreDroppedOrRetriedAndReported) {
   EXPECT_TRUE(f.seen);
 }
 
-TEST(LockstepFaults, EngineFailureMakesTheLimitsUnusableAndTheRouteIsHeld) {
-  // Engine failure at 60 s: ENG_FAST says FAULT, no power; the model finds
-  // no level flight (range 0): LIMITS_A LimitsValid = 0, no replanning, the
-  // last route stays, heartbeat NO_SOLUTION. The truth glides down.
+TEST(LockstepFaults, EngineFailureGlidesToALandingSiteGate) {
+  // Engine failure at 60 s: ENG_FAST says FAULT, no speed, no power; the
+  // limits become unusable and no mission replan runs. The onboard
+  // application confirms the failure after its debounce, plans the glide in
+  // that same step and sends it as an emergency route; the heartbeat says
+  // ENGINE_OUT; the simulator glides (no thrust) to the site's gate.
   const sim_runner::Mission m = lockstep_fixture::seed_mission("scenarios/faults/engine-failure.toml");
   auto r = runner(m);
   ASSERT_TRUE(r->run_until(59.9));
-  const std::uint8_t route = r->app().active_route().route_id;
+  EXPECT_FALSE(r->app().engine_out().active());
   const std::uint64_t plans = r->app().counters().replans_started;
-  ASSERT_TRUE(r->run_until(70.0));
+  ASSERT_TRUE(r->run_until(62.0));
+  const firmware::EngineOut& eo = r->app().engine_out();
+  ASSERT_TRUE(eo.active());
+  const double detected_s = static_cast<double>(eo.detected_ns()) * 1e-9;
+  EXPECT_GE(detected_s, 60.0 + 0.5);  // not before the 500 ms debounce
+  EXPECT_LT(detected_s, 61.0);        // the ENG_FAST period and the debounce
   EXPECT_FALSE(r->app().limits_usable());
-  EXPECT_FALSE(r->sim().summary().limits.back().a.limits_valid);
-  EXPECT_EQ(r->app().counters().replans_started, plans);
-  EXPECT_EQ(r->app().active_route().route_id, route);
-  EXPECT_EQ(r->sim().summary().last_heartbeat.planner_state, hn::PlannerState::kNoSolution);
+  EXPECT_EQ(r->app().counters().replans_started, plans);  // no mission replan
+  // The glide route: made and in force in the very step of the detection.
+  ASSERT_TRUE(eo.has_detection_plan());
+  EXPECT_EQ(eo.detection_plan().status, glide::GlideStatus::kSiteRoute);
+  EXPECT_TRUE(r->app().active_route().emergency);
+  EXPECT_EQ(r->app().counters().engine_out_detections, 1U);
+  EXPECT_EQ(r->sim().summary().last_heartbeat.planner_state, hn::PlannerState::kEngineOut);
+  // The simulator flies it: no thrust.
+  ASSERT_TRUE(r->run_until(64.0));
+  EXPECT_TRUE(r->sim().gliding());
   EXPECT_EQ(r->sim().engine().outputs().state, sim_bus::EngineState::kFault);
-  ASSERT_TRUE(r->run_until(90.0));  // it zooms first (speed into height), then glides
-  const double z90 = r->sim().aircraft().u_m;
-  ASSERT_TRUE(r->run_until(100.0));
-  EXPECT_LT(r->sim().aircraft().u_m, z90 - 10.0);
-  EXPECT_LT(r->sim().aircraft().gamma_rad, 0.0);
-  EXPECT_EQ(r->app().active_route().route_id, route);
+  (void)r->run_until(900.0);  // stops where the glide ends (gate or ground)
+  const sim_bus::GlideOutcome& g = r->sim().summary().glide;
+  ASSERT_TRUE(g.ended);
+  EXPECT_TRUE(g.reached_gate);
+  EXPECT_FALSE(g.ground_contact);
+  EXPECT_FALSE(g.site.empty());
+  EXPECT_LE(std::fabs(g.gate_lateral_error_m), m.sim.autopilot.gate.lateral_tolerance_m);
+  EXPECT_GE(g.min_clearance_m, m.sim.clearance_m);  // the required clearance kept before the gate
+  EXPECT_GE(g.routes, 1U);
   EXPECT_TRUE(record(*r).seen);
   EXPECT_NE(record(*r).evidence & sim_bus::kEvidenceLimitsChanged, 0U);
 }

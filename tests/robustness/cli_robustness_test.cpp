@@ -422,7 +422,7 @@ TEST_F(CliRobustness, TheSummaryExplainsTheTimeAfterTheGoal) {
 // 19.90 kW "at the end" for the same limits, and the JSON 19896.9 W.
 TEST_F(CliRobustness, EngineFailureSummaryAgreesWithItself) {
   const CliResult r = sim(mission_args("engine-failure.toml", "--json " + q(path("f.json"))));
-  EXPECT_EQ(r.status, 1) << r.err;  // the aircraft glides into the terrain: a failed mission
+  EXPECT_EQ(r.status, 0) << r.err;  // the glide ends at a landing site's gate (issue 11)
   const std::string after = line_with(r.out, "after  (");
   const std::string last = line_with(r.out, "last limits received");
   ASSERT_FALSE(after.empty()) << r.out;

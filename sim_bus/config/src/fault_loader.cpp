@@ -189,6 +189,7 @@ sim_bus::FaultSchedule read_fault_schedule(uavcfg::TableReader& root) {
       }
     }
     s.truth.sea_level_pressure_pa = t->optional_number_in("sea_level_pressure_pa", 80000.0, 110000.0);
+    s.truth.isa_offset_k = t->optional_number_in("isa_offset_k", -60.0, 60.0);
     if (auto inv = t->optional_table("inversion")) {
       sim_bus::InversionLayer layer;
       layer.enabled = true;

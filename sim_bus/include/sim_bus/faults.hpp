@@ -118,6 +118,9 @@ struct TruthOptions {
   std::optional<LapseLaw> lapse;
   std::optional<InversionLayer> inversion;
   std::optional<double> sea_level_pressure_pa;
+  // The day's temperature offset from ISA from the start (an engine-out
+  // study case as a lockstep run; the hot_day fault changes it later).
+  std::optional<double> isa_offset_k;
   std::optional<AirDataConfig> air_data;
   // Steady wind, the air mass's velocity over the ground [east, north] m/s.
   std::optional<std::array<double, 2>> wind_en_mps;

@@ -1,5 +1,6 @@
 #include "sim_runner/engine_out_study.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -20,9 +21,13 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
 
-sim_bus::FaultSchedule failure_at(double t_s) {
+// The case as a fault schedule: the same run as `uav-sim --lockstep` with
+// the schedule write_case_schedule prints.
+sim_bus::FaultSchedule failure_at(double t_s, double dt_k, double wind_e_mps, double wind_n_mps) {
   sim_bus::FaultSchedule f;
   f.name = "engine-out-study";
+  f.truth.isa_offset_k = dt_k;
+  f.truth.wind_en_mps = std::array<double, 2>{wind_e_mps, wind_n_mps};
   sim_bus::FaultSpec spec;
   spec.type = sim_bus::FaultType::kEngineFailure;
   spec.start_ns = to_ns(t_s);
@@ -34,8 +39,6 @@ sim_bus::FaultSchedule failure_at(double t_s) {
 
 EngineOutCase fly(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario, const std::string& aircraft,
                   double dt_k, double wind_from_deg, double wind_mps, double fail_s, double max_glide_s) {
-  Mission m = make_mission(profile, scenario, failure_at(fail_s), std::uint64_t{1});
-  m.sim.atmosphere.isa_offset_k = dt_k;
   EngineOutCase c;
   c.aircraft = aircraft;
   c.isa_offset_k = dt_k;
@@ -47,8 +50,8 @@ EngineOutCase fly(const engine_monitor::Profile& profile, const uavcfg::Scenario
     c.wind_east_mps = std::fabs(c.wind_east_mps) < 1e-9 ? 0.0 : c.wind_east_mps;
     c.wind_north_mps = std::fabs(c.wind_north_mps) < 1e-9 ? 0.0 : c.wind_north_mps;
   }
-  m.sim.wind_east_mps = c.wind_east_mps;
-  m.sim.wind_north_mps = c.wind_north_mps;
+  Mission m = make_mission(profile, scenario, failure_at(fail_s, dt_k, c.wind_east_mps, c.wind_north_mps),
+                           std::uint64_t{1});
   LockstepOptions lo;
   lo.duration_s = fail_s + max_glide_s;
   lo.stop_at_goal = false;  // a failure after the goal happens over it (the autopilot loiters there)
@@ -119,6 +122,11 @@ EngineOutStudy run_engine_out_study(const engine_monitor::Profile& profile, cons
   EngineOutStudy st;
   st.scenario_path = scenario.path;
   st.mission_s = mission_duration(profile, scenario);
+  {
+    const Mission m = make_mission(profile, scenario, sim_bus::FaultSchedule{}, std::uint64_t{1});
+    st.glide = m.app.engine_out.glide;
+    st.clearance_m = m.app.world.clearance_m();
+  }
   const double last = o.last_s > 0.0 ? o.last_s : 0.95 * st.mission_s;
   if (!(last > o.first_s) && o.times > 1) {
     throw std::invalid_argument("engine-out study: the last failure time must follow the first");
@@ -151,6 +159,13 @@ void write_engine_out_study_json(const EngineOutStudy& s, std::ostream& os) {
   j.key("profile").string(s.profile_path);
   j.key("mission_s").number(s.mission_s, 2);
   j.key("footprint_directions").unsigned_integer(glide::kFootprintDirections);
+  j.key("clearance_m").number(s.clearance_m, 3);
+  j.key("glide_config").begin_object();
+  j.key("clearance_margin_m").number(s.glide.clearance_margin_m, 6);
+  j.key("final_length_m").number(s.glide.final_length_m, 6);
+  j.key("gate_margin_m").number(s.glide.gate_margin_m, 6);
+  j.key("height_loss_factor").number(s.glide.height_loss_factor, 9);
+  j.end_object();
   j.key("cases").begin_array();
   for (const EngineOutCase& c : s.cases) {
     j.begin_object();
@@ -200,24 +215,89 @@ void write_engine_out_study_json(const EngineOutStudy& s, std::ostream& os) {
 }
 
 void write_engine_out_study_markdown(const EngineOutStudy& s, std::ostream& os) {
-  std::size_t n = 0;
-  std::size_t site = 0;
-  std::size_t reached = 0;
-  std::size_t off = 0;
-  double min_clr = std::numeric_limits<double>::infinity();
-  for (const EngineOutCase& c : s.cases) {
-    ++n;
-    site += c.status == "site_route" ? 1U : 0U;
-    reached += c.reached_gate ? 1U : 0U;
-    off += c.final_status == "no_reachable_site" ? 1U : 0U;
+  // One row per day and wind, then the whole; then every case without a
+  // gate, with the schedule that flies it again in uav-sim --lockstep.
+  struct Row {
+    std::size_t n = 0;
+    std::size_t site = 0;
+    std::size_t reached = 0;
+    std::size_t off = 0;
+    double min_clr = std::numeric_limits<double>::infinity();
+  };
+  const auto add = [](Row& r, const EngineOutCase& c) {
+    ++r.n;
+    r.site += c.status == "site_route" ? 1U : 0U;
+    r.reached += c.reached_gate ? 1U : 0U;
+    r.off += c.final_status == "no_reachable_site" ? 1U : 0U;
     if (c.reached_gate) {
-      min_clr = std::fmin(min_clr, c.min_clearance_m);
+      r.min_clr = std::fmin(r.min_clr, c.min_clearance_m);
     }
+  };
+  // Appends, not operator+ chains (GCC 12 warns -Wrestrict on those, a false positive).
+  const auto wind_label = [](double from_deg) {
+    std::string w = "calm";
+    if (std::isfinite(from_deg)) {
+      w = "10 m/s from ";
+      w += uavexport::fixed(from_deg, 0);
+      w += " deg";
+    }
+    return w;
+  };
+  const auto day_label = [](double dt_k) {
+    std::string d = "ISA";
+    if (dt_k != 0.0) {
+      d += dt_k > 0.0 ? "+" : "";
+      d += uavexport::fixed(dt_k, 0);
+    }
+    return d;
+  };
+  const auto clr = [](double v) {
+    std::string c = "-";
+    if (std::isfinite(v)) {
+      c = uavexport::fixed(v, 1);
+      c += " m";
+    }
+    return c;
+  };
+  os << "| aircraft | day | wind | cases | site route at detection | gate reached | no reachable site (final) | "
+        "min clearance before the gate |\n|---|---|---|---:|---:|---:|---:|---:|\n";
+  Row all;
+  for (std::size_t i = 0; i < s.cases.size();) {
+    Row r;
+    const EngineOutCase& first = s.cases[i];
+    std::size_t j = i;
+    for (; j < s.cases.size() && s.cases[j].isa_offset_k == first.isa_offset_k &&
+           (s.cases[j].wind_from_deg == first.wind_from_deg ||
+            (!std::isfinite(s.cases[j].wind_from_deg) && !std::isfinite(first.wind_from_deg)));
+         ++j) {
+      add(r, s.cases[j]);
+      add(all, s.cases[j]);
+    }
+    os << "| " << first.aircraft << " | " << day_label(first.isa_offset_k) << " | " << wind_label(first.wind_from_deg)
+       << " | " << r.n << " | " << r.site << " | " << r.reached << " | " << r.off << " | " << clr(r.min_clr) << " |\n";
+    i = j;
   }
-  os << "| scenario | cases | site route at detection | gate reached | no reachable site (final) | min clearance "
-        "before the gate (reached) |\n|---|---:|---:|---:|---:|---:|\n";
-  os << "| " << s.scenario_path << " | " << n << " | " << site << " | " << reached << " | " << off << " | "
-     << uavexport::fixed(min_clr, 1) << " m |\n";
+  os << "| **all** | | | **" << all.n << "** | **" << all.site << "** | **" << all.reached << "** | **" << all.off
+     << "** | **" << clr(all.min_clr) << "** |\n\n";
+  os << "Mission " << uavexport::fixed(s.mission_s, 1) << " s without a failure (" << s.scenario_path << ", "
+     << s.profile_path << ").\n";
+  bool any = false;
+  for (const EngineOutCase& c : s.cases) {
+    if (c.reached_gate) {
+      continue;
+    }
+    if (!any) {
+      os << "\nCases without a gate (status at the detection -> at the end; to fly one again, `uav-sim --lockstep` "
+            "with a schedule holding `[truth] isa_offset_k`, `wind_mps` and one `engine_failure` at `fail_at_s`):\n\n"
+            "| day | wind | fail at | detection | end | site | ground contact | min clearance |\n"
+            "|---|---|---:|---|---|---|---|---:|\n";
+      any = true;
+    }
+    os << "| " << day_label(c.isa_offset_k) << " | " << wind_label(c.wind_from_deg) << " | "
+       << uavexport::fixed(c.fail_at_s, 1) << " s | " << c.status << " | " << c.final_status << " | "
+       << (c.site.empty() ? "-" : c.site) << " | " << (c.ground_contact ? "yes" : "no") << " | "
+       << uavexport::fixed(c.min_clearance_m, 1) << " m |\n";
+  }
 }
 
 }  // namespace sim_runner

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "engine_monitor/profile.hpp"
-#include "glide/config.hpp"
+#include "glide/glide_planner.hpp"
 #include "uavcfg/scenario_loader.hpp"
 
 namespace sim_runner {
@@ -71,6 +71,8 @@ struct EngineOutStudy {
   std::string scenario_path;
   std::string profile_path;
   double mission_s = 0.0;  // the mission's duration without a failure
+  glide::GlideConfig glide{};  // the onboard glide planner's configuration (for the offline check)
+  double clearance_m = 0.0;    // the world's required clearance
   std::vector<EngineOutCase> cases;
 };
 
