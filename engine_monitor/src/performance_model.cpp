@@ -703,8 +703,8 @@ GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, 
   AirState air{};
   InputFault fault = resolve_air(c, air);
   double mass_kg = 0.0;
-  double fuel_kg = 0.0;
   if (fault == InputFault::kNone) {
+    double fuel_kg = 0.0;  // (the glide needs the mass only)
     fault = resolve_mass(profile, c, mass_kg, fuel_kg);
   }
   if (fault != InputFault::kNone) {

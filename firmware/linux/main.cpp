@@ -211,7 +211,6 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
   j.key("routes_activated").unsigned_integer(c.routes_activated);
   j.key("no_solution").unsigned_integer(c.no_solution);
   j.key("routes_kept").unsigned_integer(c.routes_kept);
-  j.key("roadmap_reseeds").unsigned_integer(c.roadmap_reseeds);
   j.key("route_transfers").unsigned_integer(c.route_transfers);
   j.key("acks_accepted").unsigned_integer(c.acks_accepted);
   j.key("acks_rejected").unsigned_integer(c.acks_rejected);

@@ -36,7 +36,6 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   sender_ = &sender;
   counters_ = &counters;
   log_ = &log;
-  policy_.configure(cfg.max_roadmap_reseeds);  // init_planner() put the planner on the configured roadmap
   planning_ = false;
   no_solution_ = false;
   plan_reasons_ = 0;
@@ -50,7 +49,6 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   position_m_ = planner::Vec3{};
   check_from_segment_ = 0;
   failed_why_ = "";
-  failed_may_reseed_ = false;
   routes_[0].valid = false;
   routes_[1].valid = false;
   active_ = 0;
@@ -66,7 +64,6 @@ void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint6
       ++counters_->replan_reasons[i];
     }
   }
-  policy_.begin_plan();
   plan_limits_ = with_planning_margin(in.limits, cfg.planning_margin);
   plan_mode_ = in.mode;
   plan_epoch_ = in.epoch;
@@ -162,7 +159,7 @@ void RouteSession::finish(std::uint64_t now_ns) noexcept {
   const bool have_route = res.status == planner::PlanStatus::kOk ||
                           (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
   if (!have_route) {
-    plan_failed(planner::to_string(res.status), true, now_ns);
+    plan_failed(planner::to_string(res.status), now_ns);
     return;
   }
   planner::CheckOptions opt{};
@@ -197,7 +194,7 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
           .str(")");
       log_->commit();
     }
-    plan_failed("route check", true, now_ns);
+    plan_failed("route check", now_ns);
     return;
   }
   if (res.status == planner::PlanStatus::kWorkBudgetExhausted) {
@@ -206,13 +203,12 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
   activate(res.route, now_ns);
 }
 
-void RouteSession::plan_failed(const char* why, bool may_reseed, std::uint64_t now_ns) noexcept {
+void RouteSession::plan_failed(const char* why, std::uint64_t now_ns) noexcept {
   // The route in force may still be good: same goal, and its remaining part
   // fits the limits the plan was for (e.g. a power loss whose climbs it
   // never needed). Then nothing is wrong with the flight: keep it, stay
   // NOMINAL, count it, and replan again on the next change as usual.
   failed_why_ = why;
-  failed_may_reseed_ = may_reseed;
   if (routes_[active_].valid && routes_[active_].goal_m == plan_query_.goal_m) {
     begin_remaining_check(CheckKind::kKept, plan_limits_);  // step() runs it, this step if the budget allows
     return;
@@ -221,7 +217,6 @@ void RouteSession::plan_failed(const char* why, bool may_reseed, std::uint64_t n
 }
 
 void RouteSession::after_kept_check(bool fits, std::uint64_t now_ns) noexcept {
-  const AppConfig& cfg = *cfg_;
   const char* why = failed_why_;
   if (fits) {
     ++counters_->routes_kept;
@@ -239,32 +234,9 @@ void RouteSession::after_kept_check(bool fits, std::uint64_t now_ns) noexcept {
     }
     return;
   }
-  // The roadmap may be the problem, not the limits: try others, at once
-  // (plan_policy.hpp).
-  std::uint16_t off = 0;
-  if (failed_may_reseed_ && policy_.next_roadmap(off) && apply_roadmap(planner_, cfg.world, cfg.planner, off)) {
-    policy_.on_retry(off);
-    ++counters_->roadmap_reseeds;
-    (void)planner_.begin(plan_query_, plan_limits_);  // a final status shows up in the next step()
-    planning_ = true;
-    if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
-      log_->text()
-          .str("no route (")
-          .str(why)
-          .str("): another roadmap, seed ")
-          .u64(cfg.planner.seed + off)
-          .str(", attempt ")
-          .u64(policy_.retries())
-          .str(" of ")
-          .u64(cfg.max_roadmap_reseeds);
-      log_->commit();
-    }
-    return;
-  }
-  if (policy_.offset() != 0U) {
-    (void)apply_roadmap(planner_, cfg.world, cfg.planner, 0);
-    policy_.on_restored();
-  }
+  // The planner's own attempts (finer and greedier lattices, the search in
+  // the other direction) are the whole retry policy, the same as uav-plan's:
+  // a failed plan is NO_SOLUTION, retried on the next change or by the timer.
   ++counters_->no_solution;
   no_solution_ = true;
   if (log_->begin(LogLevel::kWarning, LogEvent::kNoSolution, now_ns)) {
@@ -309,7 +281,7 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
     r.valid = false;
     active_ = prev;
     (void)sender_->load(routes_[active_]);
-    plan_failed("route encoding", false, now_ns);
+    plan_failed("route encoding", now_ns);
     return;
   }
   sender_->on_new_route();

@@ -76,7 +76,11 @@ TEST(ZeroHeap, ProbeSeesAnAllocationInsideStep) {
 }
 
 TEST(ZeroHeap, WholeMissionWithReplansDoesNotAllocateInStep) {
-  fwtest::Rig rig(fwtest::paper_config(), g_app);
+  firmware::AppConfig cfg = fwtest::paper_config();
+  // The fallback table's range is shorter than the way to the goal, so the
+  // plan under it finds no route (the ECU outage below exercises no_solution).
+  cfg.profile.fallback.range_m = 3000.0;
+  fwtest::Rig rig(cfg, g_app);
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   rig.peer.follow_route = true;
   alloc_probe::reset();
@@ -116,8 +120,11 @@ TEST(ZeroHeap, WholeMissionWithReplansDoesNotAllocateInStep) {
   run(5.0);
   rig.peer.truth.goal_east_m = 7500.0;  // new goal: replan
   rig.peer.truth.goal_id = 2;
-  rig.peer.reject_next_transfers = 5;  // bad ACKs: resends, then given up
+  // Every transfer answered with a bad ACK for a while: resends, then given
+  // up (how the rejections fall on routes depends on when the plan ends).
+  rig.peer.reject_next_transfers = 1000;
   run(8.0);
+  rig.peer.reject_next_transfers = 0;
   rig.app_port.enter_bus_off();
   run(2.0);
   rig.app_port.restart();
@@ -154,7 +161,8 @@ TEST(ZeroHeap, WholeMissionWithReplansDoesNotAllocateInStep) {
   EXPECT_GE(c.replan_reasons[6], 1U);  // operator request
   EXPECT_GE(c.no_solution, 1U);
   EXPECT_GE(c.resends_on_request, 1U);
-  EXPECT_EQ(c.resends_on_bad_ack, 3U);
+  EXPECT_GE(c.resends_on_bad_ack, 3U);
+  EXPECT_GE(c.routes_given_up, 1U);
   EXPECT_EQ(c.bus_off_entries, 1U);
   EXPECT_GE(c.rx_budget_hits, 1U);
   EXPECT_GT(rig.log.count(), 20U);  // log records were formatted and written inside step()

@@ -138,7 +138,7 @@ TEST(Decision, HysteresisDecidesWhetherALimitsChangeReplans) {
 
 TEST(Decision, NewGoalDuringAPlanAbortsItAndThePlanGoesToTheNewGoal) {
   firmware::AppConfig cfg = fwtest::paper_config();
-  cfg.plan_ops_per_step = 300;  // the first plan (roadmap build) then spans many cycles
+  cfg.plan_ops_per_step = 2000;  // the first plan (about 90 000 operations) then spans many cycles
   fwtest::Rig rig(cfg, g_app);
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   ASSERT_TRUE(rig.run_until([&] { return g_app.planning(); }, 3.0));
@@ -195,11 +195,21 @@ TEST(Decision, RouteViolationStartsAReplanEvenBelowTheHysteresis) {
 }
 
 TEST(Decision, FallbackWithoutARouteHoldsTheLiveRouteUntilTelemetryReturns) {
-  fwtest::Rig rig(fwtest::paper_config(), g_app);
+  firmware::AppConfig cfg = fwtest::paper_config();
+  // A fallback table whose range is shorter than the way left to the goal:
+  // no route can exist under it (the straight line is a lower bound on the
+  // length of every route), whatever the planner does.
+  cfg.profile.fallback.range_m = 3000.0;
+  fwtest::Rig rig(cfg, g_app);
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   ASSERT_TRUE(rig.fly_to_first_route());
   rig.run_s(1.0);
   const firmware::ActiveRoute first = g_app.active_route();
+  {
+    const fwtest::Truth& t = rig.peer.truth;
+    const double to_goal_m = std::hypot(t.goal_east_m - t.east_m, t.goal_north_m - t.north_m, t.goal_up_m - t.up_m);
+    ASSERT_GT(to_goal_m, cfg.profile.fallback.range_m);
+  }
   // The engine ECU goes silent: no power, no engine state -> degraded.
   rig.peer.enable(MsgId::kEngFast, false);
   rig.peer.enable(MsgId::kEngAux, false);
@@ -208,9 +218,8 @@ TEST(Decision, FallbackWithoutARouteHoldsTheLiveRouteUntilTelemetryReturns) {
   EXPECT_EQ(g_app.state(), PlannerState::kDegraded);
   EXPECT_TRUE(rig.peer.limits_a().back().degraded);
   EXPECT_EQ(rig.peer.limits_a().back().limits_source, hal::native::LimitsSource::kFallbackTable);
-  // After the settle time: a plan under the fallback table. The profile's
-  // table (5 deg climb) admits no route through this terrain, so the live
-  // route stays in force and the heartbeat says so.
+  // After the settle time: a plan under the fallback table, which admits no
+  // route, so the live route stays in force and the heartbeat says so.
   ASSERT_TRUE(rig.run_until([&] { return reason_count(g_app, rr::kFallbackEntered) == 1U && !g_app.planning(); },
                             3.0));
   EXPECT_GE(rig.clock.now_ns() - rig.step_ns - fallback_at, rig.cfg.inputs_settle_ns);
@@ -269,9 +278,7 @@ TEST(Decision, NoRouteHoldsTheLastRouteAndRetriesOnlyOnAChangeOrTheRetryTimer) {
   ASSERT_TRUE(rig.run_until([&] { return g_app.no_solution(); }, 3.0));
   const auto attempts = g_app.counters().replans_started;
   EXPECT_EQ(g_app.counters().no_solution, 1U);
-  // Before NO_SOLUTION every new roadmap allowed was tried (the route in force
-  // leads to the old goal, so it cannot be kept).
-  EXPECT_EQ(g_app.counters().roadmap_reseeds, rig.cfg.max_roadmap_reseeds);
+  // The route in force leads to the old goal, so it cannot be kept.
   EXPECT_EQ(g_app.counters().routes_kept, 0U);
   EXPECT_TRUE(g_app.holding_last_route());
   EXPECT_EQ(g_app.active_route().route_id, held.route_id);
@@ -288,7 +295,6 @@ TEST(Decision, NoRouteHoldsTheLastRouteAndRetriesOnlyOnAChangeOrTheRetryTimer) {
   rig.run_s(1.0);
   EXPECT_EQ(g_app.counters().replans_started, attempts + 1U);
   EXPECT_EQ(g_app.counters().no_solution, 2U);
-  EXPECT_EQ(g_app.counters().roadmap_reseeds, 2U * rig.cfg.max_roadmap_reseeds);
   // The slow retry timer (no_solution_retry_ns after the last attempt).
   ASSERT_TRUE(rig.run_until([&] { return g_app.counters().replans_started == attempts + 2U; },
                             static_cast<double>(rig.cfg.no_solution_retry_ns) * 1e-9 + 1.0));
@@ -304,21 +310,6 @@ TEST(Decision, NoRouteHoldsTheLastRouteAndRetriesOnlyOnAChangeOrTheRetryTimer) {
   rig.run_s(1.5);
   EXPECT_FALSE(rig.peer.heartbeats().back().holding_last_route);
   EXPECT_EQ(rig.peer.heartbeats().back().planner_state, PlannerState::kNominal);
-}
-
-TEST(Decision, NoNewRoadmapIsTriedWhenReseedsAreSwitchedOff) {
-  fwtest::Rig rig(fwtest::paper_config(), g_app);
-  rig.cfg.max_roadmap_reseeds = 0;
-  ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
-  ASSERT_TRUE(rig.fly_to_first_route());
-  rig.run_s(1.0);
-  rig.peer.truth.goal_east_m = 3000.0;  // inside the ridge: no route on any roadmap
-  rig.peer.truth.goal_north_m = 4000.0;
-  rig.peer.truth.goal_up_m = 2950.0;
-  rig.peer.truth.goal_id = 9;
-  ASSERT_TRUE(rig.run_until([&] { return g_app.no_solution(); }, 3.0));
-  EXPECT_EQ(g_app.counters().roadmap_reseeds, 0U);
-  EXPECT_EQ(g_app.counters().no_solution, 1U);
 }
 
 TEST(Decision, ReplanNowRequestReplansWithOperatorRequest) {
@@ -361,12 +352,13 @@ TEST(Decision, TimeSlicingDoesNotChangeTheRoute) {
   // is far below the budget): ops / steps stays close to the budget.
   EXPECT_LE(static_cast<double>(g_app.counters().plan_ops) / static_cast<double>(g_app.counters().plan_steps),
             2.0 * static_cast<double>(small.plan_ops_per_step));
-  // A replan with the roadmap reused, sliced differently again.
+  // A replan under the new limits (about 80 000 operations: some 800 steps
+  // of 97), sliced differently again.
   a.peer.truth.health = 0.7;
   b.peer.truth.health = 0.7;
   const std::uint8_t ida = g_app.active_route().route_id;
   const std::uint8_t idb = g_app_b.active_route().route_id;
-  ASSERT_TRUE(a.run_until([&] { return g_app.active_route().route_id != ida; }, 30.0));
+  ASSERT_TRUE(a.run_until([&] { return g_app.active_route().route_id != ida; }, 90.0));
   ASSERT_TRUE(b.run_until([&] { return g_app_b.active_route().route_id != idb; }, 30.0));
   same(g_app.active_route(), g_app_b.active_route());
 }

@@ -176,7 +176,10 @@ TEST_F(Transfer, PeriodicFramesAreDroppedOnRetryLaterAndCounted) {
     reported = reported || hb.tx_overflow_seen;
   }
   EXPECT_TRUE(reported);
-  EXPECT_FALSE(rig->peer.heartbeats().back().tx_overflow_seen);  // only until the next heartbeat
+  // Only until the next heartbeat: one more heartbeat period (at most 1 s)
+  // after the flagged one, the flag is clear.
+  rig->run_s(1.5);
+  EXPECT_FALSE(rig->peer.heartbeats().back().tx_overflow_seen);
   // kFailed is counted separately.
   const auto failed = g_app.counters().tx_failed;
   rig->app_port.force_tx_status(hal::TxStatus::kFailed, 3);

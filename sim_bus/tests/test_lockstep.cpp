@@ -4,6 +4,7 @@
 // the truth's climb capability, goal and clearance), the last valid route
 // kept when no route fits, and the replay of a recording into a fresh
 // application.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -264,12 +265,12 @@ TEST(Lockstep, ThirtyPercentPowerLossOnAHotDayDropsTheLimitsReplansAndReachesThe
   EXPECT_EQ(rep.routes[1].reason, "LIMITS_CHANGED");
 }
 
-TEST(Lockstep, WhenAReplanFindsNothingButTheRouteInForceStillFitsItIsKeptWithoutAnAlarm) {
-  // Power loss at 90 s on the shoulder of the second peak: the 300-node
-  // roadmap holds no route from there under the reduced limits, but the
-  // remaining part of the route in force climbs less than the weakened
-  // engine allows. The App keeps it, counts it (routes_kept), and does not
-  // report NO_SOLUTION: nothing is wrong with the flight.
+TEST(Lockstep, APowerLossOnTheSecondPeaksShoulderIsReplannedUnderTheWeakenedEngine) {
+  // Power loss at 90 s on the shoulder of the second peak (hot day): the
+  // replan from there under the reduced limits finds a route (the roadmap
+  // planner found none here), the heartbeat stays nominal, and the new route
+  // keeps the weakened truth's climb limits (checked against the truth, not
+  // the planner's limits) all the way to the goal.
   const sim_runner::Mission m = lockstep_fixture::seed_mission("scenarios/faults/hot-day-power-loss-late.toml");
   const std::uint64_t t_loss = m.faults.faults.at(1).start_ns;
   sim_runner::LockstepRunner r(m);
@@ -277,35 +278,31 @@ TEST(Lockstep, WhenAReplanFindsNothingButTheRouteInForceStillFitsItIsKeptWithout
   const std::uint8_t route_before = r.app().active_route().route_id;
   const std::uint64_t plans_before = r.app().counters().replans_started;
   ASSERT_TRUE(r.app().active_route().valid);
-  ASSERT_EQ(r.app().counters().routes_kept, 0U);
-  ASSERT_TRUE(r.run_until(static_cast<double>(t_loss) * 1e-9 + 2.0));
+  ASSERT_TRUE(r.run_until(static_cast<double>(t_loss) * 1e-9 + 3.0));
   EXPECT_GT(r.app().counters().replans_started, plans_before);
-  EXPECT_EQ(r.app().counters().routes_kept, 1U);
   EXPECT_EQ(r.app().counters().no_solution, 0U);
-  EXPECT_FALSE(r.app().no_solution());
   EXPECT_FALSE(r.app().holding_last_route());
   EXPECT_EQ(r.app().state(), hn::PlannerState::kNominal);
-  EXPECT_EQ(r.app().active_route().route_id, route_before);
-  // On the bus: a nominal heartbeat, and the autopilot still flies the old route.
+  ASSERT_NE(r.app().active_route().route_id, route_before);
+  EXPECT_EQ(r.app().active_route().bus_reason, hn::ReplanReason::kLimitsChanged);
   const hn::PlnHeartbeat& hb = r.sim().summary().last_heartbeat;
   EXPECT_EQ(hb.planner_state, hn::PlannerState::kNominal);
   EXPECT_FALSE(hb.holding_last_route);
-  EXPECT_EQ(r.sim().follower().route().route_id, route_before);
-  // The kept route fits the new limits: its climbs are within the weakened truth's.
-  const sim_bus::SimRoute& held = r.sim().follower().route();
-  for (std::size_t k = r.sim().follower().errors().leg; k + 1 < held.count; ++k) {
-    const auto& a = held.points[k];
-    const auto& b = held.points[k + 1];
+  const std::uint8_t new_route = r.app().active_route().route_id;
+  EXPECT_EQ(r.sim().follower().route().route_id, new_route);
+  const sim_bus::SimRoute& flown = r.sim().follower().route();
+  for (std::size_t k = 0; k + 1 < flown.count; ++k) {
+    const auto& a = flown.points[k];
+    const auto& b = flown.points[k + 1];
     const double climb = std::atan2(b.u_m - a.u_m, std::hypot(b.e_m - a.e_m, b.n_m - a.n_m)) * kRadToDeg;
     if (climb > 0.0) {
-      EXPECT_LE(climb, truth_max_climb_deg(m, b.u_m, 20.0, 0.7));
+      EXPECT_LE(climb, truth_max_climb_deg(m, b.u_m, 20.0, 0.7)) << "segment " << k;
     }
   }
-  // And it is flown to the goal without a NO_SOLUTION on the way.
   ASSERT_EQ(r.run(), sim_runner::StopReason::kGoalReached);
   EXPECT_EQ(r.app().counters().no_solution, 0U);
   EXPECT_TRUE(r.sim().summary().goal_reached);
-  EXPECT_EQ(r.sim().follower().route().route_id, route_before);
+  EXPECT_GE(r.sim().summary().min_clearance_m, 100.0);
 }
 
 namespace {
@@ -330,44 +327,21 @@ double first_route_s(sim_runner::LockstepRunner& r, double limit_s) {
 }
 }  // namespace
 
-TEST(Lockstep, WhenTheRoadmapHoldsNoRouteOtherRoadmapsAreTriedBeforeNoSolution) {
-  // From 3000 m the 2200 m descent to the goal is close to theta_max; the
-  // configured 300-node roadmap has no route from the first positions. Each
-  // failed plan is retried at once on the other roadmaps before NO_SOLUTION,
-  // then the configured roadmap is restored; so the retries only add to what
-  // a flight without them finds (and delay it by one roadmap rebuild at most).
+TEST(Lockstep, FromAHighStartTheDescentLimitedMissionIsPlannedAtOnceAndFlown) {
+  // From 3000 m the 2200 m descent to the goal is close to theta_max. The
+  // planner's own attempts are the only retry policy
+  // (the same as uav-plan's); the first plan finds a route, no NO_SOLUTION is
+  // ever reported, and the flight reaches the goal above the clearance.
   const sim_runner::Mission m = high_start_mission();
   sim_runner::LockstepRunner r(m);
-  const std::uint8_t k = r.app().config().max_roadmap_reseeds;
-  ASSERT_GE(k, 1U);
-  std::uint64_t last_failures = 0;
-  for (double t = 0.5; t <= 60.0 && !r.app().active_route().valid; t += 0.05) {
-    ASSERT_TRUE(r.run_until(t));
-    const firmware::AppCounters& c = r.app().counters();
-    if (c.no_solution != last_failures) {
-      // Every NO_SOLUTION comes after all K other roadmaps failed too, and the
-      // configured roadmap is back in place for the next attempt.
-      last_failures = c.no_solution;
-      EXPECT_EQ(c.roadmap_reseeds, last_failures * k);
-      EXPECT_EQ(r.app().roadmap_offset(), 0U);
-      EXPECT_EQ(r.app().state(), hn::PlannerState::kNoSolution);
-    }
-  }
-  ASSERT_TRUE(r.app().active_route().valid);
-  EXPECT_GE(last_failures, 1U);
-  const double with_s = static_cast<double>(r.app().active_route().activated_ns) * 1e-9;
-  // Without the retries the first route is not found earlier, except for the
-  // rebuild of the restored roadmap (~35 000 operations: a few 50 ms steps).
-  sim_runner::Mission m0 = m;
-  m0.app.max_roadmap_reseeds = 0;
-  sim_runner::LockstepRunner r0(m0);
-  const double without_s = first_route_s(r0, 120.0);
-  EXPECT_EQ(r0.app().counters().roadmap_reseeds, 0U);
-  if (without_s >= 0.0) {
-    EXPECT_LE(with_s, without_s + 0.5);
-  }
+  const double first_s = first_route_s(r, 20.0);
+  ASSERT_GE(first_s, 0.0);
+  EXPECT_LE(first_s, 10.0);
+  EXPECT_EQ(r.app().counters().no_solution, 0U);
+  EXPECT_EQ(r.app().counters().replans_started, 1U);
   ASSERT_EQ(r.run(), sim_runner::StopReason::kGoalReached);
   EXPECT_TRUE(r.sim().summary().goal_reached);
+  EXPECT_EQ(r.app().counters().no_solution, 0U);
   EXPECT_GE(r.sim().summary().min_clearance_m, 100.0);
 }
 

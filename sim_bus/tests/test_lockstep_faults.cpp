@@ -51,22 +51,42 @@ bool heartbeat_between(const LockstepRunner& r, double from_s, double to_s, Pred
 
 const sim_bus::FaultRecord& record(const LockstepRunner& r, std::size_t i = 0) { return r.sim().summary().faults.at(i); }
 
+// The mission with a fallback table that admits no route: its range is
+// shorter than the way left to the goal (a lower bound on the length of any
+// route) while the fault lasts; fallback_has_no_route() checks that against
+// the simulator's truth. The shipped table plans a route over the seed
+// terrain, so the hold-the-route behaviour needs this one.
+constexpr double kNoRouteFallbackRangeM = 3000.0;
+sim_runner::Mission without_fallback_route(sim_runner::Mission m) {
+  m.app.profile.fallback.range_m = kNoRouteFallbackRangeM;
+  return m;
+}
+bool fallback_has_no_route(const LockstepRunner& r) {
+  const sim_bus::AircraftState& s = r.sim().aircraft();
+  const planner::Vec3 goal = r.app().active_route().goal_m;
+  const double d = std::hypot(goal.x() - s.e_m, goal.y() - s.n_m, goal.z() - s.u_m);
+  return d > kNoRouteFallbackRangeM;
+}
+
 }  // namespace
 
 TEST(LockstepFaults, StoppedEngineFrameMakesThePlannerFallBackAndHoldTheRoute) {
   // ENG_FAST silent 30..40 s. ENG_FAST carries the engine state, a required
   // input: stale after 3 periods -> degraded -> fallback table (LIMITS_A
-  // Degraded, FALLBACK_TABLE), heartbeat StaleEngFast; the fallback table
-  // has no route on this terrain, so the live route is held (NO_SOLUTION,
-  // HoldingLastRoute). After the frames return the limits are live again.
-  const sim_runner::Mission m = lockstep_fixture::seed_mission("scenarios/faults/stop-eng-fast.toml");
+  // Degraded, FALLBACK_TABLE), heartbeat StaleEngFast; this fallback table
+  // admits no route (without_fallback_route), so the live route is held
+  // (NO_SOLUTION, HoldingLastRoute) and flown on. After the frames return
+  // the limits are live again.
+  const sim_runner::Mission m = without_fallback_route(lockstep_fixture::seed_mission("scenarios/faults/stop-eng-fast.toml"));
   auto r = runner(m);
   ASSERT_TRUE(r->run_until(29.9));
   const std::uint8_t route = r->app().active_route().route_id;
   const auto before = tele(*r);
   const std::uint64_t fallbacks = r->app().counters().fallback_entries;
   ASSERT_EQ(r->app().limits_mode(), firmware::LimitsMode::kLive);
+  ASSERT_TRUE(fallback_has_no_route(*r));
   ASSERT_TRUE(r->run_until(36.0));
+  ASSERT_TRUE(fallback_has_no_route(*r));
   EXPECT_EQ(r->app().limits_mode(), firmware::LimitsMode::kFallback);
   EXPECT_EQ(r->app().counters().fallback_entries, fallbacks + 1U);
   EXPECT_GT(tele(*r).stale_events, before.stale_events);
@@ -96,12 +116,13 @@ TEST(LockstepFaults, FrozenAirDataCounterIsCountedAsDuplicatesThenStale) {
   // duplicate (dropped and counted); after 3 periods without an accepted
   // frame the sender is frozen (stale, frozen_events) -> the static
   // pressure and OAT (required) are missing -> fallback; the route is held.
-  const sim_runner::Mission m = lockstep_fixture::seed_mission("scenarios/faults/freeze-counter-air-data.toml");
+  const sim_runner::Mission m = without_fallback_route(lockstep_fixture::seed_mission("scenarios/faults/freeze-counter-air-data.toml"));
   auto r = runner(m);
   ASSERT_TRUE(r->run_until(29.9));
   const auto before = tele(*r);
   const std::uint8_t route = r->app().active_route().route_id;
   ASSERT_TRUE(r->run_until(35.0));
+  ASSERT_TRUE(fallback_has_no_route(*r));
   EXPECT_TRUE(r->sim().summary().last_heartbeat.stale_air_data);
   EXPECT_EQ(r->app().limits_mode(), firmware::LimitsMode::kFallback);
   EXPECT_NE(tele(*r).frozen_mask, 0U);

@@ -116,8 +116,6 @@ class App {
   [[nodiscard]] double filtered_tas_mps() const noexcept { return limits_.filtered_tas_mps(); }
   [[nodiscard]] const ActiveRoute& active_route() const noexcept { return session_.active(); }
   [[nodiscard]] bool holding_last_route() const noexcept { return session_.no_solution() && session_.active().valid; }
-  // The roadmap the planner uses: configured seed + this (changed by reseeds).
-  [[nodiscard]] std::uint16_t roadmap_offset() const noexcept { return session_.roadmap_offset(); }
   [[nodiscard]] bool no_solution() const noexcept { return session_.no_solution(); }
   [[nodiscard]] bool planning() const noexcept { return session_.planning(); }
   // True once the inputs behind the limits have been stable for inputs_settle_ns.

@@ -70,14 +70,6 @@ struct AppConfig {
   // must not replace the route.
   std::uint64_t inputs_settle_ns = 1 * kS;
   std::uint64_t no_solution_retry_ns = 10 * kS;         // 0 = retry only on a change
-  // A plan that finds no route (or whose route the checker rejects) while the
-  // route in force no longer fits is tried again at once on other roadmaps
-  // (planner seed + 1, + 2, ...: deterministic), up to this many, before
-  // NO_SOLUTION. A 300-node roadmap misses routes that exist (docs/firmware.md);
-  // each retry costs one full plan (~35 000 planner operations, ~3 M M7
-  // instructions), time-sliced like any plan. A roadmap that found a route is
-  // kept; when all fail, the configured one is restored.
-  std::uint8_t max_roadmap_reseeds = 2;
   std::uint64_t route_rebroadcast_ns = 5 * kS;
   std::uint8_t max_ack_resends = 3;  // resends per route after a non-ACCEPTED ACK
   hal::native::RouteTxConfig route_tx{};
@@ -172,7 +164,6 @@ struct AppCounters {
   std::uint64_t no_solution = 0;           // plans that ended without a usable route
   std::uint64_t route_check_failures = 0;  // planner routes the checker rejected (not swapped in)
   std::uint64_t routes_kept = 0;  // failed replans whose active route still fits the limits (not NO_SOLUTION)
-  std::uint64_t roadmap_reseeds = 0;  // failed plans retried on a new roadmap (max_roadmap_reseeds)
   std::uint64_t partial_routes = 0;        // budget-exhausted plans whose (valid) route was used
   std::uint64_t plan_steps = 0;
   std::uint64_t plan_ops = 0;

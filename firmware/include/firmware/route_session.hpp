@@ -3,8 +3,8 @@
 // plan in progress (inputs frozen at begin), the check of a finished plan
 // with the independent route checker, the route in force (a double buffer:
 // the new route is complete before one index flip makes it active), the
-// outcome of a failed plan (keep a route that still fits, retry on other
-// roadmaps by the RoadmapRetryPolicy, or NO_SOLUTION), and the route sender
+// outcome of a failed plan (keep a route that still fits, or NO_SOLUTION),
+// and the route sender
 // it hands every new route to.
 //
 //   session.reset(cfg, sender, counters, log);   // init (after init_planner())
@@ -26,7 +26,6 @@
 
 #include "firmware/app_types.hpp"
 #include "firmware/logger.hpp"
-#include "firmware/plan_policy.hpp"
 #include "firmware/route_sender.hpp"
 #include "planner/route_checker.hpp"
 
@@ -73,7 +72,6 @@ class RouteSession {
   [[nodiscard]] bool planning() const noexcept { return planning_ || check_ == CheckKind::kNewRoute || check_ == CheckKind::kKept; }
   [[nodiscard]] bool no_solution() const noexcept { return no_solution_; }
   [[nodiscard]] const ActiveRoute& active() const noexcept { return routes_[active_]; }
-  [[nodiscard]] std::uint16_t roadmap_offset() const noexcept { return policy_.offset(); }
   [[nodiscard]] const AppPlanner& route_planner() const noexcept { return planner_; }
 
  private:
@@ -82,8 +80,8 @@ class RouteSession {
 
   void finish(std::uint64_t now_ns) noexcept;
   // A plan produced no usable route: check whether the route in force still
-  // fits (kept), else retry on another roadmap or NO_SOLUTION.
-  void plan_failed(const char* why, bool may_reseed, std::uint64_t now_ns) noexcept;
+  // fits (kept), else NO_SOLUTION.
+  void plan_failed(const char* why, std::uint64_t now_ns) noexcept;
   void after_kept_check(bool fits, std::uint64_t now_ns) noexcept;
   void activate(const AppRoute& route, std::uint64_t now_ns) noexcept;
   // Starts a check of the active route's remaining part (from the segment
@@ -98,7 +96,6 @@ class RouteSession {
   AppCounters* counters_ = nullptr;
   Logger* log_ = nullptr;
   AppPlanner planner_{};
-  RoadmapRetryPolicy policy_{};
 
   // planning in progress (inputs frozen at begin)
   bool planning_ = false;  // the planner is running (the check of its route follows)
@@ -117,7 +114,6 @@ class RouteSession {
   planner::Vec3 position_m_{};      // the aircraft, this step
   std::size_t check_from_segment_ = 0;
   const char* failed_why_ = "";      // the failed plan waiting for the kept check
-  bool failed_may_reseed_ = false;
 
   // routes: double buffer, routes_[active_] is in force
   std::array<ActiveRoute, 2> routes_{};

@@ -197,7 +197,7 @@ class LabelStore {
     }
     auto mark = [&](std::uint16_t i) { mark_[i >> 3U] = static_cast<std::uint8_t>(mark_[i >> 3U] | (1U << (i & 7U))); };
     auto marked = [&](std::uint16_t i) { return (mark_[i >> 3U] & (1U << (i & 7U))) != 0U; };
-    if (root != kNone && root < MaxLabels) {
+    if (root < MaxLabels) {  // (kNone is above every index)
       mark(root);
     }
     for (std::size_t k = 0; k <= heap_size_; ++k) {

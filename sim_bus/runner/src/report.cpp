@@ -296,7 +296,6 @@ MissionReport build_report(const ReportInputs& in) {
     fw.routes_activated = c.routes_activated;
     fw.no_solution = c.no_solution;
     fw.routes_kept = c.routes_kept;
-    fw.roadmap_reseeds = c.roadmap_reseeds;
     fw.limits_epochs = c.limits_epochs;
     fw.fallback_entries = c.fallback_entries;
     fw.route_transfers = c.route_transfers;
@@ -435,7 +434,7 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
     const FirmwareReport& fw = *r.firmware;
     os << "  onboard application: " << fw.steps << " steps, " << fw.replans_started << " plans started, "
        << fw.routes_activated << " routes, " << fw.no_solution << " without a solution, "
-       << fw.routes_kept << " kept the route in force, " << fw.roadmap_reseeds << " new roadmaps, "
+       << fw.routes_kept << " kept the route in force, "
        << fw.limits_epochs
        << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
     if (fw.limits_epochs >= 16U) {
@@ -619,7 +618,6 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
     j.key("routes_activated").unsigned_integer(fw.routes_activated);
     j.key("no_solution").unsigned_integer(fw.no_solution);
     j.key("routes_kept").unsigned_integer(fw.routes_kept);
-    j.key("roadmap_reseeds").unsigned_integer(fw.roadmap_reseeds);
     j.key("limits_epochs").unsigned_integer(fw.limits_epochs);
     j.key("fallback_entries").unsigned_integer(fw.fallback_entries);
     j.key("route_transfers").unsigned_integer(fw.route_transfers);

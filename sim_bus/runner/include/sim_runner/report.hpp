@@ -89,7 +89,6 @@ struct FirmwareReport {  // lockstep only
   std::uint64_t routes_activated = 0;
   std::uint64_t no_solution = 0;
   std::uint64_t routes_kept = 0;  // failed replans whose route still fit
-  std::uint64_t roadmap_reseeds = 0;  // failed plans retried on a new roadmap
   std::uint64_t limits_epochs = 0;
   std::uint64_t fallback_entries = 0;
   std::uint64_t route_transfers = 0;
