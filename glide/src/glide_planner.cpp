@@ -753,7 +753,11 @@ void evaluate(const Ctx& c, Candidate& cand) noexcept {
 
 // The route of a candidate: waypoints with predicted heights, terrain and
 // box checked leg by leg. False when a leg comes below the clearance.
-bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::size_t& route_turn_exit) noexcept {
+// turn_failed: the first turn (from the present track) already fails; the
+// variants (degrade) keep that turn (the same first point), so none is tried.
+bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::size_t& route_turn_exit,
+                 bool& turn_failed) noexcept {
+  turn_failed = false;
   route.count = 0;
   std::array<V2, kMaxWaypoints> pts{};
   std::array<double, kMaxWaypoints> z_at{};
@@ -773,6 +777,7 @@ bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::si
   }
   const Turn tn = turn_towards(p0, d0, c.r_ground, cand.target.turn, first);
   if (!tn.ok || !arc_clear(c, tn, p0, z0)) {
+    turn_failed = true;
     return false;
   }
   // The turn as waypoints every 45 deg of it, then its exit.
@@ -979,17 +984,19 @@ double turn_extra(const GlideModel& m, const GlideConfig& cfg) noexcept {
 
 // The clearance the glide keeps: the world's plus the margin; when the
 // aircraft is already lower than that above the terrain (an engine failure
-// low over rising ground), the height it has now less 1 m, so that the
-// footprint holds the directions in which it does not get lower still.
+// low over rising ground), the height it has now less kLowStartSlackM, so
+// that the footprint holds the directions in which it does not get lower
+// still (the slack covers what the 50 m sampling of the checks can miss
+// over these smooth terrains: about 1.5 m).
 double required_clearance(const World& world, const GlideState& st, const GlideConfig& cfg,
                           std::uint32_t& terrain_evals) noexcept {
   const double req = world.clearance_m() + cfg.clearance_margin_m;
   ++terrain_evals;
   const double agl = st.position_m.z() - world.terrain_m(st.position_m.x(), st.position_m.y());
-  if (agl >= req + 1.0) {
+  if (agl >= req + kLowStartSlackM) {
     return req;
   }
-  return agl > 1.0 ? agl - 1.0 : 0.0;
+  return agl > kLowStartSlackM ? agl - kLowStartSlackM : 0.0;
 }
 
 }  // namespace
@@ -1194,8 +1201,9 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
         break;
       }
       ++out.candidates_checked;
-      ok = build_route(c, w, out.route, out.turn_exit_index);
-      if (ok) {
+      bool turn_failed = false;
+      ok = build_route(c, w, out.route, out.turn_exit_index, turn_failed);
+      if (ok || turn_failed) {
         break;
       }
     }

@@ -36,6 +36,9 @@ inline constexpr std::size_t kArcTableSteps = 24;
 // kRouteVariants times; at most kMaxRouteChecks routes are checked per plan.
 inline constexpr std::size_t kRouteVariants = 5;
 inline constexpr std::size_t kMaxRouteChecks = 24;
+// An aircraft lower than clearance + margin above the terrain keeps the
+// height it has less this (glide_planner.hpp).
+inline constexpr double kLowStartSlackM = 5.0;
 // Off-field points tried: along every footprint direction at these fractions of its reach.
 inline constexpr std::size_t kOffFieldFractions = 3;
 

@@ -17,7 +17,7 @@
 //  - the route keeps world.clearance_m() + clearance_margin_m above the
 //    terrain on every leg until the approach gate (sampled every 50 m); an
 //    aircraft already lower than that (an engine failure low over rising
-//    ground) keeps the height it has above the terrain less 1 m instead
+//    ground) keeps the height it has above the terrain less kLowStartSlackM (5 m)
 //    (GlidePlan::clearance_kept_m), so the footprint and the routes are
 //    those that do not take it lower still.
 //
