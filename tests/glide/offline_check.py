@@ -10,11 +10,10 @@ per radian of turn):
    in 0.25 deg steps with the ground speed of each step's track, then the ray
    marched in 2 m steps (no table, no bisection), and compares the reach with
    the onboard footprint (within 2 % required);
-2. says whether a landing site is reachable with margin: a direct path (the
-   turn from the track towards a point F 2 turn radii before the approach gate
-   on the landing course, straight to F, the turn onto the final, straight to
-   the gate) keeps the clearance all the way and arrives at the gate at least
-   --margin-m above the height the gate requires;
+2. says whether a landing site is reachable with margin: one of the shortest
+   aligned paths (Dubins turn-straight-turn on the ground turn radius, from the
+   track to the approach gate on the landing course) keeps the clearance all the
+   way and arrives at the gate at least --margin-m above the height it requires;
 3. judges the outcome flown by the simulator: the gate reached in >= 98 % of the
    cases with a reachable site, the required clearance kept before the gate on
    every site route, and every case without a gate reported "no_reachable_site".
@@ -118,11 +117,11 @@ def shorter_turn(course, target):
 
 def required(world, det, cfg):
     """The clearance kept (the onboard rule, as glide_planner.hpp states it): the world's plus the
-    margin, or, for an aircraft already lower than that, its height above the terrain less 1 m."""
+    margin, or, for an aircraft already lower than that, its height above the terrain less 5 m."""
     x0, y0, z0 = det["position_m"]
     req = world.clearance + cfg["clearance_margin_m"]
     agl = z0 - world.terrain(x0, y0)
-    return req if agl >= req + 1.0 else max(agl - 1.0, 0.0)
+    return req if agl >= req + 5.0 else max(agl - 5.0, 0.0)
 
 
 def footprint(world, gl, det, cfg, n_dirs):
@@ -167,6 +166,81 @@ def footprint(world, gl, det, cfg, n_dirs):
     return reach
 
 
+def right(vx, vy):
+    """The unit vector 90 deg clockwise of (vx, vy) (x east, y north)."""
+    return vy, -vx
+
+
+def side_angle(c_from, c_to, side):
+    """Heading change from course c_from to c_to turning to side (+1 clockwise), 0..2 pi."""
+    return (side * (c_to - c_from)) % (2.0 * math.pi)
+
+
+def dubins_paths(x0, y0, c0, gx, gy, u, r):
+    """The four turn-straight-turn paths (RSR, RSL, LSR, LSL) of turn radius r from (x0, y0) on
+    course c0 to (gx, gy) on course u: (s1, a1, exit, entry, s2, a2, straight course) each."""
+    out = []
+    d0 = (math.sin(c0), math.cos(c0))
+    du = (math.sin(u), math.cos(u))
+    for s1 in (1, -1):
+        r0 = right(*d0)
+        c1 = (x0 + s1 * r * r0[0], y0 + s1 * r * r0[1])
+        for s2 in (1, -1):
+            ru = right(*du)
+            c2 = (gx + s2 * r * ru[0], gy + s2 * r * ru[1])
+            vx, vy = c2[0] - c1[0], c2[1] - c1[1]
+            dd = math.hypot(vx, vy)
+            if s1 == s2:
+                if dd < 1e-9:
+                    continue
+                t = (vx / dd, vy / dd)
+            else:
+                if dd <= 2.0 * r:
+                    continue
+                ll = math.sqrt(dd * dd - 4.0 * r * r)
+                rv = right(vx, vy)
+                t = ((ll * vx + 2.0 * s1 * r * rv[0]) / (dd * dd), (ll * vy + 2.0 * s1 * r * rv[1]) / (dd * dd))
+            rt = right(*t)
+            ex = (c1[0] - s1 * r * rt[0], c1[1] - s1 * r * rt[1])
+            en = (c2[0] - s2 * r * rt[0], c2[1] - s2 * r * rt[1])
+            ct = math.atan2(t[0], t[1])
+            out.append((s1, side_angle(c0, ct, s1), ex, en, s2, side_angle(ct, u, s2), ct))
+    return out
+
+
+def fly_arc(world, gl, x, y, c, side, ang, z, req, step_m):
+    """Height after a turn of `ang` to `side` from (x, y) on course c, or None (clearance, box)."""
+    if ang <= 1e-12:
+        return z
+    n = max(1, int(math.ceil(ang * gl.r / step_m)))
+    d = ang / n
+    r0 = right(math.sin(c), math.cos(c))
+    cx, cy = x + side * gl.r * r0[0], y + side * gl.r * r0[1]
+    for i in range(1, n + 1):
+        h = gl.per_m(c + side * d * (i - 0.5))
+        if h is None:
+            h = gl.sink * gl.f
+        z -= h * gl.r * d + gl.extra * d
+        ci = c + side * d * i
+        ri = right(math.sin(ci), math.cos(ci))
+        px, py = cx - side * gl.r * ri[0], cy - side * gl.r * ri[1]
+        if not world.inside(px, py) or z < world.terrain(px, py) + req:
+            return None
+    return z
+
+
+def fly_path(world, gl, x0, y0, z0, c0, path, req, step_m=10.0):
+    """Height at the path's end, or None when it loses the clearance or leaves the box."""
+    s1, a1, ex, en, s2, a2, ct = path
+    z = fly_arc(world, gl, x0, y0, c0, s1, a1, z0, req, step_m)
+    if z is None:
+        return None
+    z = straight_ok(world, gl, ex[0], ex[1], z, en[0], en[1], req, step_m)
+    if z is None:
+        return None
+    return fly_arc(world, gl, en[0], en[1], ct, s2, a2, z, req, step_m)
+
+
 def straight_ok(world, gl, ax, ay, z, bx, by, req, step=20.0):
     """Height at b flying straight a -> b from height z, or None when the clearance is lost."""
     d = math.hypot(bx - ax, by - ay)
@@ -185,30 +259,13 @@ def straight_ok(world, gl, ax, ay, z, bx, by, req, step=20.0):
     return z - d * h
 
 
-def turn_towards(gl, x, y, course, side, tx, ty):
-    """The turn on the ground circle until the track points at (tx, ty): its points, or None."""
-    cx = x + side * gl.r * math.cos(course)
-    cy = y - side * gl.r * math.sin(course)
-    if math.hypot(tx - cx, ty - cy) <= gl.r * 1.001:
-        return None  # inside the circle: the track never points at it
-
-    def off(px, py, c):  # the target's bearing relative to the track, positive on the turn's side
-        return side * wrap(math.atan2(tx - px, ty - py) - c)
-
-    prev = off(x, y, course)
-    if abs(prev) < 1e-9:
-        return []
-    full = gl.arc(x, y, course, side, 2.0 * math.pi)
-    for i, (px, py, c, _) in enumerate(full):
-        cur = off(px, py, c)
-        if prev > 0.0 >= cur and prev - cur < math.pi:
-            return full[: i + 1]
-        prev = cur
-    return None
-
-
 def site_margin(world, gl, det, cfg, site):
-    """Best height margin at the gate over the direct paths to the site (None: not reachable)."""
+    """Best height margin at the approach gate over the shortest aligned paths to the site (the four
+    turn-straight-turn paths on the ground turn radius, each checked against the terrain every
+    10 m); None when none keeps the clearance. A runway is landed on either end; a field in any of
+    24 directions. The gate: final_length_m before the touchdown point; its height the final
+    glide + gate_margin_m, or terrain + clearance when more (by at most 40 m: else the final is
+    too steep to glide and the approach does not count)."""
     x0, y0, z0 = det["position_m"]
     track = det["track_rad"]
     req = required(world, det, cfg)
@@ -225,26 +282,16 @@ def site_margin(world, gl, det, cfg, site):
         gx, gy = site["x_m"] - ue * cfg["final_length_m"], site["y_m"] - un * cfg["final_length_m"]
         if not world.inside(gx, gy):
             continue
-        need = max(site["elevation_m"] + cfg["final_length_m"] * hf + cfg["gate_margin_m"],
-                   world.terrain(gx, gy) + req)
-        fx, fy = gx - ue * 2.0 * gl.r, gy - un * 2.0 * gl.r
-        for side in (1, -1):
-            arc = turn_towards(gl, x0, y0, track, side, fx, fy)
-            if arc is None:
-                continue
-            ok = all(world.inside(px, py) and z0 - lost >= world.terrain(px, py) + req for px, py, _, lost in arc)
-            if not ok:
-                continue
-            ax, ay, ac, lost = arc[-1] if arc else (x0, y0, track, 0.0)
-            z = straight_ok(world, gl, ax, ay, z0 - lost, fx, fy, req)
+        glide_need = site["elevation_m"] + cfg["final_length_m"] * hf + cfg["gate_margin_m"]
+        terrain_need = world.terrain(gx, gy) + req
+        if terrain_need > glide_need + 40.0:
+            continue
+        need = max(glide_need, terrain_need)
+        for path in dubins_paths(x0, y0, track, gx, gy, u, gl.r):
+            z = fly_path(world, gl, x0, y0, z0, track, path, req)
             if z is None:
                 continue
-            leg = math.atan2(fx - ax, fy - ay)
-            z -= abs(wrap(u - leg)) * gl.hpr * gl.f  # the turn onto the final at F
-            z2 = straight_ok(world, gl, fx, fy, z, gx, gy, req)
-            if z2 is None:
-                continue
-            m = z2 - need
+            m = z - need
             best = m if best is None or m > best else best
     return best
 
@@ -255,6 +302,8 @@ def check(scen_path, studies, margin_m):
     worst_rel = 0.0
     worst_abs = 0.0
     rays = 0
+    within = 0
+    outliers = []
     for st in studies:
         world = World(load_toml(scen_path or st["scenario"]))
         clearance = world.clearance if clearance is None else min(clearance, world.clearance)
@@ -270,8 +319,15 @@ def check(scen_path, studies, margin_m):
             for a, b in zip(det["reach_m"], ref):
                 rays += 1
                 worst_abs = max(worst_abs, abs(a - b))
-                if b >= 500.0:
-                    worst_rel = max(worst_rel, abs(a - b) / b)
+                # Relative to the reach, and to 500 m for short rays (a 10 m
+                # difference on a 50 m ray is no 20 % disagreement of the footprint).
+                rel = abs(a - b) / max(b, 500.0)
+                worst_rel = max(worst_rel, rel)
+                within += 1 if rel <= 0.02 else 0
+                if rel > 0.02:
+                    outliers.append({"aircraft": c["aircraft"], "isa_offset_k": c["isa_offset_k"],
+                                     "wind_from_deg": c["wind_from_deg"], "fail_at_s": c["fail_at_s"],
+                                     "onboard_m": a, "offline_m": b})
             best = None
             best_site = None
             for s in world.sites:
@@ -293,6 +349,8 @@ def check(scen_path, studies, margin_m):
         "cases": len(rows),
         "footprint_rays": rays,
         "footprint_max_rel_error": worst_rel,
+        "footprint_rays_within_2pct": within,
+        "footprint_outliers": outliers,
         "footprint_max_abs_error_m": worst_abs,
         "reachable_with_margin": len(reachable),
         "reached_of_reachable": len(reached),
@@ -329,8 +387,11 @@ def main():
     except (OSError, ValueError, KeyError) as e:
         print(f"offline_check.py: error: {e}", file=sys.stderr)
         return 2
-    print(f"cases {res['cases']}; footprint: {res['footprint_rays']} rays, max error "
-          f"{100.0 * res['footprint_max_rel_error']:.2f} % (reach >= 500 m), {res['footprint_max_abs_error_m']:.1f} m")
+    print(f"cases {res['cases']}; footprint: {res['footprint_rays']} rays, {res['footprint_rays_within_2pct']} within 2 % "
+          f"of the offline reach (of 500 m for shorter rays), max {100.0 * res['footprint_max_rel_error']:.2f} %, "
+          f"{res['footprint_max_abs_error_m']:.1f} m")
+    for o in res["footprint_outliers"][:10]:
+        print(f"  footprint: {o}")
     print(f"reachable with {a.margin_m:.0f} m margin: {res['reachable_with_margin']}; gate reached in "
           f"{res['reached_of_reachable']} ({100.0 * res['success_rate']:.1f} %); gate reached in all "
           f"{res['gate_reached_total']}, min clearance before the gate {res['min_clearance_reached_m']:.1f} m")
