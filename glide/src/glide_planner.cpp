@@ -327,6 +327,13 @@ struct Candidate {
   double predicted_gate = 0.0;
   bool burnable = false;  // what the most vertices leave the longest final can burn
   bool on_final = false;
+  // On the final with height to burn: full loops (octagons of the orbit's
+  // radius) tangent to the final at loop_t, flown before the gate.
+  std::size_t loops = 0;
+  std::int8_t loop_side = 1;
+  V2 loop_t{};
+  V2 loop_c{};
+  double loop_a0 = 0.0;
 };
 
 V2 vertex(const Candidate& c, std::size_t j) noexcept {
@@ -795,7 +802,19 @@ bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::si
   }
   const std::size_t straight_from = n - 1U;  // legs from here on are straight (turns at their waypoints)
   route_turn_exit = straight_from;
-  if (cand.on_downwind) {
+  if (cand.on_final && cand.loops > 0U) {
+    // T, around the loop back to T (vertex j at loop_a0 + side x 45 deg x j,
+    // flown from j = 7 down to 1, as the orbits), once per loop.
+    pts[n++] = cand.loop_t;
+    const double step = kTwoPi / static_cast<double>(kOrbitVertices);
+    for (std::size_t l = 0; l < cand.loops && n + kOrbitVertices + 1U < kMaxWaypoints; ++l) {
+      for (std::size_t j = kOrbitVertices - 1U; j >= 1U; --j) {
+        const double a = cand.loop_a0 + (cand.loop_side > 0 ? 1.0 : -1.0) * step * static_cast<double>(j);
+        pts[n++] = cand.loop_c + V2{planner::det::cos(a), planner::det::sin(a)} * cand.radius;
+      }
+      pts[n++] = cand.loop_t;
+    }
+  } else if (cand.on_downwind) {
     pts[n++] = pd;
     pts[n++] = pb;
   } else if (!cand.on_final) {
@@ -877,6 +896,55 @@ bool degrade(Candidate& cand) noexcept {
     return true;
   }
   return false;
+}
+
+// On the final with more height than final_excess_m to spare (a replan
+// late in the approach): full loops tangent to the final, as many as keep
+// the gate at its height (at most kMaxFinalLoops, either side; each try a
+// route check). The best route found replaces out.route; w.loops says how
+// many it flies.
+void burn_on_final(const Ctx& c, Candidate& w, GlideWorkspace& ws, GlidePlan& out) noexcept {
+  const V2 p0{c.state.position_m.x(), c.state.position_m.y()};
+  const V2 u = course_vec(w.course_rad);
+  const double to_gate = dot(w.gate - p0, u);
+  if (!(to_gate > 300.0)) {
+    return;  // too close to the gate for a loop
+  }
+  const V2 t = p0 + u * (0.5 * to_gate < 600.0 ? 0.5 * to_gate : 600.0);
+  double best_excess = out.route.points[out.route.count - 1U].z() - w.gate_height;
+  Candidate best = w;
+  for (const std::int8_t side : {std::int8_t{1}, std::int8_t{-1}}) {
+    for (std::size_t n = 1; n <= kMaxFinalLoops && out.candidates_checked < kMaxRouteChecks + 2U * kMaxFinalLoops;
+         ++n) {
+      Candidate trial = w;
+      trial.loops = n;
+      trial.loop_side = side;
+      trial.loop_t = t;
+      trial.loop_c = t + (side > 0 ? right_of(u) : left_of(u)) * w.radius;
+      const V2 rt = t - trial.loop_c;
+      trial.loop_a0 = det_atan2(rt.y, rt.x);
+      ++out.candidates_checked;
+      bool turn_failed = false;
+      std::size_t exit_index = 0;
+      if (!build_route(c, trial, ws.trial, exit_index, turn_failed)) {
+        break;  // the loop meets the terrain or the box: no more of them on this side
+      }
+      const double excess = ws.trial.points[ws.trial.count - 1U].z() - w.gate_height;
+      if (excess < 0.0) {
+        break;
+      }
+      if (excess < best_excess) {
+        best_excess = excess;
+        best = trial;
+        out.route = ws.trial;
+        out.turn_exit_index = exit_index;
+      }
+      if (excess <= c.cfg.final_excess_m) {
+        break;
+      }
+    }
+  }
+  w = best;
 }
 
 void sort_approaches(GlideWorkspace& ws, const GlideConfig& cfg, const Target* prefer) noexcept {
@@ -1207,13 +1275,16 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
         break;
       }
     }
+    if (ok && w.on_final && out.route.points[out.route.count - 1U].z() - w.gate_height > cfg.final_excess_m) {
+      burn_on_final(c, w, ws, out);
+    }
     if (ok) {
       out.status = GlideStatus::kSiteRoute;
       out.target = w.target;
       double fc = w.course_rad;
       fc = fc >= kTwoPi ? fc - kTwoPi : (fc < 0.0 ? fc + kTwoPi : fc);
       out.final_course_rad = fc;
-      out.orbit_vertices = w.on_final ? 0U : w.k;
+      out.orbit_vertices = w.on_final ? w.loops * kOrbitVertices : w.k;
       out.margin_m = w.margin;
       out.gate_height_m = w.gate_height;
       out.predicted_gate_height_m = out.route.points[out.route.count - 1U].z();

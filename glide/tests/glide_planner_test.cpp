@@ -377,7 +377,7 @@ TEST(GlidePlan, WorkWithinTheBound) {
           ASSERT_TRUE(s == glide::GlideStatus::kSiteRoute || s == glide::GlideStatus::kNoReachableSite);
           (s == glide::GlideStatus::kSiteRoute ? sites : none) += 1;
           EXPECT_LE(p->terrain_evals, glide::kMaxTerrainEvalsPerPlan);
-          EXPECT_LE(p->candidates_checked, glide::kMaxRouteChecks);
+          EXPECT_LE(p->candidates_checked, glide::kMaxRouteChecks + 2U * glide::kMaxFinalLoops);
           EXPECT_LE(p->candidates, glide::kMaxCandidates);
           worst = p->terrain_evals > worst ? p->terrain_evals : worst;
           if (s == glide::GlideStatus::kSiteRoute) {

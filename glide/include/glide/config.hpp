@@ -36,6 +36,8 @@ inline constexpr std::size_t kArcTableSteps = 24;
 // kRouteVariants times; at most kMaxRouteChecks routes are checked per plan.
 inline constexpr std::size_t kRouteVariants = 5;
 inline constexpr std::size_t kMaxRouteChecks = 24;
+// On the final with height to spare: at most this many full loops, tried on either side.
+inline constexpr std::size_t kMaxFinalLoops = 4;
 // An aircraft lower than clearance + margin above the terrain keeps the
 // height it has less this (glide_planner.hpp).
 inline constexpr double kLowStartSlackM = 5.0;
@@ -52,7 +54,8 @@ inline constexpr std::size_t kOffFieldFractions = 3;
 inline constexpr std::size_t kMaxRouteLegs = kMaxWaypoints - 1U;
 inline constexpr std::size_t kMaxTerrainEvalsPerPlan =
     1U /* the clearance at the start */ + kFootprintDirections * (kMaxLegChecks + 1U + kMaxFootprintSteps + kFootprintBisections) +
-    (kMaxCandidates + kMaxRouteChecks) + kMaxRouteChecks * (kMaxLegChecks + kMaxRouteLegs * (kMaxLegChecks + 1U)) +
+    (kMaxCandidates + kMaxRouteChecks) +
+    (kMaxRouteChecks + 2U * kMaxFinalLoops) * (kMaxLegChecks + kMaxRouteLegs * (kMaxLegChecks + 1U)) +
     kFootprintDirections * kOffFieldFractions;
 static_assert(kMaxTerrainEvalsPerPlan < 4000000U, "the counter (uint32) and the cycle budget");
 
@@ -62,5 +65,6 @@ using GlideRoute = planner::Route<kMaxWaypoints>;
 static_assert(kMaxWaypoints >= 8 && kMaxWaypoints <= 255, "a glide route must fit a route transfer");
 static_assert(kFootprintDirections >= 8 && kFootprintDirections <= 360, "footprint directions 8..360");
 static_assert(kMaxOrbitWaypoints >= kOrbitVertices, "room for one orbit at least");
+static_assert(kMaxWaypoints >= kMaxArcWaypoints + kMaxFinalLoops * kOrbitVertices + 4U, "room for the final's loops");
 
 }  // namespace glide

@@ -44,6 +44,9 @@
 // shortest distance; a target given in `prefer` is kept while it still has a
 // margin >= 0 (no flip-flop between replans). The chosen route's legs are
 // checked against the terrain; the first candidate that passes wins.
+// On the final with more than final_excess_m to spare (a replan late in
+// the approach): up to kMaxFinalLoops full loops tangent to the final line,
+// as many as keep the gate at its height.
 // Nothing reachable: status kNoReachableSite and the off-field choice: the
 // lowest, flattest point (terrain height + offfield_slope_weight_m x slope)
 // at 40 / 70 / 95 % of the reach along the footprint's directions, flown
@@ -124,6 +127,7 @@ struct Approach {
 // approaches do not belong on a flight stack).
 struct GlideWorkspace {
   std::array<Approach, kMaxCandidates> approaches{};
+  GlideRoute trial{};  // a route with loops on the final, while it is checked
   std::size_t count = 0;  // feasible approaches of the last plan, ranked
 };
 
@@ -155,7 +159,7 @@ struct GlidePlan {
   double distance_m = 0.0;         // horizontal, aircraft to touchdown
   planner::Vec3 offfield_m{};      // kNoReachableSite: the point flown to
   std::uint32_t candidates = 0;    // approaches evaluated
-  std::uint32_t candidates_checked = 0;  // routes checked against the terrain (variants included; <= kMaxRouteChecks)
+  std::uint32_t candidates_checked = 0;  // routes checked against the terrain (variants and final loops included; <= kMaxRouteChecks + 2 kMaxFinalLoops)
   std::uint32_t terrain_evals = 0;
   double clearance_kept_m = 0.0;   // above the terrain until the gate (see the model above)
 };
