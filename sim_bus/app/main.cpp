@@ -7,7 +7,8 @@
 //                     against uav-planner running as its own process;
 //   --replay LOG      a recorded candump -L log into a fresh onboard
 //                     application: the routes it sends vs the recorded ones;
-//   --flyability      the flyability study (docs/flyability.md).
+//   --flyability      the flyability study (docs/flyability.md);
+//   --engine-out-study the engine-out study (docs/engine-out.md).
 // Exit status: 0 the mission completed (goal reached, clearance kept) / the
 // replay reproduced the routes / the study ran; 1 it ran but failed;
 // 2 bad usage or input (files, interface).
