@@ -24,7 +24,7 @@ endif()
 # ---- callgrind budgets ---------------------------------------------------
 set(UAV_TIMING_WORKLOADS plan_full replan_limits compute_limits encode_frame decode_frame
     firmware_step firmware_step_plan telemetry_frame
-    firmware_step_plan_crowded firmware_step_finish_crowded check_step_worst)
+    firmware_step_plan_crowded firmware_step_finish_crowded check_step_worst glide_plan)
 
 if(UAV_SANITIZE)
   message(STATUS "timing: sanitizer build: callgrind budget tests not registered (valgrind and ASan do not mix)")
@@ -80,7 +80,7 @@ function(uav_budget_clone original)
   uav_flight_target(${clone})
   target_compile_options(${clone} PRIVATE ${UAV_BUDGET_FLAGS})
 endfunction()
-foreach(lib hal_core engine_monitor planner uav_workload firmware_core uav_app_workload)
+foreach(lib hal_core engine_monitor planner glide uav_workload firmware_core uav_app_workload)
   uav_budget_clone(${lib})
 endforeach()
 

@@ -109,6 +109,16 @@ bool run(const char* name) {
                 c.verdict_ok ? "ok" : "violation");
     return !c.done_after && c.work_after - c.work_before >= c.budget;
   }
+  if (std::strcmp(name, "glide_plan") == 0) {
+    if (uavw_glide_prepare() != 0) {
+      return false;
+    }
+    uavw_glide_plan();
+    const glide::GlidePlan& p = uavw::glide_plan_result();
+    std::printf("probe: glide plan %s, %u terrain evaluations, %u routes checked\n", glide::to_string(p.status),
+                static_cast<unsigned>(p.terrain_evals), static_cast<unsigned>(p.candidates_checked));
+    return p.status == glide::GlideStatus::kSiteRoute;
+  }
   std::fprintf(stderr, "uav_timing_probe: unknown workload '%s'\n", name);
   return false;
 }
@@ -120,7 +130,8 @@ int main(int argc, char** argv) {
     std::fprintf(argc == 2 ? stdout : stderr,
                  "usage: uav_timing_probe plan_full|replan_limits|compute_limits|encode_frame|decode_frame|\n"
                  "                        firmware_step|firmware_step_plan|telemetry_frame|\n"
-                 "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst\n"
+                 "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst|\n"
+                 "                        glide_plan\n"
                  "       uav_timing_probe check_step_at=K   (the adversarial check's step K: to find the costliest)\n");
     return argc == 2 ? 0 : 2;
   }

@@ -49,6 +49,19 @@ inline constexpr std::uint64_t kTelemetryFrameNs = 1'000'000'000ULL;
 
 }  // namespace uavw
 
+#include "glide/glide_planner.hpp"
+
+// The glide plan (issue 11): uavw_glide_prepare() sets up the seed world with
+// its landing sites, the UAV1 glide model and an engine failure on the climb;
+// uavw_glide_plan() (measured) is one glide::plan_glide. glide_workload.cpp.
+extern "C" {
+int uavw_glide_prepare(void);
+void uavw_glide_plan(void);
+}
+namespace uavw {
+[[nodiscard]] const glide::GlidePlan& glide_plan_result() noexcept;
+}  // namespace uavw
+
 extern "C" {
 // Sets up the application workloads and the telemetry frame; 0 when every
 // input is valid and the run reached the plan cycle as scripted.
