@@ -58,7 +58,9 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-TEST(Family, SeedOneOfEveryScenarioAgainstTheReference) {
+// Seeds 1..10 of every scenario: the measure (docs/planner.md), the
+// same runs as `uav-plan sweep --family scenarios/family --seeds 1..10`.
+TEST(Family, SeedsOneToTenOfEveryScenarioAgainstTheReference) {
   namespace fs = std::filesystem;
   const std::string dir = ptest::source_dir() + "/scenarios/family";
   const auto ref = read_reference(dir + "/reference.csv");
@@ -76,27 +78,29 @@ TEST(Family, SeedOneOfEveryScenarioAgainstTheReference) {
   std::size_t found = 0;
   std::vector<double> ratios;
   std::vector<std::string> missed;
-  for (const std::string& file : files) {
-    uavcfg::Scenario s = uavcfg::load_scenario(file);
-    s.config.seed = 1;
-    ASSERT_EQ(p->reset(s.world, s.config), planner::PlanStatus::kNotStarted) << file;
-    const auto& r = p->plan(s.query, s.limits);
-    const std::string name = fs::path(file).filename().string();
-    const Ref& rf = ref.at(name);
-    if (r.status == planner::PlanStatus::kOk) {
-      EXPECT_TRUE(ptest::checked_route(s.world, r, s.limits, s.query)) << name;
-    } else {
-      // A named status, and the route empty.
-      EXPECT_TRUE(r.status == planner::PlanStatus::kNoRoute) << name << ": " << planner::to_string(r.status);
-      EXPECT_TRUE(r.route.empty()) << name;
-    }
-    if (rf.found) {
-      ++ref_found;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    for (const std::string& file : files) {
+      uavcfg::Scenario s = uavcfg::load_scenario(file);
+      s.config.seed = seed;
+      ASSERT_EQ(p->reset(s.world, s.config), planner::PlanStatus::kNotStarted) << file;
+      const auto& r = p->plan(s.query, s.limits);
+      const std::string name = fs::path(file).filename().string();
+      const Ref& rf = ref.at(name);
       if (r.status == planner::PlanStatus::kOk) {
-        ++found;
-        ratios.push_back(r.route.cost_m / rf.cost_m);
+        EXPECT_TRUE(ptest::checked_route(s.world, r, s.limits, s.query)) << name;
       } else {
-        missed.push_back(name);
+        // A named status, and the route empty.
+        EXPECT_TRUE(r.status == planner::PlanStatus::kNoRoute) << name << ": " << planner::to_string(r.status);
+        EXPECT_TRUE(r.route.empty()) << name;
+      }
+      if (rf.found) {
+        ++ref_found;
+        if (r.status == planner::PlanStatus::kOk) {
+          ++found;
+          ratios.push_back(r.route.cost_m / rf.cost_m);
+        } else {
+          missed.push_back(name + "/" + std::to_string(seed));
+        }
       }
     }
   }
@@ -104,7 +108,7 @@ TEST(Family, SeedOneOfEveryScenarioAgainstTheReference) {
   for (const auto& m : missed) {
     list += " " + m;
   }
-  std::printf("family seed 1: %zu/%zu where the reference found a route (missed:%s); cost / reference median %.4f "
+  std::printf("family seeds 1..10: %zu/%zu where the reference found a route (missed:%s); cost / reference median %.4f "
               "p95 %.4f max %.4f\n",
               found, ref_found, list.c_str(), quantile(ratios, 0.5), quantile(ratios, 0.95), quantile(ratios, 1.0));
   EXPECT_GE(static_cast<double>(found), 0.995 * static_cast<double>(ref_found)) << "missed:" << list;

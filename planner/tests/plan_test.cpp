@@ -583,20 +583,25 @@ TEST(Plan, RefinementVariantsKeepEveryLimit) {
   const auto w = seed_world();
   auto p = ptest::make_planner();
   for (std::uint64_t seed : {3ULL, 8ULL}) {
-    PlannerConfig raw = config(seed);
+    // Without improvement rounds: every variant refines the same searched
+    // route (with them, a variant's refinement work changes how many rounds
+    // fit in the budget, so routes are not comparable).
+    PlannerConfig base = config(seed);
+    base.improve_rounds = 0;
+    PlannerConfig raw = base;
     raw.refine = false;
     ASSERT_EQ(p->reset(w, raw), PlanStatus::kNotStarted);
     const auto r0 = p->plan(seed_query(), uav1_limits());
     ASSERT_EQ(r0.status, PlanStatus::kOk);
     EXPECT_TRUE(checked_route(w, r0, uav1_limits(), seed_query()));
     EXPECT_EQ(r0.work.refine_candidates, 0U);
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
+    ASSERT_EQ(p->reset(w, base), PlanStatus::kNotStarted);
     const auto ref = p->plan(seed_query(), uav1_limits());
     ASSERT_EQ(ref.status, PlanStatus::kOk);
     EXPECT_LT(ref.route.cost_m, r0.route.cost_m);
     for (std::uint8_t dirs : {std::uint8_t{0}, std::uint8_t{6}, std::uint8_t{14}, std::uint8_t{26}}) {
       for (std::uint8_t rounds : {std::uint8_t{0}, std::uint8_t{3}}) {
-        PlannerConfig c = config(seed);
+        PlannerConfig c = base;
         c.refine_directions = dirs;
         c.refine_insert_rounds = rounds;
         ASSERT_EQ(p->reset(w, c), PlanStatus::kNotStarted);

@@ -450,7 +450,7 @@ TEST_F(CliRobustness, AFaultWithoutAVisibleReactionDoesNotReadAsAFailure) {
 TEST_F(CliRobustness, WrappedLimitsEpochsAreExplained) {
   const CliResult r = sim(mission_args("cht-overheat.toml"));
   ASSERT_LE(r.status, 1) << r.err;
-  const double epochs = number_after(line_with(r.out, "onboard application:"), "new roadmaps, ");
+  const double epochs = number_after(line_with(r.out, "onboard application:"), "kept the route in force, ");
   ASSERT_GE(epochs, 16.0) << r.out;  // this schedule changes the limits often enough to wrap
   EXPECT_TRUE(contains(r.out, "mod 16")) << r.out;
 }

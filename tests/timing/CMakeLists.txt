@@ -22,7 +22,7 @@ if(TARGET firmware_setup)
 endif()
 
 # ---- callgrind budgets ---------------------------------------------------
-set(UAV_TIMING_WORKLOADS plan_full replan_limits compute_limits encode_frame decode_frame
+set(UAV_TIMING_WORKLOADS plan_full replan_limits plan_family_worst compute_limits encode_frame decode_frame
     firmware_step firmware_step_plan telemetry_frame
     firmware_step_plan_crowded firmware_step_finish_crowded check_step_worst)
 

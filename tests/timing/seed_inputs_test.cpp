@@ -124,6 +124,54 @@ TEST(SeedInputs, SeedScenarioEqualsScenarioFile) {
   EXPECT_EQ(c.work_budget_ops, f.config.work_budget_ops);
 }
 
+// The family's worst case built into the workloads is scenarios/family/f110.toml
+// with planner seed 1 (the sweep sets each run's seed).
+TEST(SeedInputs, FamilyWorstCaseEqualsItsScenarioFile) {
+  const uavcfg::Scenario f = uavcfg::load_scenario(source_dir() + "/scenarios/family/f110.toml");
+  const planner::DefaultWorld& w = uavw::family_worst_world();
+  const planner::Box& bb = w.box();
+  const planner::Box& fb = f.world.box();
+  EXPECT_SAME_BITS(bb.x_min_m, fb.x_min_m);
+  EXPECT_SAME_BITS(bb.x_max_m, fb.x_max_m);
+  EXPECT_SAME_BITS(bb.y_min_m, fb.y_min_m);
+  EXPECT_SAME_BITS(bb.y_max_m, fb.y_max_m);
+  EXPECT_SAME_BITS(bb.z_min_m, fb.z_min_m);
+  EXPECT_SAME_BITS(bb.z_max_m, fb.z_max_m);
+  EXPECT_SAME_BITS(w.clearance_m(), f.world.clearance_m());
+  ASSERT_EQ(w.peaks().size(), f.world.peaks().size());
+  for (std::size_t i = 0; i < w.peaks().size(); ++i) {
+    EXPECT_SAME_BITS(w.peaks()[i].x_m, f.world.peaks()[i].x_m);
+    EXPECT_SAME_BITS(w.peaks()[i].y_m, f.world.peaks()[i].y_m);
+    EXPECT_SAME_BITS(w.peaks()[i].height_m, f.world.peaks()[i].height_m);
+    EXPECT_SAME_BITS(w.peaks()[i].spread_m, f.world.peaks()[i].spread_m);
+  }
+  EXPECT_EQ(w.no_fly().size(), f.world.no_fly().size());
+  const planner::Query& q = uavw::family_worst_query();
+  EXPECT_TRUE(q.start_m == f.query.start_m);
+  EXPECT_TRUE(q.goal_m == f.query.goal_m);
+  EXPECT_EQ(q.has_start_heading, f.query.has_start_heading);
+  EXPECT_SAME_BITS(q.start_heading_rad, f.query.start_heading_rad);
+  const planner::Limits& l = uavw::family_worst_limits();
+  EXPECT_SAME_BITS(l.theta_max_rad, f.limits.theta_max_rad);
+  EXPECT_SAME_BITS(l.beta_max_rad, f.limits.beta_max_rad);
+  EXPECT_SAME_BITS(l.min_segment_m, f.limits.min_segment_m);
+  EXPECT_SAME_BITS(l.range_m, f.limits.range_m);
+  EXPECT_EQ(l.band_count, f.limits.band_count);
+  // The file's planner table with the run's seed is the workload's config.
+  planner::PlannerConfig expect = f.config;
+  expect.seed = 1;
+  const planner::PlannerConfig& c = uavw::family_worst_config();
+  EXPECT_EQ(c.seed, expect.seed);
+  EXPECT_EQ(c.max_labels, expect.max_labels);
+  EXPECT_EQ(c.attempts, expect.attempts);
+  EXPECT_EQ(c.improve_rounds, expect.improve_rounds);
+  EXPECT_EQ(c.improve_budget_ops, expect.improve_budget_ops);
+  EXPECT_EQ(c.work_budget_ops, expect.work_budget_ops);
+  EXPECT_EQ(c.heading_bins, expect.heading_bins);
+  EXPECT_EQ(c.turn_steps, expect.turn_steps);
+  EXPECT_EQ(c.altitude_set, expect.altitude_set);
+}
+
 // The application workloads' configuration is what uav-planner builds from the
 // same two files (firmware::setup::load_app_config): the parts it takes from
 // the files, and the parts it sets itself.

@@ -2,7 +2,7 @@
 // inputs, runs the named workload's prerequisites, then the workload once.
 // callgrind_budget.sh counts only inside the workload's uavw_* entry
 // (--toggle-collect), so set-up and prerequisites cost nothing.
-//   uav_timing_probe plan_full|replan_limits|compute_limits|encode_frame|decode_frame|
+//   uav_timing_probe plan_full|replan_limits|plan_family_worst|compute_limits|encode_frame|decode_frame|
 //                    firmware_step|firmware_step_plan|telemetry_frame
 // Exit 0 when the workload produced a valid result, 1 when not, 2 on usage.
 #include <cstdio>
@@ -19,6 +19,10 @@ bool run(const char* name) {
   if (std::strcmp(name, "plan_full") == 0) {
     uavw_plan_full();
     return uavw::plan_result().status == PlanStatus::kOk;
+  }
+  if (std::strcmp(name, "plan_family_worst") == 0) {
+    uavw_plan_family_worst();
+    return uavw::family_worst_result().status == PlanStatus::kOk;
   }
   if (std::strcmp(name, "replan_limits") == 0) {
     uavw_plan_full();
@@ -118,7 +122,7 @@ bool run(const char* name) {
 int main(int argc, char** argv) {
   if (argc != 2 || std::strcmp(argv[1], "--help") == 0) {
     std::fprintf(argc == 2 ? stdout : stderr,
-                 "usage: uav_timing_probe plan_full|replan_limits|compute_limits|encode_frame|decode_frame|\n"
+                 "usage: uav_timing_probe plan_full|replan_limits|plan_family_worst|compute_limits|encode_frame|decode_frame|\n"
                  "                        firmware_step|firmware_step_plan|telemetry_frame|\n"
                  "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst\n"
                  "       uav_timing_probe check_step_at=K   (the adversarial check's step K: to find the costliest)\n");

@@ -32,9 +32,9 @@ struct PlanPins {
 };
 
 // Seed scenario, seed 1, Table 2 limits (uavw_plan_full).
-constexpr PlanPins kSeedPlan{3, 2, 6124, 1132, 601, 317, 0, 0, 0, 520, 3, 2872, 51, 13456, 6813, 1509, 924, 44, 8, 89928};
+constexpr PlanPins kSeedPlan{2, 1, 4116, 745, 400, 206, 0, 0, 0, 352, 2, 1958, 34, 9137, 4707, 1007, 615, 27, 6, 60471};
 // Replan with the degraded engine's limits (uavw_replan_limits).
-constexpr PlanPins kReplan{4, 3, 3792, 633, 462, 194, 0, 0, 0, 350, 4, 3438, 33, 12069, 6708, 2459, 1529, 88, 8, 81134};
+constexpr PlanPins kReplan{3, 2, 2764, 415, 329, 145, 0, 0, 0, 251, 3, 2480, 22, 9022, 5267, 1708, 1053, 58, 6, 60528};
 // compute_limits at the design point: 17 bands; every point solves v_max
 // (UAV1 cruises at a fraction of v_max), theta_best needs no bisection there.
 constexpr std::uint32_t kLimitsPointEvaluations = 20;
@@ -47,9 +47,9 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // 58 since the wind (AIR_SPEED.WindEast/North): one more offer and one more resolved quantity.
 constexpr std::uint64_t kStepTelemetryWork = 58;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
-constexpr std::uint64_t kAppFirstPlanOps = 92721;
-constexpr std::uint64_t kAppFirstPlanSteps = 10;
-constexpr std::size_t kAppRouteWaypoints = 4;
+constexpr std::uint64_t kAppFirstPlanOps = 69106;
+constexpr std::uint64_t kAppFirstPlanSteps = 7;
+constexpr std::size_t kAppRouteWaypoints = 5;
 
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {

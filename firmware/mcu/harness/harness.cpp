@@ -132,7 +132,8 @@ void put_work(Text& t, const char* label, const planner::WorkCounters& w) noexce
 }
 
 void put_route(Text& t, Checks& c, const char* label, const planner::DefaultPlanner::ResultType& r,
-               const planner::Limits& limits) noexcept {
+               const planner::Limits& limits, const planner::DefaultWorld& world = uavw::seed_world(),
+               const planner::Query& q = uavw::seed_query()) noexcept {
   t.str(label).str(" status=").str(planner::to_string(r.status));
   kv(t, "waypoints", static_cast<std::uint64_t>(r.route.count));
   kv(t, "refined", static_cast<std::uint64_t>(r.refined ? 1U : 0U));
@@ -149,13 +150,12 @@ void put_route(Text& t, Checks& c, const char* label, const planner::DefaultPlan
   // The planner's independent checker (libm geometry, sampled clearance):
   // only its verdict is printed, its libm-based angles may differ in the
   // last bit between glibc and newlib.
-  const planner::Query& q = uavw::seed_query();
   planner::CheckOptions opt;
   opt.check_endpoints = true;
   opt.start_m = q.start_m;
   opt.goal_m = q.goal_m;
   const bool ok =
-      r.status == planner::PlanStatus::kOk && planner::check_route(uavw::seed_world(), r.route, limits, opt, g_check);
+      r.status == planner::PlanStatus::kOk && planner::check_route(world, r.route, limits, opt, g_check);
   t.str(label).str(" check");
   kv(t, "ok", static_cast<std::uint64_t>(ok ? 1U : 0U));
   kv(t, "violations", static_cast<std::uint64_t>(g_check.violations)).nl();
@@ -199,6 +199,14 @@ void section_plan(Text& t, Checks& c) noexcept {
   const planner::DefaultPlanner::ResultType& rr = uavw::replan_result();
   put_route(t, c, "replan:", rr, l2);
   check(t, c, rr.work.attempts >= 1U && rr.work.labels_expanded > 0U, "the replan searched afresh under the new limits");
+
+  // The family's most expensive plan (the worst case budgeted); the seed
+  // scenario's planner is reset onto its world first, inside the measurement.
+  measure(t, "plan_family_worst", [] { uavw_plan_family_worst(); });
+  const planner::DefaultPlanner::ResultType& fw = uavw::family_worst_result();
+  put_route(t, c, "family_worst:", fw, uavw::family_worst_limits(), uavw::family_worst_world(),
+            uavw::family_worst_query());
+  check(t, c, fw.status == planner::PlanStatus::kOk, "the family's worst case plans a route");
 }
 
 }  // namespace

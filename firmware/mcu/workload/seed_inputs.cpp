@@ -112,6 +112,57 @@ const planner::Limits& table2_limits() noexcept {
   return limits;
 }
 
+// The family's most expensive run (scenarios/family/f110.toml, planner seed
+// 1: the largest operation count of `uav-plan sweep --seeds 1..10`,
+// docs/planner.md): a descent-limited mission with a start heading.
+const planner::DefaultWorld& family_worst_world() noexcept {
+  static planner::DefaultWorld world = [] {
+    planner::DefaultWorld w;
+    (void)w.set_box(planner::Box{.x_min_m = 0.0, .x_max_m = 9200.0, .y_min_m = 0.0, .y_max_m = 7700.0,
+                                 .z_min_m = 0.0, .z_max_m = 3900.0});
+    (void)w.set_clearance(100.0);
+    (void)w.add_peak(planner::Peak{.x_m = 2310.0, .y_m = 1630.0, .height_m = 2710.0, .spread_m = 1220.0});
+    (void)w.add_peak(planner::Peak{.x_m = 3840.0, .y_m = 6880.0, .height_m = 2020.0, .spread_m = 1730.0});
+    (void)w.add_peak(planner::Peak{.x_m = 6430.0, .y_m = 5170.0, .height_m = 2320.0, .spread_m = 1190.0});
+    return w;
+  }();
+  return world;
+}
+
+const planner::Query& family_worst_query() noexcept {
+  static const planner::Query query = [] {
+    planner::Query q;
+    q.start_m = planner::Vec3(1578.0, 5554.0, 2140.2);
+    q.goal_m = planner::Vec3(3624.0, 3427.0, 784.4);
+    q.has_start_heading = true;
+    q.start_heading_rad = 242.7 * kDegToRad;
+    return q;
+  }();
+  return query;
+}
+
+const planner::PlannerConfig& family_worst_config() noexcept {
+  static const planner::PlannerConfig config = [] {
+    planner::PlannerConfig c;
+    c.seed = 1;
+    return c;
+  }();
+  return config;
+}
+
+const planner::Limits& family_worst_limits() noexcept {
+  static const planner::Limits limits = [] {
+    planner::Limits l;
+    l.theta_max_rad = 21.02 * kDegToRad;
+    l.beta_max_rad = 31.00 * kDegToRad;
+    l.min_segment_m = 1490.0;
+    l.range_m = 285.0 * 1000.0;
+    l.band_count = 0;
+    return l;
+  }();
+  return limits;
+}
+
 const engine_monitor::Profile& uav1_profile() noexcept { return kUav1; }
 const engine_monitor::FlightCondition& design_condition() noexcept { return kDesign; }
 const hal::native::EngFast& eng_fast_input() noexcept { return kEngFast; }

@@ -42,6 +42,9 @@ void uavw_plan_full(void);
 // Replan after a limits change: after uavw_plan_full, plan again with the
 // limits of a degraded engine (replan_limits()); reuses roadmap and cache.
 void uavw_replan_limits(void);
+// The family's most expensive plan (family_worst_*(): f110, seed 1), from a
+// cold start: the worst case the timing budgets bound.
+void uavw_plan_family_worst(void);
 }
 
 namespace uavw {
@@ -62,6 +65,11 @@ namespace uavw {
 // and R as in Table 2). Valid after uavw_prepare().
 [[nodiscard]] const planner::Limits& replan_limits() noexcept;
 [[nodiscard]] const engine_monitor::FlightLimits& degraded_engine_limits() noexcept;
+// The family's most expensive run (scenarios/family/f110.toml, planner seed 1).
+[[nodiscard]] const planner::DefaultWorld& family_worst_world() noexcept;
+[[nodiscard]] const planner::Query& family_worst_query() noexcept;
+[[nodiscard]] const planner::PlannerConfig& family_worst_config() noexcept;
+[[nodiscard]] const planner::Limits& family_worst_limits() noexcept;
 
 // ---- results -----------------------------------------------------------------
 struct FrameResults {
@@ -78,6 +86,7 @@ struct FrameResults {
 [[nodiscard]] const FrameResults& frames() noexcept;
 // Copies of the planner's results right after each plan.
 [[nodiscard]] const planner::DefaultPlanner::ResultType& plan_result() noexcept;
+[[nodiscard]] const planner::DefaultPlanner::ResultType& family_worst_result() noexcept;
 [[nodiscard]] const planner::DefaultPlanner::ResultType& replan_result() noexcept;
 
 }  // namespace uavw

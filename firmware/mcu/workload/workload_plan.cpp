@@ -15,6 +15,7 @@ planner::DefaultPlanner& the_planner() noexcept {
 
 Result g_plan{};
 Result g_replan{};
+Result g_family_worst{};
 planner::Limits g_replan_limits{};
 engine_monitor::FlightLimits g_degraded{};
 
@@ -24,6 +25,7 @@ namespace uavw {
 
 const Result& plan_result() noexcept { return g_plan; }
 const Result& replan_result() noexcept { return g_replan; }
+const Result& family_worst_result() noexcept { return g_family_worst; }
 const planner::Limits& replan_limits() noexcept { return g_replan_limits; }
 const engine_monitor::FlightLimits& degraded_engine_limits() noexcept { return g_degraded; }
 
@@ -31,7 +33,9 @@ int prepare_plan() noexcept {
   g_plan = Result{};
   g_replan = Result{};
   (void)the_planner();
+  g_family_worst = Result{};
   int rc = seed_world().validate() == planner::WorldStatus::kOk ? 0 : 1;
+  rc |= family_worst_world().validate() == planner::WorldStatus::kOk ? 0 : 1;
 
   // The degraded engine of the replan: the model's power at the design
   // altitude on an ISA + 20 K day, of which the engine delivers 60 %
@@ -65,4 +69,13 @@ extern "C" __attribute__((noinline)) void uavw_plan_full(void) {
 
 extern "C" __attribute__((noinline)) void uavw_replan_limits(void) {
   g_replan = the_planner().plan(uavw::seed_query(), uavw::replan_limits());
+}
+
+extern "C" __attribute__((noinline)) void uavw_plan_family_worst(void) {
+  planner::DefaultPlanner& p = the_planner();
+  if (p.reset(uavw::family_worst_world(), uavw::family_worst_config()) != planner::PlanStatus::kNotStarted) {
+    g_family_worst = p.result();
+    return;
+  }
+  g_family_worst = p.plan(uavw::family_worst_query(), uavw::family_worst_limits());
 }

@@ -125,7 +125,7 @@ struct PlannerConfig {
   // has used less than improve_budget_ops, up to improve_rounds more
   // searches on other seeded lattices; the shortest refined route is kept.
   std::uint8_t improve_rounds = 4;
-  std::uint64_t improve_budget_ops = 80000;
+  std::uint64_t improve_budget_ops = 60000;
   // Added to the world's clearance and no-fly zones for everything the planner
   // certifies, so that an independent checker can certify the route too.
   double clearance_margin_m = 0.1;
