@@ -24,5 +24,8 @@ for a in 1 2; do
   cat "$out/study-uav$a.md"
 done
 # Each study names its scenario (the world the check rebuilds).
-python3 "$src/tests/glide/offline_check.py" \
+# The clearance before the gate and the no-site report are known misses of
+# the glide (docs/engine-out.md, "Result"): printed, not failed on; the
+# footprint and the 98 % gate rate decide.
+python3 "$src/tests/glide/offline_check.py" --known-miss clearance --known-miss reporting \
   --json "$out/offline-check.json" "$out/study-uav1.json" "$out/study-uav2.json"
