@@ -7,12 +7,15 @@
 //                     against uav-planner running as its own process;
 //   --replay LOG      a recorded candump -L log into a fresh onboard
 //                     application: the routes it sends vs the recorded ones;
-//   --flyability      the flyability study (docs/flyability.md).
+//   --flyability      the flyability study (docs/campaign.md, section 7);
+//   --campaign        the Monte Carlo campaign of simulated missions under
+//                     three policies (docs/campaign.md).
 // Exit status: 0 the mission completed (goal reached, clearance kept) / the
 // replay reproduced the routes / the study ran; 1 it ran but failed;
 // 2 bad usage or input (files, interface).
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -22,6 +25,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "firmware_linux/setup.hpp"
 #include "render/flight_picture.hpp"
@@ -43,6 +47,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: uav-sim (--lockstep | --can IFACE | --replay LOG | --flyability) --scenario FILE --profile FILE [options]\n"
+    "       uav-sim --campaign [--missions N] [--seed S] [--jobs J] [--profile FILE[,FILE...]] [options]\n"
     "\n"
     "The simulator on the other end of the planner's CAN bus: engine ECU, air data and\n"
     "autopilot over truth models (atmosphere, piston engine, aircraft), with fault\n"
@@ -57,7 +62,11 @@ constexpr const char* kUsage =
     "                       and compare the routes it sends with the routes in the log\n"
     "  --flyability         the flyability study: engine-model vs generic limits at 500 m and\n"
     "                       3000 m start altitude, ISA and ISA+20, plus an addendum with a start\n"
-    "                       heading 80 deg off the goal (docs/flyability.md)\n"
+    "                       heading 80 deg off the goal (docs/campaign.md, section 7)\n"
+    "  --campaign           the Monte Carlo campaign: N missions from the scenario family, both\n"
+    "                       aircraft, random days, start altitudes and faults, each flown under\n"
+    "                       three policies (engine-aware, design-point, generic); outcome counts\n"
+    "                       with 95 % intervals (docs/campaign.md)\n"
     "\n"
     "options:\n"
     "  --scenario FILE      world, start, goal, planner settings (scenarios/*.toml)\n"
@@ -88,18 +97,109 @@ constexpr const char* kUsage =
     "  --replay-start-tolerance-m M  --replay: the same for each route's first waypoint (where\n"
     "                       the aircraft was when the plan began; default: --replay-tolerance-m)\n"
     "  --sched-fifo PRIO    --can: run under SCHED_FIFO with priority 1..99 (needs CAP_SYS_NICE)\n"
-    "  --quiet              no text summary\n"
+    "  --quiet              no text summary (--campaign: no progress either)\n"
+    "\n"
+    "campaign options:\n"
+    "  --missions N         number of missions (default 1000)\n"
+    "  --seed S             campaign seed (default 1): mission i is a function of (S, i) alone\n"
+    "  --jobs J             worker processes, 1..64 (default 1); the results do not depend on it\n"
+    "  --profile FILE[,FILE...]  the aircraft (default profiles/uav1.toml,profiles/uav2.toml)\n"
+    "  --duration-s S       time limit of every flight (default 900)\n"
+    "  --mission K          fly only mission K (of --missions) and print it (with --svg/--png: its\n"
+    "                       picture, with --json: its row)\n"
+    "  --engine-failure-share P  share of missions with an engine failure, 0..1 (default 0: engine\n"
+    "                       out is not in this build, see docs/campaign.md)\n"
+    "  --json FILE|-        counts per policy with their intervals, and one row per mission\n"
+    "  --markdown FILE      the result section of docs/campaign.md\n"
+    "  --svg FILE, --png FILE  outcome rates per policy and example flights where they differ\n"
     "  --help               this text\n"
     "\n"
     "exit status: 0 mission completed (goal reached, clearance kept) / replay reproduced the\n"
-    "routes / study ran; 1 it ran but failed; 2 bad usage or input\n";
+    "routes / study ran / campaign ran and the engine-aware policy kept the clearance wherever it\n"
+    "flew a route; 1 it ran but failed; 2 bad usage or input\n";
+
+// --campaign's options (the campaign takes no scenario: it draws its own).
+void parse_campaign(const uavcli::Args& a, Options& o) {
+  for (const char* c : {"scenario", "faults", "log", "app-log", "replay-tolerance-m", "replay-start-tolerance-m",
+                        "sched-fifo", "time-scale", "rate-hz", "after-goal-s"}) {
+    if (a.value(c)) {
+      throw uavcli::UsageError(std::string("--campaign takes no --") + c);
+    }
+  }
+  const std::string profiles = a.value("profile").value_or("profiles/uav1.toml,profiles/uav2.toml");
+  std::size_t pos = 0;
+  while (pos <= profiles.size()) {
+    const std::size_t end = std::min(profiles.find(',', pos), profiles.size());
+    const std::string p = profiles.substr(pos, end - pos);
+    if (p.empty()) {
+      throw uavcli::UsageError("--profile: an empty file name in '" + profiles + "'");
+    }
+    o.profiles.push_back(p);
+    pos = end + 1;
+  }
+  if (auto n = a.integer("missions")) {
+    if (*n < 1 || *n > 1'000'000) {
+      throw uavcli::UsageError("--missions must be 1..1000000");
+    }
+    o.missions = static_cast<std::size_t>(*n);
+  }
+  if (auto j = a.integer("jobs")) {
+    if (*j < 1 || *j > 64) {
+      throw uavcli::UsageError("--jobs must be 1..64");
+    }
+    o.jobs = static_cast<std::size_t>(*j);
+  }
+  if (auto k = a.integer("mission")) {
+    if (*k < 0 || static_cast<std::size_t>(*k) >= o.missions) {
+      throw uavcli::UsageError("--mission must be 0..missions-1");
+    }
+    o.only_mission = static_cast<std::size_t>(*k);
+  }
+  if (auto s = a.integer("seed")) {
+    if (*s < 0) {
+      throw uavcli::UsageError("--seed must be >= 0");
+    }
+    o.seed = static_cast<std::uint64_t>(*s);
+  }
+  if (auto d = a.number("duration-s")) {
+    if (!(*d >= 60.0 && *d <= 1e5)) {
+      throw uavcli::UsageError("--duration-s must be 60..100000 for --campaign");
+    }
+    o.campaign_duration_s = *d;
+  }
+  if (auto p = a.number("engine-failure-share")) {
+    if (!(*p >= 0.0 && *p <= 1.0)) {
+      throw uavcli::UsageError("--engine-failure-share must be 0..1");
+    }
+    o.engine_failure_share = *p;
+  }
+  for (const auto& [name, out] : {std::pair<const char*, std::optional<std::string>*>{"json", &o.json},
+                                  {"markdown", &o.markdown}, {"svg", &o.svg}, {"png", &o.png}}) {
+    if (auto v = a.value(name)) {
+      if (v->empty()) {
+        throw uavcli::UsageError(std::string("--") + name + " needs a file name");
+      }
+      *out = *v;
+    }
+  }
+  if (o.svg && (o.svg->size() < 4 || o.svg->compare(o.svg->size() - 4, 4, ".svg") != 0)) {
+    throw uavcli::UsageError("--svg must name a .svg file, found '" + *o.svg + "'");
+  }
+  if (o.png && (o.png->size() < 4 || o.png->compare(o.png->size() - 4, 4, ".png") != 0)) {
+    throw uavcli::UsageError("--png must name a .png file, found '" + *o.png + "'");
+  }
+  if ((o.svg && *o.svg == "-") || (o.png && *o.png == "-")) {
+    throw uavcli::UsageError("--svg and --png need file names");
+  }
+  o.quiet = a.flag("quiet");
+}
 
 Options parse(int argc, char** argv) {
   uavcli::Args a(argc - 1, argv + 1,
                  {"can", "replay", "scenario", "profile", "faults", "log", "app-log", "duration-s", "after-goal-s", "json", "svg",
                   "png", "markdown", "seed", "rate-hz", "time-scale", "replay-tolerance-m",
-                  "replay-start-tolerance-m", "sched-fifo"},
-                 {"lockstep", "flyability", "quiet"});
+                  "replay-start-tolerance-m", "sched-fifo", "missions", "jobs", "mission", "engine-failure-share"},
+                 {"lockstep", "flyability", "campaign", "quiet"});
   Options o;
   if (a.help_requested()) {
     o.help = true;
@@ -131,8 +231,21 @@ Options parse(int argc, char** argv) {
     o.mode = Mode::kFlyability;
     ++modes;
   }
+  if (a.flag("campaign")) {
+    o.mode = Mode::kCampaign;
+    ++modes;
+  }
   if (modes != 1) {
-    throw uavcli::UsageError("give exactly one of --lockstep, --can IFACE, --replay LOG, --flyability");
+    throw uavcli::UsageError("give exactly one of --lockstep, --can IFACE, --replay LOG, --flyability, --campaign");
+  }
+  if (o.mode == Mode::kCampaign) {
+    parse_campaign(a, o);
+    return o;
+  }
+  for (const char* c : {"missions", "jobs", "mission", "engine-failure-share"}) {
+    if (a.value(c)) {
+      throw uavcli::UsageError(std::string("--") + c + " is for --campaign");
+    }
   }
   const auto need = [&a](const char* name) {
     auto v = a.value(name);
@@ -470,10 +583,19 @@ int write_outputs(const Options& o, const sim_runner::MissionReport& r, const si
 int main(int argc, char** argv) {
   using uav_sim::Mode;
   try {
-    const uav_sim::Options o = uav_sim::parse(argc, argv);
+    uav_sim::Options o = uav_sim::parse(argc, argv);
     if (o.help) {
       std::cout << uav_sim::kUsage;
       return 0;
+    }
+    if (o.mode == Mode::kCampaign) {
+      for (int i = 0; i < argc; ++i) {
+        if (i > 0) {
+          o.command_line += ' ';
+        }
+        o.command_line += argv[i];
+      }
+      return uav_sim::run_campaign_mode(o);
     }
     if (o.mode == Mode::kReplay) {
       return uav_sim::run_replay(o);

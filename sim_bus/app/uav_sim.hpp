@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
@@ -10,7 +11,7 @@
 
 namespace uav_sim {
 
-enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability };
+enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability, kCampaign };
 
 struct Options {
   bool help = false;
@@ -35,11 +36,25 @@ struct Options {
   double replay_start_tolerance_m = -1.0;  // < 0: = replay_tolerance_m
   std::optional<int> fifo_prio;  // --can: SCHED_FIFO priority
   bool quiet = false;
+  // --campaign
+  std::vector<std::string> profiles;  // the aircraft (--profile A,B)
+  std::size_t missions = 1000;
+  std::size_t jobs = 1;
+  std::optional<std::size_t> only_mission;  // --mission K: fly only mission K
+  double campaign_duration_s = 900.0;
+  double engine_failure_share = 0.0;
+  std::string command_line;  // as typed, for the report
 };
 
 // --can IFACE: the simulator on a real SocketCAN interface (uav-planner runs
 // as its own process). Returns the exit status; writes the outputs.
 int run_can(const Options& o, const sim_runner::Mission& mission);
+
+// --campaign: the Monte Carlo campaign (docs/campaign.md). Returns the exit
+// status: 0 the campaign ran and the engine-aware policy had no clearance
+// violation or ground contact in a mission where it flew a route; 1 it had;
+// 2 bad input or an output that could not be written.
+int run_campaign_mode(const Options& o);
 
 // Writes --json / --svg / --png and the text summary. Returns 0 when
 // written, 2 when a file could not be written (message printed).

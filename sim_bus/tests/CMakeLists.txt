@@ -17,9 +17,15 @@ if(TARGET sim_runner)
   uav_add_gtest(NAME sim_lockstep_test SOURCES test_lockstep.cpp LIBS sim_runner LABELS sim)
   uav_add_gtest(NAME sim_lockstep_faults_test SOURCES test_lockstep_faults.cpp LIBS sim_runner LABELS sim)
   uav_add_gtest(NAME sim_flyability_test SOURCES test_flyability.cpp LIBS sim_runner LABELS sim)
+  # The Monte Carlo campaign in process: intervals, missions, the safe-start
+  # check, outcomes against the truth, worker processes (docs/campaign.md).
+  uav_add_gtest(NAME sim_campaign_test SOURCES test_campaign.cpp LIBS sim_runner LABELS sim)
 endif()
 if(TARGET uav-sim)
   # The uav-sim command line (runs the program; label unit as firmware_cli_test).
   uav_add_gtest(NAME sim_cli_test SOURCES test_uav_sim_cli.cpp LABELS unit)
   add_dependencies(sim_cli_test uav-sim)
+  # The campaign's 50-mission smoke test through the program.
+  uav_add_gtest(NAME sim_campaign_smoke_test SOURCES test_campaign_cli.cpp LABELS sim TIMEOUT 120)
+  add_dependencies(sim_campaign_smoke_test uav-sim)
 endif()

@@ -193,7 +193,8 @@ FixedRouteFlight fly_fixed_route(const sim_bus::SimConfig& cfg, std::span<const 
   d.limits_epoch = 0;
   d.route_length_m = route_length_m;
   auto frames = std::make_unique<hn::RouteFrames>();
-  if (hn::encode_route(codec, d, route, *frames) != hn::RouteEncodeStatus::kOk) {
+  frames->count = 0;
+  if (!route.empty() && hn::encode_route(codec, d, route, *frames) != hn::RouteEncodeStatus::kOk) {
     throw std::invalid_argument("fixed route: the route does not encode (empty, too long or out of range)");
   }
   hal::ManualClock clock{0};
@@ -205,6 +206,9 @@ FixedRouteFlight fly_fixed_route(const sim_bus::SimConfig& cfg, std::span<const 
   sim_bus::SimConfig c = cfg;
   c.publish.id_base = options.id_base;
   sim_bus::Simulation sim(c, sim_port);
+  if (options.faults != nullptr) {
+    sim.set_fault_schedule(*options.faults, &planner_port);
+  }
 
   FixedRouteFlight out;
   const std::uint64_t end_ns = to_ns(options.duration_s);
@@ -235,6 +239,9 @@ FixedRouteFlight fly_fixed_route(const sim_bus::SimConfig& cfg, std::span<const 
     }
     if (options.recorder != nullptr) {
       options.recorder->observe(sim);
+    }
+    if (options.observer != nullptr) {
+      options.observer->observe(sim);
     }
     const sim_bus::Summary& s = sim.summary();
     if (s.goal_reached && goal_stop == UINT64_MAX) {

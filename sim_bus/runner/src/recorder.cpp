@@ -150,6 +150,8 @@ void FlightRecorder::take(const sim_bus::Simulation& sim) {
   s.cross_track_m = sim.follower().has_route() ? sim.follower().errors().cross_track_m : kNaN;
   s.vertical_m = sim.follower().has_route() ? sim.follower().errors().vertical_m : kNaN;
   s.bank_limit_deg = sim.performance().bank_limit_rad * kRadToDeg;
+  s.climb_limit_deg = sim.performance().gamma_climb_limit_rad * kRadToDeg;
+  s.gamma_deg = sim.aircraft().gamma_rad * kRadToDeg;
   s.power_available_w = power;
   track_.push_back(s);
 

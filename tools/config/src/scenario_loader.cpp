@@ -137,7 +137,7 @@ std::string resolve_profile(const std::string& scenario_file, const std::string&
   return resolve_relative(scenario_file, rel);
 }
 
-void read_limits(TableReader& l, Scenario& s, const std::string& file) {
+void read_limits(TableReader& l, Scenario& s, const std::string& file, const ProfileLoader& load_profile_file) {
   if (l.has("profile")) {
     const std::string rel = l.string("profile");
     for (const char* k : {"max_climb_deg", "max_turn_deg", "min_segment_m", "range_m"}) {
@@ -147,7 +147,7 @@ void read_limits(TableReader& l, Scenario& s, const std::string& file) {
     }
     l.finish();
     s.profile_path = resolve_profile(file, rel);
-    const engine_monitor::Profile profile = load_profile(s.profile_path);
+    const engine_monitor::Profile profile = load_profile_file(s.profile_path);
     engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
     c.altitude_m = s.query.start_m.z();
     c.isa_offset_k = s.isa_offset_k.value_or(0.0);
@@ -210,7 +210,12 @@ void read_planner(TableReader& p, Scenario& s) {
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
-  Document doc(path);
+  const Document doc(path);
+  return parse_scenario(doc, [](const std::string& p) { return load_profile(p); });
+}
+
+Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file) {
+  const std::string& path = doc.path();
   TableReader root = doc.root();
   Scenario s;
   s.path = path;
@@ -219,7 +224,7 @@ Scenario load_scenario(const std::string& path) {
   TableReader mission = root.table("mission");
   read_mission(mission, s);
   TableReader limits = root.table("limits");
-  read_limits(limits, s, path);
+  read_limits(limits, s, path, load_profile_file);
   TableReader pl = root.table("planner");
   read_planner(pl, s);
   root.finish();

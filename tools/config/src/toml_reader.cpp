@@ -247,6 +247,24 @@ Document::Document(const std::string& path) : path_(path) {
   }
 }
 
+Document Document::from_text(const std::string& name, std::string_view text) {
+  Document d;
+  d.path_ = name;
+  d.parse(text);
+  return d;
+}
+
+void Document::parse(std::string_view text) {
+  try {
+    table_ = std::make_unique<toml::table>(toml::parse(text, path_));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path_ << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
+       << e.description();
+    throw ConfigError(os.str());
+  }
+}
+
 Document::~Document() = default;
 Document::Document(Document&&) noexcept = default;
 Document& Document::operator=(Document&&) noexcept = default;

@@ -53,6 +53,10 @@ struct FixedRouteOptions {
   double after_goal_s = 2.0;
   std::uint16_t id_base = hal::native::kDefaultIdBase;
   FlightRecorder* recorder = nullptr;  // optional: samples the flight
+  // Optional: faults injected as in lockstep (the schedule's truth options
+  // must already be applied to the SimConfig, as make_mission does).
+  const sim_bus::FaultSchedule* faults = nullptr;
+  SimObserver* observer = nullptr;  // optional: called after every simulator step
 };
 
 struct FixedRouteFlight {
@@ -63,8 +67,9 @@ struct FixedRouteFlight {
 // Plays the planner for one route: answers the autopilot's PLN_ROUTE_REQ
 // with the route's frames, publishes nothing else (the autopilot flies its
 // cruise policy speed). Runs until the goal (+ after_goal_s), a terrain
-// impact or the time limit. Throws std::invalid_argument when the route does
-// not encode (empty, out of range).
+// impact or the time limit. An empty route leaves the requests unanswered:
+// the autopilot flies its no-route hold. Throws std::invalid_argument when
+// the route does not encode (one point, too many, out of range).
 [[nodiscard]] FixedRouteFlight fly_fixed_route(const sim_bus::SimConfig& sim,
                                                std::span<const hal::native::RouteWaypoint> route,
                                                double route_length_m, const FixedRouteOptions& options = {});

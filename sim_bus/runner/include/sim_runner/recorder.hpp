@@ -88,6 +88,19 @@ class TapPort final : public hal::CanPort {
   std::size_t n_taps_ = 0;
 };
 
+// Something that looks at the simulation after every Simulation::step()
+// (outcome monitors of the campaign). Host code.
+class SimObserver {
+ public:
+  virtual void observe(const sim_bus::Simulation& sim) noexcept = 0;
+
+ protected:
+  SimObserver() = default;
+  SimObserver(const SimObserver&) = default;
+  SimObserver& operator=(const SimObserver&) = default;
+  ~SimObserver() = default;
+};
+
 struct TrackSample {
   double t_s = 0.0;  // mission time
   double e_m = 0.0;
@@ -98,6 +111,8 @@ struct TrackSample {
   double cross_track_m = 0.0;   // NaN while no route is active
   double vertical_m = 0.0;      // z - z_ref; NaN while no route is active
   double bank_limit_deg = 0.0;  // what the engine allows now (truth)
+  double climb_limit_deg = 0.0;  // the steepest climb the truth allows now (at this speed and bank)
+  double gamma_deg = 0.0;        // flight-path angle
   double power_available_w = 0.0;  // full-throttle power now (truth = ENG_AUX)
 };
 

@@ -26,11 +26,13 @@
 // Unknown keys, missing keys and impossible values (empty box, start outside
 // the box, negative clearance, out-of-range angles, ...) are ConfigErrors that
 // name the file and the dotted key.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine_monitor/flight_limits.hpp"
+#include "engine_monitor/profile.hpp"
 #include "export/geodetic.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/toml_reader.hpp"
@@ -55,5 +57,11 @@ struct Scenario {
 
 // Reads and validates a scenario file. Throws ConfigError.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
+
+// The same from a parsed document (e.g. Document::from_text of a generated
+// scenario); a [limits] profile is read through `load_profile_file` (given the
+// resolved path), so callers can supply the profile from memory.
+using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
+[[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
 
 }  // namespace uavcfg

@@ -74,6 +74,8 @@ class TableReader {
 class Document {
  public:
   explicit Document(const std::string& path);
+  // Parses `text` as if it were the file `name` (generated scenarios, tests).
+  [[nodiscard]] static Document from_text(const std::string& name, std::string_view text);
   ~Document();
   Document(Document&&) noexcept;
   Document& operator=(Document&&) noexcept;
@@ -81,6 +83,8 @@ class Document {
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:
+  Document() = default;
+  void parse(std::string_view text);
   std::string path_;
   std::unique_ptr<toml::table> table_;
 };

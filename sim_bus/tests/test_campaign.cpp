@@ -1,0 +1,244 @@
+// The Monte Carlo campaign (docs/campaign.md), in process:
+//  - the Wilson interval against its defining score equation and a published
+//    value (n = 1000, no events: upper bound 0.38 %);
+//  - the design-point limits against the seed's Table 2 (UAV1 at 1000 m ISA:
+//    theta_max 26.87 deg, beta_max 47.34 deg, as the profile was fitted);
+//  - missions: a function of (seed, index); every drawn value inside its
+//    documented range, the start above the terrain by the documented margin
+//    (terrain from our own Gaussian sum), the fault shares near their
+//    settings;
+//  - the safe-start check against geometry: facing a wall it fails, turned
+//    away it passes;
+//  - the outcomes against the simulator's truth as recorded along the track
+//    (clearance from our own terrain evaluation, contact, goal);
+//  - worker processes: the same results for --jobs 1 and 3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "sim_runner/campaign.hpp"
+#include "sim_runner/campaign_report.hpp"
+#include "uavcfg/profile_loader.hpp"
+#include "uavcfg/toml_reader.hpp"
+
+namespace {
+
+using sim_runner::Policy;
+
+constexpr double kZ95 = 1.959963984540054;
+
+sim_runner::CampaignSetup setup(std::uint64_t seed, std::size_t missions) {
+  sim_runner::CampaignSetup s;
+  s.options.seed = seed;
+  s.options.missions = missions;
+  s.aircraft.push_back({"uav1", uavcfg::load_profile("profiles/uav1.toml")});
+  s.aircraft.push_back({"uav2", uavcfg::load_profile("profiles/uav2.toml")});
+  return s;
+}
+
+double terrain(const uavcfg::Scenario& s, double x, double y) {
+  double z = 0.0;
+  for (const auto& p : s.world.peaks()) {
+    z += p.height_m * std::exp(-((x - p.x_m) * (x - p.x_m) + (y - p.y_m) * (y - p.y_m)) / (p.spread_m * p.spread_m));
+  }
+  return z;
+}
+
+}  // namespace
+
+TEST(Campaign, WilsonIntervalSolvesTheScoreEquation) {
+  for (const auto& [k, n] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {1, 10}, {5, 10}, {9, 10}, {3, 1000}, {47, 1000}, {980, 1000}, {500, 1000}}) {
+    const sim_runner::Interval w = sim_runner::wilson_interval(k, n);
+    const double p = static_cast<double>(k) / static_cast<double>(n);
+    const double nn = static_cast<double>(n);
+    ASSERT_LT(w.lo, p);
+    ASSERT_GT(w.hi, p);
+    // Both ends are the p0 at which the score statistic equals z.
+    EXPECT_NEAR(std::fabs(p - w.lo) / std::sqrt(w.lo * (1.0 - w.lo) / nn), kZ95, 1e-9) << k << "/" << n;
+    EXPECT_NEAR(std::fabs(p - w.hi) / std::sqrt(w.hi * (1.0 - w.hi) / nn), kZ95, 1e-9) << k << "/" << n;
+  }
+  // No events in 1000: [0, z^2 / (n + z^2)] = [0, 0.003827].
+  const sim_runner::Interval zero = sim_runner::wilson_interval(0, 1000);
+  EXPECT_EQ(zero.lo, 0.0);
+  EXPECT_NEAR(zero.hi, 0.003827, 5e-6);
+  const sim_runner::Interval all = sim_runner::wilson_interval(50, 50);
+  EXPECT_EQ(all.hi, 1.0);
+  EXPECT_NEAR(all.lo, 50.0 / (50.0 + kZ95 * kZ95), 1e-12);
+  const sim_runner::Interval none = sim_runner::wilson_interval(0, 0);
+  EXPECT_EQ(none.lo, 0.0);
+  EXPECT_EQ(none.hi, 1.0);
+}
+
+TEST(Campaign, DesignPointLimitsAreTheSeedsTable2) {
+  const auto p = uavcfg::load_profile("profiles/uav1.toml");
+  const planner::Limits d = sim_runner::design_point_limits(p);
+  EXPECT_NEAR(d.theta_max_rad * 180.0 / std::numbers::pi, 26.87, 0.01);
+  EXPECT_NEAR(d.beta_max_rad * 180.0 / std::numbers::pi, 47.34, 0.01);
+  EXPECT_EQ(d.band_count, 0U);  // one value for the whole flight
+  EXPECT_DOUBLE_EQ(d.min_segment_m, 1200.0);
+  const planner::Limits g = sim_runner::generic_limits(p, sim_runner::CampaignOptions{});
+  EXPECT_DOUBLE_EQ(g.theta_max_rad, std::numbers::pi / 4.0);
+  EXPECT_DOUBLE_EQ(g.beta_max_rad, std::numbers::pi / 2.0);
+  EXPECT_DOUBLE_EQ(g.min_segment_m, d.min_segment_m);
+}
+
+TEST(Campaign, MissionsAreAFunctionOfSeedAndIndexAndStayInTheirRanges) {
+  const sim_runner::CampaignSetup s = setup(7, 120);
+  std::size_t power = 0;
+  std::size_t cht = 0;
+  std::size_t drop = 0;
+  std::size_t bias = 0;
+  std::size_t uav2 = 0;
+  for (std::size_t i = 0; i < s.options.missions; ++i) {
+    const sim_runner::DrawnMission d = sim_runner::draw_mission(s, i);
+    const sim_runner::CampaignMission& m = d.mission;
+    const sim_runner::DrawnMission again = sim_runner::draw_mission(s, i);
+    ASSERT_EQ(m.seed, again.mission.seed);
+    ASSERT_EQ(m.start_m, again.mission.start_m);
+    ASSERT_EQ(m.faults.power_loss_fraction, again.mission.faults.power_loss_fraction);
+    ASSERT_EQ(d.scenario_text, again.scenario_text);
+    EXPECT_EQ(m.index, i);
+    EXPECT_GE(m.isa_offset_k, -10.0);
+    EXPECT_LE(m.isa_offset_k, 30.0);
+    EXPECT_GE(m.start_m[2], 300.0);
+    EXPECT_LE(m.start_m[2], 3000.0);
+    EXPECT_GE(m.start_m[2], terrain(d.scenario, m.start_m[0], m.start_m[1]) + 100.0 + 150.0 - 1e-6) << i;
+    EXPECT_LE(m.start_m[2], m.box_top_m - 150.0 + 1e-6);
+    EXPECT_NEAR(d.scenario.query.start_m.z(), m.start_m[2], 1e-9);
+    EXPECT_EQ(d.scenario.isa_offset_k.value_or(-99.0), m.isa_offset_k);
+    const sim_runner::MissionFaults& f = m.faults;
+    if (f.power_loss) {
+      ++power;
+      EXPECT_GE(f.power_loss_fraction, 0.10);
+      EXPECT_LE(f.power_loss_fraction, 0.60);
+      EXPECT_GE(f.power_loss_at_s, 10.0);
+    }
+    cht += f.cht_overheat ? 1U : 0U;
+    bias += f.sensor_bias ? 1U : 0U;
+    drop += f.dropouts > 0 ? 1U : 0U;
+    EXPECT_LE(f.dropouts, sim_runner::kMaxDropouts);
+    for (std::size_t k = 0; k < f.dropouts; ++k) {
+      EXPECT_GE(f.dropout[k].duration_s, 0.5);
+      EXPECT_LE(f.dropout[k].duration_s, 20.0);
+    }
+    if (f.sensor_bias) {
+      EXPECT_LE(std::fabs(f.pressure_bias_pa), 300.0);
+      EXPECT_LE(std::fabs(f.oat_bias_k), 3.0);
+      EXPECT_LE(std::fabs(f.tas_bias_mps), 2.0);
+    }
+    EXPECT_FALSE(f.engine_failure);  // share 0 by default
+    uav2 += m.aircraft == 1 ? 1U : 0U;
+    // The schedule carries what was drawn.
+    const sim_bus::FaultSchedule fs = sim_runner::make_fault_schedule(m);
+    EXPECT_EQ(fs.faults.size(),
+              (f.power_loss ? 1U : 0U) + (f.cht_overheat ? 1U : 0U) + std::size_t{f.dropouts});
+    EXPECT_EQ(fs.truth.air_data.has_value(), f.sensor_bias);
+  }
+  // Shares near their settings: within 4.5 binomial standard deviations.
+  const auto near = [&s](std::size_t k, double share) {
+    const double n = static_cast<double>(s.options.missions);
+    return std::fabs(static_cast<double>(k) - n * share) <= 4.5 * std::sqrt(n * share * (1.0 - share));
+  };
+  EXPECT_TRUE(near(power, s.options.power_loss_share)) << power;
+  EXPECT_TRUE(near(cht, s.options.cht_overheat_share)) << cht;
+  EXPECT_TRUE(near(drop, s.options.dropout_share)) << drop;
+  EXPECT_TRUE(near(bias, s.options.sensor_bias_share)) << bias;
+  EXPECT_TRUE(near(uav2, 0.5)) << uav2;
+  // Another campaign seed gives other missions.
+  EXPECT_NE(sim_runner::draw_mission(setup(8, 1), 0).mission.start_m,
+            sim_runner::draw_mission(s, 0).mission.start_m);
+}
+
+TEST(Campaign, SafeStartCheckFailsFacingAWallAndPassesTurnedAway) {
+  const std::string toml =
+      "[world]\nx_m = [0.0, 10000.0]\ny_m = [0.0, 10000.0]\nz_m = [0.0, 4000.0]\nclearance_m = 100.0\n"
+      "[[world.peak]]\nx_m = 5000.0\ny_m = 3700.0\nheight_m = 3000.0\nspread_m = 800.0\n"
+      "[mission]\nstart_m = [5000.0, 2600.0, 1200.0]\ngoal_m = [8000.0, 8000.0, 1500.0]\n"
+      "[limits]\nmax_climb_deg = 20.0\nmax_turn_deg = 40.0\nmin_segment_m = 1000.0\nrange_m = 285000.0\n"
+      "[planner]\nseed = 1\n";
+  const uavcfg::Scenario sc = uavcfg::parse_scenario(uavcfg::Document::from_text("wall", toml), nullptr);
+  const auto p = uavcfg::load_profile("profiles/uav1.toml");
+  // Geometry: straight ahead (north) the terrain passes the start altitude
+  // within the 10 s (~0.5 km) the autopilot flies wings level before its
+  // hold; behind (south) it only falls, 650 m or more below the start.
+  double ahead = 0.0;
+  double behind = 0.0;
+  for (double d = 0.0; d <= 500.0; d += 10.0) {
+    ahead = std::max(ahead, terrain(sc, 5000.0, 2600.0 + d));
+  }
+  for (double d = 0.0; d <= 3000.0; d += 10.0) {
+    for (double side = -1300.0; side <= 1300.0; side += 100.0) {
+      behind = std::max(behind, terrain(sc, 5000.0 + side, 2600.0 - d));
+    }
+  }
+  ASSERT_GT(ahead, 1200.0);
+  ASSERT_LT(behind, 1200.0 - 100.0 - 600.0);
+  EXPECT_FALSE(sim_runner::safe_airborne_start(p, sc, 90.0));   // north, into the peak
+  EXPECT_TRUE(sim_runner::safe_airborne_start(p, sc, -90.0));  // south, away from it
+}
+
+TEST(Campaign, OutcomesAgreeWithTheTruthAlongTheTrack) {
+  const sim_runner::CampaignSetup s = setup(1, 3);
+  bool saw_contact = false;
+  bool saw_goal = false;
+  for (std::size_t i = 0; i < s.options.missions; ++i) {
+    sim_runner::MissionTraces tr;
+    const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, i, &tr);
+    const sim_runner::DrawnMission d = sim_runner::draw_mission(s, i);
+    for (std::size_t k = 0; k < sim_runner::kPolicyCount; ++k) {
+      const sim_runner::PolicyOutcome& o = r.outcome[k];
+      const auto& track = tr.policy[k].track;
+      ASSERT_GE(track.size(), 2U);
+      double low = 1e9;
+      double closest = 1e9;
+      for (const sim_runner::TrackSample& t : track) {
+        low = std::min(low, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
+        closest = std::min(closest, std::hypot(t.e_m - r.mission.goal_m[0], t.n_m - r.mission.goal_m[1]));
+      }
+      // The outcome's minimum is taken at every physics step, the track every
+      // second: never above the sampled minimum, and not far below it.
+      EXPECT_LE(o.min_clearance_m, low + 1e-6) << "mission " << i << " policy " << k;
+      EXPECT_GE(o.min_clearance_m, low - 60.0) << "mission " << i << " policy " << k;
+      const double last = track.back().u_m - terrain(d.scenario, track.back().e_m, track.back().n_m);
+      EXPECT_EQ(o.ground_contact, last < 0.0) << "mission " << i << " policy " << k;
+      EXPECT_EQ(o.clearance_violation, o.time_below_clearance_s > 0.0);
+      if (o.ground_contact) {
+        EXPECT_TRUE(o.clearance_violation);
+        EXPECT_FALSE(o.goal_reached);
+        saw_contact = true;
+      }
+      if (o.goal_reached) {
+        EXPECT_LE(closest, 150.0);
+        saw_goal = true;
+      } else if (!o.ground_contact) {
+        EXPECT_GT(closest, 50.0);
+      }
+      EXPECT_EQ(o.route, !tr.policy[k].routes.empty());
+      EXPECT_FALSE(o.landed_at_site);  // no engine out in this build
+    }
+  }
+  // The three missions of seed 1 hold both kinds (mission 0: all three
+  // policies hit the rising terrain on the first climb).
+  EXPECT_TRUE(saw_contact);
+  EXPECT_TRUE(saw_goal);
+}
+
+TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkerProcesses) {
+  const sim_runner::CampaignSetup s = setup(5, 6);
+  const auto one = sim_runner::run_campaign(s, 1);
+  const auto three = sim_runner::run_campaign(s, 3);
+  ASSERT_EQ(one.size(), 6U);
+  ASSERT_EQ(three.size(), 6U);
+  std::ostringstream a;
+  std::ostringstream b;
+  sim_runner::write_campaign_json(s, one, a);
+  sim_runner::write_campaign_json(s, three, b);
+  EXPECT_EQ(a.str(), b.str());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(three[i].mission.index, i);
+  }
+}

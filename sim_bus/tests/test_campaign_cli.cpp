@@ -1,0 +1,128 @@
+// The campaign's smoke test (label sim): `uav-sim --campaign` with 50
+// missions on two worker processes, its JSON read by Python's own parser:
+// every policy with every count; each count equal to its rows (the rows are
+// the flights, the counts their sums); the intervals around the counts; the
+// exit status as the engine-aware rows say (0 only without a clearance
+// violation or contact where it flew a route); the same JSON from one
+// process; the Markdown and the picture written; bad usage exits 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& cmd) {
+  Result r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) {
+    return r;
+  }
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) {
+    r.output += buf;
+  }
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string uav_sim() {
+  const char* dir = std::getenv("UAV_BINARY_DIR");
+  return std::string(dir != nullptr ? dir : "build") + "/bin/uav-sim";
+}
+
+std::string tmpdir() {
+  static const std::string d = [] {
+    std::string t =
+        (std::filesystem::temp_directory_path() / ("uav_campaign_cli_" + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(t);
+    return t;
+  }();
+  return d;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+}  // namespace
+
+TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
+  const std::string d = tmpdir();
+  const std::string common = uav_sim() + " --campaign --missions 50 --seed 11 --quiet";
+  const Result r = run(common + " --jobs 2 --json " + d + "/c2.json --markdown " + d + "/c.md --svg " + d + "/c.svg");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
+  // The JSON, checked by an independent parser; prints the engine-aware
+  // missions with a route and a violation or contact.
+  const std::string py =
+      "import json,sys\n"
+      "d=json.load(open(sys.argv[1]))\n"
+      "keys=['goal_reached','clearance_violations','ground_contacts','no_route','stalls','landed_at_site']\n"
+      "row={'goal_reached':lambda x:x['goal_reached'],'clearance_violations':lambda x:x['clearance_violation'],"
+      "'ground_contacts':lambda x:x['ground_contact'],'no_route':lambda x:not x['route'],"
+      "'stalls':lambda x:x['stall'],'landed_at_site':lambda x:x['landed_at_site']}\n"
+      "assert d['campaign']['missions']==50 and len(d['mission_list'])==50\n"
+      "for p in ['engine_aware','design_point','generic']:\n"
+      "  q=d[p]; assert q['missions']==50 and len(q['rows'])==50\n"
+      "  for k in keys:\n"
+      "    n=sum(1 for x in q['rows'] if row[k](x)); assert q[k]==n,(p,k,q[k],n)\n"
+      "    lo,hi=q['ci95'][k]; assert 0<=lo<=n/50<=hi<=1,(p,k,lo,hi)\n"
+      "  for x in q['rows']:\n"
+      "    assert (not x['ground_contact']) or x['clearance_violation']\n"
+      "    assert x['clearance_violation']==(x['time_below_clearance_s']>0)\n"
+      "    assert (not x['clearance_violation']) or x['min_clearance_m']<100.0\n"
+      "  assert q['landed_at_site']==0\n"
+      "for i,m in enumerate(d['mission_list']):\n"
+      "  assert m['index']==i and -10<=m['isa_offset_k']<=30 and 300<=m['start_m'][2]<=3000\n"
+      "bad=sum(1 for x in d['engine_aware']['rows'] if x['route'] and x['clearance_violation'])\n"
+      "print('unsafe', bad)\n";
+  {
+    std::ofstream f(d + "/check.py");
+    f << py;
+  }
+  const Result c = run("/usr/bin/python3 " + d + "/check.py " + d + "/c2.json");
+  ASSERT_EQ(c.status, 0) << c.output;
+  ASSERT_TRUE(contains(c.output, "unsafe ")) << c.output;
+  const bool safe = contains(c.output, "unsafe 0\n");
+  EXPECT_EQ(r.status, safe ? 0 : 1) << c.output;
+
+  // One process: the same JSON.
+  const Result one = run(common + " --jobs 1 --json " + d + "/c1.json");
+  ASSERT_EQ(one.status, r.status) << one.output;
+  EXPECT_EQ(read(d + "/c1.json"), read(d + "/c2.json"));
+
+  const std::string md = read(d + "/c.md");
+  EXPECT_TRUE(contains(md, "### Outcomes per policy")) << md.substr(0, 400);
+  EXPECT_TRUE(contains(md, "--campaign --missions 50 --seed 11")) << md.substr(0, 400);
+  const std::string svg = read(d + "/c.svg");
+  EXPECT_TRUE(contains(svg, "class=\"rate-bar\""));
+  EXPECT_TRUE(contains(svg, "uav:series=\"engine-aware\""));
+}
+
+TEST(CampaignCli, BadUsageExitsTwo) {
+  for (const char* args : {"--campaign --jobs 0", "--campaign --missions 0", "--campaign --mission 5 --missions 5",
+                           "--campaign --scenario scenarios/paper-uav1.toml", "--campaign --profile nonexistent.toml",
+                           "--lockstep --missions 5 --scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml",
+                           "--campaign --svg out.png"}) {
+    const Result r = run(uav_sim() + " " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "uav-sim: error:")) << args << "\n" << r.output;
+  }
+}
