@@ -2,6 +2,7 @@
 // health calibration, band table. Every loop is bounded by a constant from
 // config.hpp; nothing allocates.
 #include "engine_monitor/performance_model.hpp"
+#include "engine_monitor/glide_performance.hpp"
 
 #include <cmath>
 #include <limits>
@@ -330,6 +331,11 @@ double cruise_speed(const Profile& p, const Speeds& sp, double fraction) noexcep
   return sp.level_flight ? fraction * sp.v_max_mps : 0.0;
 }
 
+bool plausible_top_speed(double v_max_mps, double temperature_k) noexcept {
+  const double a_mps = std::sqrt(kRatioOfSpecificHeats * isa::kGasConstantJPerKgK * temperature_k);
+  return v_max_mps < kMaxPlausibleMach * a_mps;  // false for NaN
+}
+
 ProfileStatus design_cruise_fraction(const Profile& p, double& fraction, ModelWork& work) noexcept {
   fraction = 1.0;
   AirState air{};
@@ -342,6 +348,9 @@ ProfileStatus design_cruise_fraction(const Profile& p, double& fraction, ModelWo
   const Speeds sp = characteristic_speeds(ac, pt, true, work);
   if (!sp.level_flight) {
     return ProfileStatus::kDesignNotFlyable;
+  }
+  if (!plausible_top_speed(sp.v_max_mps, air.temperature_k)) {
+    return ProfileStatus::kDesignImplausible;
   }
   if (p.cruise.policy == CruiseSpeedPolicy::kFractionOfVmax) {
     if (!(p.cruise.speed_mps < sp.v_max_mps)) {
@@ -477,6 +486,18 @@ LimitsStatus compute_limits(const Profile& profile, const FlightCondition& c, Fl
   const Point pt = make_point(ac, air.density_kg_m3, mass_kg, available);
   ++work.point_evaluations;
   const Speeds sp = characteristic_speeds(ac, pt, true, work);
+  if (sp.level_flight && !plausible_top_speed(sp.v_max_mps, air.temperature_k)) {
+    make_grounded(out);
+    out.status = LimitsStatus::kImplausible;
+    out.pressure_altitude_m = air.pressure_altitude_m;
+    out.static_pressure_pa = air.static_pressure_pa;
+    out.oat_k = air.temperature_k;
+    out.isa_offset_k = air.isa_offset_k;
+    out.density_kg_m3 = air.density_kg_m3;
+    out.v_max_mps = sp.v_max_mps;  // what was implausible
+    out.work = work;
+    return out.status;
+  }
 
   out.input_fault = InputFault::kNone;
   out.is_fallback = false;
@@ -602,6 +623,7 @@ const char* to_string(LimitsStatus status) noexcept {
     case LimitsStatus::kFallback: return "fallback";
     case LimitsStatus::kInvalidInput: return "invalid_input";
     case LimitsStatus::kInvalidProfile: return "invalid_profile";
+    case LimitsStatus::kImplausible: return "implausible";
   }
   return "unknown";
 }
@@ -631,6 +653,105 @@ const char* to_string(TurnLimit limit) noexcept {
     case TurnLimit::kTable: return "table";
   }
   return "unknown";
+}
+
+}  // namespace engine_monitor
+
+// ---------------------------------------------------------------- glide
+
+namespace engine_monitor {
+
+namespace {
+
+// cos on [0, pi/2] by its Taylor series (to x^20: below 2 ulp there), IEEE
+// operations only: the same bits on every target.
+double det_cos(double x) noexcept {
+  const double x2 = x * x;
+  double term = 1.0;
+  double sum = 1.0;
+  for (int k = 1; k <= 10; ++k) {  // fixed count
+    term *= -x2 / static_cast<double>((2 * k - 1) * (2 * k));
+    sum += term;
+  }
+  return sum;
+}
+
+}  // namespace
+
+const char* to_string(GlideStatus s) noexcept {
+  switch (s) {
+    case GlideStatus::kOk: return "ok";
+    case GlideStatus::kInvalidProfile: return "invalid_profile";
+    case GlideStatus::kInvalidInput: return "invalid_input";
+    case GlideStatus::kInvalidBank: return "invalid_bank";
+  }
+  return "unknown";
+}
+
+GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, double bank_limit_rad,
+                              GlidePerformance& out) noexcept {
+  using namespace model_core;
+  out = GlidePerformance{};
+  if (validate_fields(profile) != ProfileStatus::kOk) {
+    out.status = GlideStatus::kInvalidProfile;
+    return out.status;
+  }
+  if (!(bank_limit_rad > 0.0 && bank_limit_rad <= 75.0 * model_math::kDegToRad)) {
+    out.status = GlideStatus::kInvalidBank;
+    return out.status;
+  }
+  AirState air{};
+  InputFault fault = resolve_air(c, air);
+  double mass_kg = 0.0;
+  double fuel_kg = 0.0;
+  if (fault == InputFault::kNone) {
+    fault = resolve_mass(profile, c, mass_kg, fuel_kg);
+  }
+  if (fault != InputFault::kNone) {
+    out.status = GlideStatus::kInvalidInput;
+    out.input_fault = fault;
+    return out.status;
+  }
+  const Aircraft ac = make_aircraft(profile);
+  const double rho = air.density_kg_m3;
+  const double w = mass_kg * kG;
+  const double e = ac.e_max;
+  const double hyp = std::sqrt(1.0 + e * e);
+  const double sin_g = 1.0 / hyp;  // tan(gamma) = 1 / E
+  const double cos_g = e / hyp;
+  const double v = std::sqrt(2.0 * w * cos_g / (rho * ac.wing_area_m2 * ac.cl_md));
+  const double q = 0.5 * rho * v * v;
+  // The bank: the policy's, capped where lift (C_L,max at v_bg) or the
+  // structure cannot give its load factor.
+  double cos_b = det_cos(bank_limit_rad);
+  const double n_lift = q * ac.wing_area_m2 * ac.cl_max / w;
+  const double n_cap = min2(n_lift, ac.n_z_structural);
+  if (1.0 / cos_b > n_cap && n_cap > 1.0) {
+    cos_b = 1.0 / n_cap;
+  }
+  const double sin_b = std::sqrt(max2(0.0, 1.0 - cos_b * cos_b));
+  const double n = 1.0 / cos_b;
+  const double vh = v * cos_g;
+  const double d0 = q * ac.wing_area_m2 * ac.cd0;
+  const double dt = ac.k_induced * w * w / (q * ac.wing_area_m2);
+  const double turn_sink = (d0 + n * n * dt) * v / w;
+  const double radius = vh * vh * cos_b / (kG * sin_b);
+  out.status = GlideStatus::kOk;
+  out.mass_kg = mass_kg;
+  out.density_kg_m3 = rho;
+  out.glide_ratio = e;
+  out.glide_path_angle_rad = model_math::asin(sin_g);
+  out.best_glide_speed_mps = v;
+  out.horizontal_speed_mps = vh;
+  out.sink_rate_mps = v * sin_g;
+  out.stall_speed_mps = std::sqrt(2.0 * w / (rho * ac.wing_area_m2 * ac.cl_max));
+  out.bank_limit_rad = model_math::asin(sin_b);
+  out.turn_load_factor = n;
+  out.turn_radius_m = radius;
+  out.turn_sink_rate_mps = turn_sink;
+  out.height_per_rad_m = turn_sink * radius / vh;
+  out.height_per_deg_m = out.height_per_rad_m * model_math::kDegToRad;
+  return out.status;
 }
 
 }  // namespace engine_monitor

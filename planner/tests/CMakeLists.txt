@@ -14,6 +14,8 @@ uav_add_gtest(NAME planner_checker_test SOURCES checker_test.cpp LIBS planner LA
 # polylines and a brute-force scan, terrain bounds vs dense sampling, label
 # store vs std containers, lattice bins and turn fan).
 uav_add_gtest(NAME planner_search_units_test SOURCES search_units_test.cpp LIBS planner LABELS unit)
+# The resumable check: any slicing gives check_route()'s result, each step within its budget.
+uav_add_gtest(NAME planner_check_session_test SOURCES check_session_test.cpp LIBS planner LABELS unit)
 # Planner behaviour: statuses, determinism, time slicing, replanning, world updates.
 uav_add_gtest(NAME planner_plan_test SOURCES plan_test.cpp LIBS planner LABELS unit)
 # Zero heap in plan and replan, with negative controls in the same binary.
@@ -33,6 +35,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_dependencies(planner_cli_test uav-plan)
 endif()
 foreach(t planner_search_units_test planner_math_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
+          planner_check_session_test
           planner_plan_test planner_alloc_test planner_sweep_test)
   target_include_directories(${t} PRIVATE ${PLANNER_TEST_SUPPORT})
 endforeach()
@@ -40,3 +43,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_include_directories(planner_scenario_test PRIVATE ${PLANNER_TEST_SUPPORT})
   target_include_directories(planner_cli_test PRIVATE ${PLANNER_TEST_SUPPORT})
 endif()
+# Issue 12: inputs outside planner/supported_ranges.hpp are named statuses,
+# inputs inside them never overrun a capacity (D1, the connection grid).
+uav_add_gtest(NAME planner_robustness_test SOURCES robustness_test.cpp LIBS planner LABELS unit)
+target_include_directories(planner_robustness_test PRIVATE ${PLANNER_TEST_SUPPORT})

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -16,6 +15,7 @@
 #include "sim_runner/campaign_report.hpp"
 #include "uav_sim.hpp"
 #include "uavcfg/profile_loader.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace uav_sim {
 
@@ -30,19 +30,32 @@ double cpu_s(int who) {
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
-bool write_file(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::cout << text;
-    return static_cast<bool>(std::cout);
-  }
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) {
-    std::cerr << "uav-sim: error: cannot write " << path << "\n";
+bool write_text(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
+  try {
+    files.write(path, text);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "uav-sim: error: " << e.what() << "\n";
     return false;
   }
   return true;
+}
+
+// The picture through the output files' temporary paths; PNG only: through a
+// temporary SVG next to the PNG's temporary file.
+void write_picture(const Options& o, const render::CampaignScene& scene, uavcli::OutputFiles& files) {
+  const std::string png = o.png ? files.temp_path(*o.png) : std::string();
+  if (o.svg) {
+    render::write_campaign_picture(scene, files.temp_path(*o.svg), png);
+    return;
+  }
+  const std::string tmp = png + ".svg";
+  try {
+    render::write_campaign_picture(scene, tmp, png);
+  } catch (...) {
+    (void)std::remove(tmp.c_str());
+    throw;
+  }
+  (void)std::remove(tmp.c_str());
 }
 
 void progress(std::size_t done, std::size_t total) {
@@ -95,7 +108,29 @@ void print_traces(std::ostream& os, const sim_runner::MissionTraces& traces) {
 
 }  // namespace
 
-int run_campaign_mode(const Options& o) {
+void declare_campaign_files(const Options& o, uavcli::OutputFiles& files) {
+  using uavcli::Keep;
+  for (const std::string& p : o.profiles) {
+    files.add_input(p);
+  }
+  // Reports: kept when the campaign ran, also when it found an engine-aware
+  // exception (exit 1; they list it); nothing from a run that ends with 2.
+  if (o.json) {
+    files.add("json", *o.json, Keep::kWhenRan, true);
+  }
+  if (o.markdown) {
+    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
+  }
+  if (o.svg) {
+    files.add("svg", *o.svg, Keep::kWhenRan);
+  }
+  if (o.png) {
+    files.add("png", *o.png, Keep::kWhenRan);
+  }
+  files.check();
+}
+
+int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   sim_runner::CampaignSetup setup;
   setup.options.seed = o.seed.value_or(1);
   setup.options.missions = o.missions;
@@ -128,16 +163,16 @@ int run_campaign_mode(const Options& o) {
     if (o.json) {
       std::ostringstream js;
       sim_runner::write_campaign_json(setup, one, js);
-      if (!write_file(*o.json, js.str())) {
+      if (!write_text(files, *o.json, js.str())) {
         return 2;
       }
     }
     if (o.svg || o.png) {
-      render::CampaignScene scene = sim_runner::make_campaign_scene(setup, one, {0});
-      const std::string svg = o.svg ? *o.svg : *o.png + ".tmp.svg";
-      render::write_campaign_picture(scene, svg, o.png.value_or(""));
-      if (!o.svg) {
-        (void)std::remove(svg.c_str());
+      try {
+        write_picture(o, sim_runner::make_campaign_scene(setup, one, {0}), files);
+      } catch (const std::exception& e) {
+        std::cerr << "uav-sim: error: picture: " << e.what() << "\n";
+        return 2;
       }
     }
     return 0;
@@ -157,19 +192,14 @@ int run_campaign_mode(const Options& o) {
   if (o.json) {
     std::ostringstream js;
     sim_runner::write_campaign_json(setup, results, js);
-    if (!write_file(*o.json, js.str())) {
+    if (!write_text(files, *o.json, js.str())) {
       status = 2;
     }
   }
   const std::vector<std::size_t> examples = sim_runner::pick_examples(results);
   if (o.svg || o.png) {
     try {
-      const render::CampaignScene scene = sim_runner::make_campaign_scene(setup, results, examples);
-      const std::string svg = o.svg ? *o.svg : *o.png + ".tmp.svg";
-      render::write_campaign_picture(scene, svg, o.png.value_or(""));
-      if (!o.svg) {
-        (void)std::remove(svg.c_str());
-      }
+      write_picture(o, sim_runner::make_campaign_scene(setup, results, examples), files);
       const std::string& shown = o.png ? *o.png : *o.svg;
       const auto slash = shown.find_last_of('/');
       run.picture = slash == std::string::npos ? shown : shown.substr(slash + 1);
@@ -184,7 +214,7 @@ int run_campaign_mode(const Options& o) {
   if (o.markdown) {
     std::ostringstream md;
     sim_runner::write_campaign_markdown(setup, results, run, examples, md);
-    if (!write_file(*o.markdown, md.str())) {
+    if (!write_text(files, *o.markdown, md.str())) {
       status = 2;
     }
   }

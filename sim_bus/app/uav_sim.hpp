@@ -8,6 +8,7 @@
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
 #include "sim_runner/report.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace uav_sim {
 
@@ -47,18 +48,21 @@ struct Options {
 };
 
 // --can IFACE: the simulator on a real SocketCAN interface (uav-planner runs
-// as its own process). Returns the exit status; writes the outputs.
-int run_can(const Options& o, const sim_runner::Mission& mission);
+// as its own process). Returns the exit status; writes the outputs through
+// `files` (declared and checked by main before the run).
+int run_can(const Options& o, const sim_runner::Mission& mission, uavcli::OutputFiles& files);
 
 // --campaign: the Monte Carlo campaign (docs/campaign.md). Returns the exit
 // status: 0 the campaign ran and the engine-aware policy had no clearance
 // violation or ground contact in a mission where it flew a route; 1 it had;
-// 2 bad input or an output that could not be written.
-int run_campaign_mode(const Options& o);
+// 2 bad input or an output that could not be written. Outputs go through
+// `files` (declare_campaign_files declares and checks them first).
+void declare_campaign_files(const Options& o, uavcli::OutputFiles& files);
+int run_campaign_mode(const Options& o, uavcli::OutputFiles& files);
 
 // Writes --json / --svg / --png and the text summary. Returns 0 when
 // written, 2 when a file could not be written (message printed).
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
-                  const sim_runner::FlightRecorder& rec);
+                  const sim_runner::FlightRecorder& rec, uavcli::OutputFiles& files);
 
 }  // namespace uav_sim

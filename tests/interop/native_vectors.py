@@ -53,7 +53,8 @@ VECTORS = [
                  "OilPressureLow": "0", "FuelPressureLow": "0"}, 3),
     ("FUEL_STATE", {"FuelRemaining": "123.45", "FuelSource": "1", "FuelLow": "1"}, 9),
     ("AIR_DATA", {"StaticPressure": "89874.6", "OutsideAirTemp": "281.65", "OatSource": "0"}, 3),
-    ("AIR_SPEED", {"TrueAirspeed": "41.23", "IndicatedAirspeed": NA}, 4),
+    ("AIR_SPEED", {"TrueAirspeed": "41.23", "IndicatedAirspeed": NA, "WindEast": NA, "WindNorth": NA}, 4),
+    ("AIR_SPEED", {"TrueAirspeed": "30.5", "IndicatedAirspeed": "28.75", "WindEast": "-7.25", "WindNorth": "10"}, 11),
     ("NAV_POS", {"PositionEast": "-1234.56", "PositionNorth": "45000.07"}, 5),
     ("NAV_ALT", {"PositionUp": "812.5", "Heading": "271.3", "NavStatus": "2"}, 6),
     ("NAV_VEL", {"VelocityEast": "-12.34", "VelocityNorth": "30.01", "VelocityUp": "-2.5"}, 8),
@@ -61,7 +62,9 @@ VECTORS = [
     ("MSN_GOAL_H", {"GoalEast": "7000", "GoalNorth": "-7000.5", "GoalId": "3"}, 10),
     ("MSN_GOAL_V", {"GoalUp": "800", "GoalId": "3"}, 11),
     ("PLN_ROUTE_HDR", {"RouteId": "1", "NumWaypoints": "5", "LimitsEpoch": "1", "ReplanReason": "1",
-                       "RouteLength": "8941", "PlanTime": "4.31", "CoordFrame": "1"}, None),
+                       "RouteLength": "8941", "PlanTime": "4.31", "CoordFrame": "1", "EmergencyRoute": "0"}, None),
+    ("PLN_ROUTE_HDR", {"RouteId": "7", "NumWaypoints": "12", "LimitsEpoch": "3", "ReplanReason": "6",
+                       "RouteLength": "5210", "PlanTime": "0.02", "CoordFrame": "0", "EmergencyRoute": "1"}, None),
     ("PLN_ROUTE_ORIGIN", {"OriginLatitude": "47.3977419", "OriginLongitude": "-8.5455938"}, None),
     ("PLN_ROUTE_WP", {"WpIndex": "2", "WpEast": "5737.8", "WpNorth": "-2607.8", "WpUp": "1399.625"}, None),
     ("PLN_ROUTE_END", {"RouteId": "1", "NumWaypoints": "5", "RouteCrc16": "40704"}, None),
@@ -128,7 +131,11 @@ def require_modules(*names):
         try:
             __import__(n)
         except ImportError:
-            print("SKIP: python module %s missing (apt-get install python3-%s)" % (n, n.split(".")[0]))
+            why = "python module %s missing (apt-get install python3-%s)" % (n, n.split(".")[0])
+            if os.environ.get("UAV_REQUIRE_TOOLS") == "1":  # CI: a skip is a failure
+                print("FAILED (UAV_REQUIRE_TOOLS=1 requires this test to run): " + why)
+                sys.exit(1)
+            print("SKIP: " + why)
             sys.exit(SKIP)
 
 

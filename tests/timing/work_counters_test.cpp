@@ -24,16 +24,17 @@
 namespace {
 
 struct PlanPins {
-  std::uint32_t attempts, labels_pushed, labels_improved, labels_expanded, labels_blocked, labels_evicted,
-      goal_links_tried, goal_links_found, segments_certified, terrain_evals, bound_evals, refine_candidates,
-      refine_certified, refine_accepted, refine_removed;
+  std::uint32_t attempts, improvements, labels_pushed, labels_improved, labels_expanded, labels_blocked,
+      labels_evicted, labels_pruned, labels_collected, goal_links_tried, goal_links_found, segments_certified,
+      segments_bounded, terrain_evals, bound_evals, refine_candidates, refine_certified, refine_accepted,
+      refine_removed;
   std::uint64_t ops;
 };
 
 // Seed scenario, seed 1, Table 2 limits (uavw_plan_full).
-constexpr PlanPins kSeedPlan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+constexpr PlanPins kSeedPlan{3, 2, 6124, 1132, 601, 317, 0, 0, 0, 520, 3, 2872, 51, 13456, 6813, 1509, 924, 44, 8, 89928};
 // Replan with the degraded engine's limits (uavw_replan_limits).
-constexpr PlanPins kReplan{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+constexpr PlanPins kReplan{4, 3, 3792, 633, 462, 194, 0, 0, 0, 350, 4, 3438, 33, 12069, 6708, 2459, 1529, 88, 8, 81134};
 // compute_limits at the design point: 17 bands; every point solves v_max
 // (UAV1 cruises at a fraction of v_max), theta_best needs no bisection there.
 constexpr std::uint32_t kLimitsPointEvaluations = 20;
@@ -43,34 +44,40 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // (TelemetryMonitor::work_units) of one full set of 11 native input frames
 // and of one ENG_FAST frame; the first plan of the application (start of
 // flight from the scripted nav state, 2000/1000/500 m heading 45 deg).
-constexpr std::uint64_t kStepTelemetryWork = 56;
+// 58 since the wind (AIR_SPEED.WindEast/North): one more offer and one more resolved quantity.
+constexpr std::uint64_t kStepTelemetryWork = 58;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
-constexpr std::uint64_t kAppFirstPlanOps = 36410;
-constexpr std::uint64_t kAppFirstPlanSteps = 4;
+constexpr std::uint64_t kAppFirstPlanOps = 92721;
+constexpr std::uint64_t kAppFirstPlanSteps = 10;
 constexpr std::size_t kAppRouteWaypoints = 4;
 
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {
   std::ostringstream o;
-  o << "{" << w.attempts << ", " << w.labels_pushed << ", " << w.labels_improved << ", " << w.labels_expanded << ", "
-    << w.labels_blocked << ", " << w.labels_evicted << ", " << w.goal_links_tried << ", " << w.goal_links_found
-    << ", " << w.segments_certified << ", " << w.terrain_evals << ", " << w.bound_evals << ", "
-    << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", " << w.refine_removed
-    << ", " << w.ops << "}";
+  o << "{" << w.attempts << ", " << w.improvements << ", " << w.labels_pushed << ", " << w.labels_improved << ", "
+    << w.labels_expanded << ", " << w.labels_blocked << ", " << w.labels_evicted << ", " << w.labels_pruned << ", "
+    << w.labels_collected << ", " << w.goal_links_tried << ", " << w.goal_links_found << ", "
+    << w.segments_certified << ", " << w.segments_bounded << ", " << w.terrain_evals << ", " << w.bound_evals
+    << ", " << w.refine_candidates << ", " << w.refine_certified << ", " << w.refine_accepted << ", "
+    << w.refine_removed << ", " << w.ops << "}";
   return o.str();
 }
 
 void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
   SCOPED_TRACE("counters now: " + as_pins(w));
   EXPECT_EQ(w.attempts, p.attempts);
+  EXPECT_EQ(w.improvements, p.improvements);
   EXPECT_EQ(w.labels_pushed, p.labels_pushed);
   EXPECT_EQ(w.labels_improved, p.labels_improved);
   EXPECT_EQ(w.labels_expanded, p.labels_expanded);
   EXPECT_EQ(w.labels_blocked, p.labels_blocked);
   EXPECT_EQ(w.labels_evicted, p.labels_evicted);
+  EXPECT_EQ(w.labels_pruned, p.labels_pruned);
+  EXPECT_EQ(w.labels_collected, p.labels_collected);
   EXPECT_EQ(w.goal_links_tried, p.goal_links_tried);
   EXPECT_EQ(w.goal_links_found, p.goal_links_found);
   EXPECT_EQ(w.segments_certified, p.segments_certified);
+  EXPECT_EQ(w.segments_bounded, p.segments_bounded);
   EXPECT_EQ(w.terrain_evals, p.terrain_evals);
   EXPECT_EQ(w.bound_evals, p.bound_evals);
   EXPECT_EQ(w.refine_candidates, p.refine_candidates);
@@ -83,7 +90,9 @@ void expect_pins(const planner::WorkCounters& w, const PlanPins& p) {
 // Bounds that hold for any correct run, from the configuration alone.
 void expect_consistent(const planner::WorkCounters& w, const planner::PlannerConfig& c) {
   EXPECT_GE(w.attempts, 1U);
-  EXPECT_LE(w.attempts, c.attempts);
+  EXPECT_LE(w.attempts, static_cast<std::uint32_t>(c.attempts) + c.improve_rounds);
+  EXPECT_LE(w.improvements, c.improve_rounds);
+  EXPECT_LE(w.segments_bounded, w.segments_certified);
   // Every expanded or blocked label was pushed first (the start label is not a push).
   EXPECT_LE(w.labels_expanded + w.labels_blocked, w.labels_pushed + w.attempts);
   EXPECT_LE(w.labels_evicted, w.labels_pushed);
@@ -104,7 +113,8 @@ TEST_F(WorkCounters, SeedPlanIsPinned) {
   uavw_plan_full();
   const auto& r = uavw::plan_result();
   ASSERT_EQ(r.status, planner::PlanStatus::kOk);
-  EXPECT_EQ(r.work.attempts, 1U);  // the first lattice holds a route
+  EXPECT_EQ(r.last_search, planner::SearchOutcome::kFound);
+  EXPECT_EQ(r.work.attempts, 1U + r.work.improvements);  // the first lattice holds a route
   expect_consistent(r.work, uavw::seed_config());
   expect_pins(r.work, kSeedPlan);
 }
@@ -329,6 +339,54 @@ TEST_F(WorkCounters, ApplicationRunIsRepeatable) {
   const firmware::ActiveRoute& r = uavw::app().active_route();
   ASSERT_EQ(r.route.count, first_route.route.count);
   EXPECT_EQ(std::bit_cast<std::uint64_t>(r.cost_m), std::bit_cast<std::uint64_t>(first_route.cost_m));
+}
+
+// The adversarial workloads (worst_case.cpp): what each measured call did,
+// from the configuration and the independent route checker.
+TEST_F(WorkCounters, AdversarialStepsAreWhatTheyClaim) {
+  const firmware::AppConfig& cfg = uavw::crowded_config();
+  ASSERT_EQ(cfg.world.peaks().size(), planner::DefaultWorld::kMaxPeaks);
+  ASSERT_EQ(cfg.world.no_fly().size(), planner::DefaultWorld::kMaxNoFly);
+  ASSERT_EQ(uavw_crowded_prepare(), 0);
+  uavw_firmware_step_plan_crowded();
+  ASSERT_EQ(uavw_crowded_stage_finish(), 0);
+  const uavw::StepRecord& p = uavw::crowded_plan_step();
+  EXPECT_TRUE(p.planning_before && p.planning_after);
+  EXPECT_EQ(p.after.plan_steps - p.before.plan_steps, 1U);
+  EXPECT_EQ(p.after.check_evals, p.before.check_evals);  // no check yet
+  uavw_firmware_step_finish_crowded();
+  uavw_app_finish();
+  const uavw::StepRecord& f = uavw::crowded_finish_step();
+  EXPECT_TRUE(f.planning_before);
+  EXPECT_FALSE(f.planning_after);
+  EXPECT_EQ(f.after.plan_steps - f.before.plan_steps, 1U);
+  EXPECT_EQ(f.after.routes_activated - f.before.routes_activated, 1U);
+  EXPECT_EQ(f.after.check_steps - f.before.check_steps, 1U);  // the whole check in this step
+  const std::uint64_t evals = f.after.check_evals - f.before.check_evals;
+  EXPECT_LE(evals, cfg.check_evals_per_step + 5U);
+  // About one evaluation per 10 m of route plus 5 per segment.
+  const firmware::ActiveRoute& r = uavw::app().active_route();
+  ASSERT_TRUE(r.valid);
+  EXPECT_GE(evals, static_cast<std::uint64_t>(r.cost_m / planner::kCheckStepM));
+  planner::RouteCheck<firmware::kMaxRouteWaypoints> out;
+  planner::CheckOptions opt;
+  opt.has_start_heading = r.has_start_heading;
+  opt.start_heading_rad = r.start_heading_rad;
+  EXPECT_TRUE(planner::check_route(cfg.world, r.route, r.planned_limits, opt, out)) << std::hex << out.violations;
+
+  ASSERT_EQ(uavw_check_step_prepare(), 0);
+  uavw_check_step_worst();
+  ASSERT_EQ(uavw_check_step_finish(), 0);
+  const uavw::CheckStepRecord& k = uavw::check_step();
+  EXPECT_EQ(k.waypoints, firmware::kMaxRouteWaypoints);
+  EXPECT_EQ(k.budget, firmware::AppConfig{}.check_evals_per_step);
+  EXPECT_FALSE(k.done_after);
+  EXPECT_GE(k.work_after - k.work_before, k.budget);
+  EXPECT_LE(k.work_after - k.work_before, k.budget + 5U);
+  // 63 legs of 38 km: ~3800 samples each, so the check takes > 100 steps.
+  EXPECT_GT(k.total_work, 100U * k.budget);
+  EXPECT_NE(k.violations & planner::kViolationNoFly, 0U);  // the legs cross the zones below their tops
+  EXPECT_EQ(k.violations & (planner::kViolationClearance | planner::kViolationClearanceUnproven), 0U);
 }
 
 TEST_F(WorkCounters, AllocationProbeSeesAVector) {

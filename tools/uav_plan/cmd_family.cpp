@@ -10,6 +10,7 @@
 #include "uavcfg/scenario_family.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -44,7 +45,10 @@ void write_file(const std::filesystem::path& p, const std::string& text) {
 
 }  // namespace
 
-int cmd_family(int argc, char** argv) {
+// The family's files are a generated directory, not outputs of one path:
+// they are written each through a temporary file and a rename, and the index
+// last, so an interrupted run leaves no index that lists missing files.
+int cmd_family(int argc, char** argv, uavcli::OutputFiles& /*files*/) {
   const uavcli::Args args(argc, argv, {"out", "count", "seed"}, {});
   if (args.help_requested()) {
     std::cout << kHelp;

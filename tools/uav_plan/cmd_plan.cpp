@@ -18,6 +18,7 @@
 #include "render/plan_outputs.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
+#include "uavcli/outputs.hpp"
 
 namespace {
 
@@ -145,7 +146,7 @@ render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const 
 
 }  // namespace
 
-int cmd_plan(int argc, char** argv) {
+int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
   std::set<std::string> values = {"seed", "labels", "json", "tune"};
   std::set<std::string> flags;
   render::add_plan_output_options(values, flags);
@@ -156,7 +157,14 @@ int cmd_plan(int argc, char** argv) {
   }
   args.expect_positional(1, 1, "one SCENARIO file");
   const render::PlanOutputOptions out_opts = render::plan_output_options_from_args(args);
+  // Every output path is checked before any work (issue 12).
+  files.add_input(args.positional()[0]);
+  render::add_plan_output_files(files, out_opts);
+  const std::optional<std::string> json_path = uavplan::add_json_output(args, files);
   uavcfg::Scenario s = uavcfg::load_scenario(args.positional()[0]);
+  files.add_input(s.profile_path);
+  files.check();
+  render::check_plan_output_inputs(out_opts, s.origin.has_value());
   uavplan::apply_planner_options(args, s);
 
   auto planner_ptr = std::make_unique<Planner>();  // ~120 KB: not on the stack
@@ -177,20 +185,38 @@ int cmd_plan(int argc, char** argv) {
   const bool ok = res.status == planner::PlanStatus::kOk && checked_ok;
 
   render::PlanOutputsResult written;
+  std::size_t explored_drawn = 0;
   if (out_opts.any()) {
     render::PlanOutputs po;
     po.scene = make_scene(s, p, res.route, out_opts.show_roadmap);
+    explored_drawn = po.scene.roadmap.edges.size();
     po.origin = s.origin;
-    written = render::write_plan_outputs(po, out_opts);
+    // A route the plan or the checker did not accept is never exported (a
+    // script could upload it); the pictures still show what happened.
+    render::PlanOutputOptions opts = out_opts;
+    if (!ok && !res.route.empty()) {
+      for (const auto& [kind, path] : {std::pair{"qgc", &opts.qgc_path}, std::pair{"geojson", &opts.geojson_path}}) {
+        if (*path) {
+          written.skipped_no_route.push_back({kind, **path});
+          path->reset();
+        }
+      }
+    }
+    const render::PlanOutputsResult w = render::write_plan_outputs(po, opts, files);
+    written.written = w.written;
+    written.skipped_no_route.insert(written.skipped_no_route.end(), w.skipped_no_route.begin(),
+                                    w.skipped_no_route.end());
   }
 
-  const std::optional<std::string> json_path = args.value("json");
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
     uavexport::JsonWriter w;
     w.begin_object();
     w.key("scenario").string(s.path);
     w.key("status").string(planner::to_string(res.status));
+    if (s.limits_unusable) {
+      w.key("limits_unusable").string(*s.limits_unusable);
+    }
     if (res.status == planner::PlanStatus::kStartInvalid) {
       w.key("start_fault").string(planner::to_string(res.start_fault));
     }
@@ -251,7 +277,7 @@ int cmd_plan(int argc, char** argv) {
       render::write_outputs_json(w, written);
     }
     w.end_object();
-    uavplan::write_json(*json_path, w.str());
+    uavplan::write_json(files, *json_path, w.str());
   }
 
   if (!json_stdout) {
@@ -264,6 +290,9 @@ int cmd_plan(int argc, char** argv) {
     }
     if (res.status == planner::PlanStatus::kGoalInvalid) {
       os << " (" << planner::to_string(res.goal_fault) << ")";
+    }
+    if (s.limits_unusable) {
+      os << " (" << *s.limits_unusable << ")";
     }
     os << "\n";
     os << "planner    seed " << s.config.seed << ", labels "
@@ -292,6 +321,9 @@ int cmd_plan(int argc, char** argv) {
        << " blocked, " << c.labels_evicted << " evicted; goal links " << c.goal_links_found << "/"
        << c.goal_links_tried << "; refinement " << c.refine_accepted << "/" << c.refine_candidates << "; ops "
        << c.ops << "\n";
+    if (out_opts.show_roadmap) {
+      os << "explored   " << explored_drawn << " segments drawn (the last search's expanded labels)\n";
+    }
     for (const std::string& k : s.ignored_keys) {
       os << "note       " << k << " is ignored (the lattice planner samples no roadmap)\n";
     }
@@ -299,7 +331,8 @@ int cmd_plan(int argc, char** argv) {
       os << "wrote      " << f.kind << " " << f.path << "\n";
     }
     for (const auto& f : written.skipped_no_route) {
-      os << "skipped    " << f.kind << " " << f.path << " (no route)\n";
+      os << "skipped    " << f.kind << " " << f.path << (res.route.empty() ? " (no route)" : " (route rejected)")
+         << "\n";
     }
   }
   return ok ? 0 : 1;

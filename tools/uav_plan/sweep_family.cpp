@@ -140,7 +140,7 @@ struct Run {
 
 int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t seed_hi,
                  const std::optional<std::string>& reference_path, const std::optional<std::string>& json_path,
-                 const uavcli::Args& args) {
+                 const uavcli::Args& args, uavcli::OutputFiles& outputs) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) {
     throw uavcli::UsageError("--family expects a directory of scenario files, not '" + dir + "'");
@@ -305,7 +305,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     }
     w.end_array();
     w.end_object();
-    write_json(*json_path, w.str());
+    write_json(outputs, *json_path, w.str());
   }
   if (!json_stdout) {
     std::ostream& os = std::cout;
@@ -316,7 +316,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     for (const auto& [k, n] : statuses) {
       os << "  " << k << " " << n;
     }
-    os << "\ncheker failures  " << checker_failures << "\n";
+    os << "\nchecker failures " << checker_failures << "\n";
     if (have_ref) {
       os << "reference        " << ref_file << "\n";
       os << "success          " << ref_found_ok << "/" << ref_found_runs << " runs where the reference found a route ("

@@ -10,6 +10,10 @@
 // A point is free when it lies inside the box, at least clearance_m above
 // the terrain, and outside every no-fly zone (inside means horizontal
 // distance <= radius and altitude <= top).
+//
+// Landing sites (runways and fields an engine-out glide can reach) have one
+// fixed capacity, kMaxLandingSites, for every world: the route planner does
+// not use them, the glide planner (glide/) does.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -17,6 +21,7 @@
 #include <span>
 
 #include "planner/det_math.hpp"
+#include "planner/supported_ranges.hpp"
 #include "planner/vec3.hpp"
 
 namespace planner {
@@ -44,14 +49,39 @@ struct NoFlyZone {
   double top_m = 0.0;     // > 0; the zone spans altitudes [-inf, top]
 };
 
+// A landing site: a runway (with a direction) or a field (without one).
+inline constexpr std::size_t kMaxLandingSites = 8;
+inline constexpr std::size_t kLandingSiteNameCapacity = 24;  // characters + the terminating NUL
+static_assert(kMaxLandingSites >= 1 && kMaxLandingSites <= 32, "landing site capacity must be 1..32");
+
+struct LandingSite {
+  std::array<char, kLandingSiteNameCapacity> name{};  // NUL-terminated, not empty
+  double x_m = 0.0;          // touchdown point (the runway's threshold or the field's centre)
+  double y_m = 0.0;
+  double elevation_m = 0.0;  // at or above the terrain there
+  bool has_heading = false;  // false: a field with no direction
+  // Runway direction, clockwise from north (the bus convention); either end
+  // may be landed on.
+  double heading_rad = 0.0;
+  double length_m = 0.0;     // > 0
+};
+
 enum class WorldStatus : std::uint8_t {
   kOk = 0,
-  kCapacityExhausted,  // more peaks / zones than the world's capacity
-  kInvalidBox,         // not finite, or empty in some axis
-  kInvalidClearance,   // negative or not finite
-  kInvalidPeak,        // not finite, height <= 0 or spread <= 0
-  kInvalidNoFly,       // not finite, radius <= 0 or top <= 0
+  kCapacityExhausted,  // more peaks / zones / landing sites than the world's capacity
+  // Each also when outside planner/supported_ranges.hpp:
+  kInvalidBox,         // not finite, empty or thinner than kMinBoxExtentM, or outside the coordinate span
+  kInvalidClearance,   // negative, not finite, or above kMaxClearanceM
+  kInvalidPeak,        // not finite, height <= 0 or above the limit, spread outside its range
+  kInvalidNoFly,       // not finite, radius or top outside its range
+  kInvalidSite,        // empty or unterminated name, not finite, length <= 0, outside the box
+  kSiteBelowTerrain,   // elevation below the terrain at the site (by more than kSiteTerrainToleranceM)
+  kDuplicateSite,      // a site of that name exists
 };
+
+// How far a site's elevation may lie below the modelled terrain (the
+// Gaussian terrain is a model; a runway is where the ground is).
+inline constexpr double kSiteTerrainToleranceM = 0.5;
 
 [[nodiscard]] const char* to_string(WorldStatus s) noexcept;
 
@@ -80,9 +110,15 @@ class World {
   static constexpr std::size_t kMaxNoFly = MaxNoFly;
 
   WorldStatus set_box(const Box& box) noexcept {
-    const bool ok = detail::finite(box.x_min_m) && detail::finite(box.x_max_m) && detail::finite(box.y_min_m) &&
-                    detail::finite(box.y_max_m) && detail::finite(box.z_min_m) && detail::finite(box.z_max_m) &&
-                    box.x_min_m < box.x_max_m && box.y_min_m < box.y_max_m && box.z_min_m < box.z_max_m;
+    namespace sr = supported;
+    const double h = sr::kMaxAbsHorizontalM;
+    const double e = sr::kMinBoxExtentM;
+    // The range checks also reject NaN; together with the extents they imply finiteness.
+    const bool ok = sr::in_range(box.x_min_m, -h, h) && sr::in_range(box.x_max_m, -h, h) &&
+                    sr::in_range(box.y_min_m, -h, h) && sr::in_range(box.y_max_m, -h, h) &&
+                    sr::in_range(box.z_min_m, sr::kMinAltitudeM, sr::kMaxAltitudeM) &&
+                    sr::in_range(box.z_max_m, sr::kMinAltitudeM, sr::kMaxAltitudeM) &&
+                    box.x_max_m - box.x_min_m >= e && box.y_max_m - box.y_min_m >= e && box.z_max_m - box.z_min_m >= e;
     if (!ok) {
       return WorldStatus::kInvalidBox;
     }
@@ -91,7 +127,7 @@ class World {
   }
 
   WorldStatus set_clearance(double clearance_m) noexcept {
-    if (!detail::finite(clearance_m) || clearance_m < 0.0) {
+    if (!supported::in_range(clearance_m, 0.0, supported::kMaxClearanceM)) {
       return WorldStatus::kInvalidClearance;
     }
     clearance_m_ = clearance_m;
@@ -99,8 +135,10 @@ class World {
   }
 
   WorldStatus add_peak(const Peak& p) noexcept {
-    if (!(detail::finite(p.x_m) && detail::finite(p.y_m) && detail::finite(p.height_m) &&
-          detail::finite(p.spread_m) && p.height_m > 0.0 && p.spread_m > 0.0)) {
+    namespace sr = supported;
+    if (!(sr::in_range(p.x_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(p.y_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) && p.height_m > 0.0 &&
+          p.height_m <= sr::kMaxPeakHeightM && sr::in_range(p.spread_m, sr::kMinPeakSpreadM, sr::kMaxPeakSpreadM))) {
       return WorldStatus::kInvalidPeak;
     }
     if (peak_count_ >= MaxPeaks) {
@@ -113,8 +151,11 @@ class World {
   }
 
   WorldStatus add_no_fly(const NoFlyZone& z) noexcept {
-    if (!(detail::finite(z.x_m) && detail::finite(z.y_m) && detail::finite(z.radius_m) && detail::finite(z.top_m) &&
-          z.radius_m > 0.0 && z.top_m > 0.0)) {
+    namespace sr = supported;
+    if (!(sr::in_range(z.x_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(z.y_m, -sr::kMaxAbsHorizontalM, sr::kMaxAbsHorizontalM) &&
+          sr::in_range(z.radius_m, sr::kMinNoFlyRadiusM, sr::kMaxNoFlyRadiusM) && z.top_m > 0.0 &&
+          z.top_m <= sr::kMaxNoFlyTopM)) {
       return WorldStatus::kInvalidNoFly;
     }
     if (zone_count_ >= MaxNoFly) {
@@ -124,6 +165,28 @@ class World {
     ++zone_count_;
     return WorldStatus::kOk;
   }
+
+  // Adds a landing site. Peaks first: the elevation is checked against the
+  // terrain. O(sites x name length + peaks).
+  WorldStatus add_site(const LandingSite& site) noexcept {
+    const WorldStatus v = check_site(site);
+    if (v != WorldStatus::kOk) {
+      return v;
+    }
+    if (site_count_ >= kMaxLandingSites) {
+      return WorldStatus::kCapacityExhausted;
+    }
+    for (std::size_t i = 0; i < site_count_; ++i) {
+      if (same_name(sites_[i].name, site.name)) {
+        return WorldStatus::kDuplicateSite;
+      }
+    }
+    sites_[site_count_] = site;
+    ++site_count_;
+    return WorldStatus::kOk;
+  }
+
+  void clear_sites() noexcept { site_count_ = 0; }
 
   // Removes zone i (later zones move down one place). Returns false when i is
   // out of range.
@@ -160,6 +223,15 @@ class World {
         return WorldStatus::kInvalidNoFly;
       }
     }
+    if (site_count_ > kMaxLandingSites) {
+      return WorldStatus::kCapacityExhausted;
+    }
+    for (std::size_t i = 0; i < site_count_; ++i) {
+      const WorldStatus st = probe.add_site(sites_[i]);
+      if (st != WorldStatus::kOk) {
+        return st;
+      }
+    }
     return WorldStatus::kOk;
   }
 
@@ -167,6 +239,7 @@ class World {
   [[nodiscard]] double clearance_m() const noexcept { return clearance_m_; }
   [[nodiscard]] std::span<const Peak> peaks() const noexcept { return {peaks_.data(), peak_count_}; }
   [[nodiscard]] std::span<const NoFlyZone> no_fly() const noexcept { return {zones_.data(), zone_count_}; }
+  [[nodiscard]] std::span<const LandingSite> sites() const noexcept { return {sites_.data(), site_count_}; }
   [[nodiscard]] double inv_spread2(std::size_t i) const noexcept { return inv_spread2_[i]; }
 
   // Terrain height at (x, y). Cost: one det::exp per peak.
@@ -237,13 +310,47 @@ class World {
   }
 
  private:
+  [[nodiscard]] static bool same_name(const std::array<char, kLandingSiteNameCapacity>& a,
+                                      const std::array<char, kLandingSiteNameCapacity>& b) noexcept {
+    for (std::size_t i = 0; i < kLandingSiteNameCapacity; ++i) {
+      if (a[i] != b[i]) {
+        return false;
+      }
+      if (a[i] == '\0') {
+        return true;
+      }
+    }
+    return true;
+  }
+
+  [[nodiscard]] WorldStatus check_site(const LandingSite& s) const noexcept {
+    bool terminated = false;
+    for (const char c : s.name) {
+      terminated = terminated || c == '\0';
+    }
+    const bool ok = terminated && s.name[0] != '\0' && detail::finite(s.x_m) && detail::finite(s.y_m) &&
+                    detail::finite(s.elevation_m) && detail::finite(s.length_m) && s.length_m > 0.0 &&
+                    (!s.has_heading || detail::finite(s.heading_rad)) && s.x_m >= box_.x_min_m &&
+                    s.x_m <= box_.x_max_m && s.y_m >= box_.y_min_m && s.y_m <= box_.y_max_m &&
+                    s.elevation_m >= box_.z_min_m && s.elevation_m <= box_.z_max_m;
+    if (!ok) {
+      return WorldStatus::kInvalidSite;
+    }
+    if (s.elevation_m < terrain_m(s.x_m, s.y_m) - kSiteTerrainToleranceM) {
+      return WorldStatus::kSiteBelowTerrain;
+    }
+    return WorldStatus::kOk;
+  }
+
   Box box_{};
   double clearance_m_ = 0.0;
   std::array<Peak, MaxPeaks> peaks_{};
   std::array<double, MaxPeaks> inv_spread2_{};
   std::array<NoFlyZone, MaxNoFly> zones_{};
+  std::array<LandingSite, kMaxLandingSites> sites_{};
   std::size_t peak_count_ = 0;
   std::size_t zone_count_ = 0;
+  std::size_t site_count_ = 0;
 };
 
 }  // namespace planner

@@ -53,14 +53,19 @@ struct Scenario {
   std::optional<engine_monitor::FlightLimits> engine_limits;
   // Keys accepted for compatibility but without effect (dotted names).
   std::vector<std::string> ignored_keys;
+  // Set (with the reason) when the profile's limits at the start condition
+  // cannot be planned with: no climb and no level flight, or an implausible
+  // model result. `limits` is then left unusable (the planner reports
+  // invalid_limits); commands report this as a named outcome, exit 1.
+  std::optional<std::string> limits_unusable;
 };
 
 // Reads and validates a scenario file. Throws ConfigError.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
 
-// The same from a parsed document (e.g. Document::from_text of a generated
-// scenario); a [limits] profile is read through `load_profile_file` (given the
-// resolved path), so callers can supply the profile from memory.
+// The same from a parsed document; a [limits] profile is read through
+// `load_profile_file` (given the resolved path), so callers can supply the
+// profile from memory (the fuzz targets).
 using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
 [[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
 

@@ -73,8 +73,11 @@ class TableReader {
 // Parses a TOML file; syntax errors become ConfigError with line and column.
 class Document {
  public:
+  // Reads and parses the file; ConfigError with the OS reason when it cannot
+  // be read (missing, a directory, no permission) or with line and column
+  // when it is not TOML.
   explicit Document(const std::string& path);
-  // Parses `text` as if it were the file `name` (generated scenarios, tests).
+  // Parses `text` as if it were the file `name` (fuzzing, tests).
   [[nodiscard]] static Document from_text(const std::string& name, std::string_view text);
   ~Document();
   Document(Document&&) noexcept;

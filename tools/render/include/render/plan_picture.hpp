@@ -30,9 +30,12 @@
 
 namespace render {
 
+// What the planner explored, drawn under the route (--show-roadmap): the
+// segments of the search's expanded labels (each joins a label to its
+// parent); indices into nodes.
 struct Roadmap {
   std::vector<Point3> nodes;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;  // indices into nodes
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
 };
 
 struct PlanScene {
