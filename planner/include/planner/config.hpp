@@ -9,7 +9,7 @@
 
 namespace planner {
 
-inline constexpr std::size_t kDefaultLabels = 2620;   // search labels (lattice_search.hpp)
+inline constexpr std::size_t kDefaultLabels = 2600;   // search labels (lattice_search.hpp)
 inline constexpr std::size_t kDefaultMaxWaypoints = 64;
 inline constexpr std::size_t kDefaultMaxPeaks = 8;
 inline constexpr std::size_t kDefaultMaxNoFly = 8;
