@@ -495,6 +495,27 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
           "no flight can end at a landing site; the column is 0 by construction, not a measurement.\n";
   }
 
+  // What the goal costs: time to the goal of the flights that reached it.
+  {
+    os << "\nTime to the goal (flights that reached it): ";
+    bool first = true;
+    for (Policy p : kPolicies) {
+      std::vector<double> t;
+      for (const MissionResult& r : results) {
+        const PolicyOutcome& x = r.outcome[static_cast<std::size_t>(p)];
+        if (x.goal_reached && std::isfinite(x.time_to_goal_s)) {
+          t.push_back(x.time_to_goal_s);
+        }
+      }
+      std::sort(t.begin(), t.end());
+      os << (first ? "" : "; ") << title(p) << " median "
+         << (t.empty() ? std::string("-") : f0(t[t.size() / 2]) + " s") << ", 90th percentile "
+         << (t.empty() ? std::string("-") : f0(t[std::min(t.size() - 1, (t.size() * 9) / 10)]) + " s");
+      first = false;
+    }
+    os << ".\n";
+  }
+
   // Safety of the product where a route existed.
   {
     const PolicyCounts flown =
