@@ -242,3 +242,41 @@ TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkerProcesses) {
     EXPECT_EQ(three[i].mission.index, i);
   }
 }
+
+// What engine awareness buys, in one mission the full campaign shows
+// (docs/campaign.md, example flights): seed 1, mission 53, UAV1 climbing
+// from 1678 m on a cold day with an air-data bias. Both offline policies
+// plan one route at limits the aircraft does not have at that altitude and
+// fly into the rising terrain; the engine-aware policy plans within the live
+// limits, replans, and reaches the goal with the clearance kept. Checked on
+// the flown tracks against our own terrain evaluation, not on the outcome
+// flags.
+TEST(Campaign, EngineAwareKeepsTheClearanceWhereTheOfflinePoliciesHitTheTerrain) {
+  const sim_runner::CampaignSetup s = setup(1, 1000);
+  sim_runner::MissionTraces tr;
+  const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, 53, &tr);
+  const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 53);
+  const auto lowest = [&](Policy p) {
+    double low = 1e9;
+    for (const sim_runner::TrackSample& t : tr.policy[static_cast<std::size_t>(p)].track) {
+      low = std::min(low, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
+    }
+    return low;
+  };
+  const auto closest_to_goal = [&](Policy p) {
+    double c = 1e9;
+    for (const sim_runner::TrackSample& t : tr.policy[static_cast<std::size_t>(p)].track) {
+      c = std::min(c, std::hypot(t.e_m - r.mission.goal_m[0], t.n_m - r.mission.goal_m[1]));
+    }
+    return c;
+  };
+  EXPECT_GE(lowest(Policy::kEngineAware), 100.0);  // the scenario's required clearance
+  EXPECT_LE(closest_to_goal(Policy::kEngineAware), 150.0);
+  EXPECT_LT(lowest(Policy::kDesignPoint), 0.0);
+  EXPECT_LT(lowest(Policy::kGeneric), 0.0);
+  // The offline routes climb more steeply than the engine-aware first route.
+  const sim_runner::PolicyOutcome& ea = r.outcome[static_cast<std::size_t>(Policy::kEngineAware)];
+  const sim_runner::PolicyOutcome& dp = r.outcome[static_cast<std::size_t>(Policy::kDesignPoint)];
+  EXPECT_LT(ea.planned_theta_deg, dp.planned_theta_deg);
+  EXPECT_GE(ea.routes_flown, 2U);
+}

@@ -116,6 +116,50 @@ TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
   EXPECT_TRUE(contains(svg, "uav:series=\"engine-aware\""));
 }
 
+// Bad input found after the outputs were declared (a profile that does not
+// load, an output in a missing directory, an output that names an input):
+// exit 2, a message naming the file, and no file at any requested path - an
+// earlier run's file there is removed, so it cannot pass for this run's.
+TEST(CampaignCli, BadInputLeavesNoOutputFile) {
+  namespace fs = std::filesystem;
+  const std::string d = tmpdir() + "/bad";
+  fs::create_directories(d);
+  const std::string bad_profile = d + "/broken.toml";
+  {
+    std::ofstream f(bad_profile);
+    f << "[airframe\nmass_kg = 1\n";  // a TOML syntax error on line 1
+  }
+  const auto stale = [&d](const char* name) {
+    std::ofstream f(d + "/" + name);
+    f << "an earlier run's file\n";
+    return d + "/" + name;
+  };
+  const std::string json = stale("c.json");
+  const std::string md = stale("c.md");
+  const std::string svg = stale("c.svg");
+  const Result r = run(uav_sim() + " --campaign --missions 2 --quiet --profile profiles/uav1.toml," + bad_profile +
+                       " --json " + json + " --markdown " + md + " --svg " + svg);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "broken.toml")) << r.output;
+  EXPECT_FALSE(fs::exists(json)) << r.output;
+  EXPECT_FALSE(fs::exists(md)) << r.output;
+  EXPECT_FALSE(fs::exists(svg)) << r.output;
+
+  const Result missing = run(uav_sim() + " --campaign --missions 2 --quiet --json " + d + "/no/such/dir/c.json");
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_TRUE(contains(missing.output, "--json")) << missing.output;
+
+  const Result onto_input =
+      run(uav_sim() + " --campaign --missions 2 --quiet --profile profiles/uav1.toml --json profiles/uav1.toml");
+  EXPECT_EQ(onto_input.status, 2) << onto_input.output;
+  EXPECT_TRUE(fs::exists("profiles/uav1.toml"));
+
+  // Nothing of the temporary files is left in the directory either.
+  for (const auto& e : fs::directory_iterator(d)) {
+    EXPECT_EQ(e.path().filename().string(), "broken.toml") << e.path();
+  }
+}
+
 TEST(CampaignCli, BadUsageExitsTwo) {
   for (const char* args : {"--campaign --jobs 0", "--campaign --missions 0", "--campaign --mission 5 --missions 5",
                            "--campaign --scenario scenarios/paper-uav1.toml", "--campaign --profile nonexistent.toml",
