@@ -136,6 +136,9 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   setup.options.missions = o.missions;
   setup.options.duration_s = o.campaign_duration_s;
   setup.options.engine_failure_share = o.engine_failure_share;
+  if (o.climb_margin_deg) {
+    setup.options.engine_aware_climb_margin_deg = *o.climb_margin_deg;
+  }
   for (const std::string& p : o.profiles) {
     setup.aircraft.push_back({stem(p), uavcfg::load_profile(p)});
   }
@@ -221,9 +224,12 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   // The claim under test: no ground contact and no clearance violation of
   // the engine-aware policy in any mission where it flew a route.
   std::size_t unsafe = 0;
+  std::size_t witnessed = 0;
   for (const sim_runner::MissionResult& r : results) {
     const sim_runner::PolicyOutcome& e = r.outcome[static_cast<std::size_t>(sim_runner::Policy::kEngineAware)];
-    unsafe += e.route && (e.ground_contact || e.clearance_violation) ? 1U : 0U;
+    const bool bad = e.route && (e.ground_contact || e.clearance_violation);
+    unsafe += bad ? 1U : 0U;
+    witnessed += bad && sim_runner::feasible_witness(r) != nullptr ? 1U : 0U;
   }
   if (!o.quiet) {
     text << "uav-sim campaign: " << results.size() << " missions, seed " << setup.options.seed << ", " << o.jobs
@@ -238,7 +244,8 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
       }
       text << "\n";
     }
-    text << "  engine-aware with a route and a clearance violation or ground contact: " << unsafe << "\n";
+    text << "  engine-aware with a route and a clearance violation or ground contact: " << unsafe << " (" << witnessed
+         << " where another policy flew the mission safely to the goal)\n";
   }
   if (status != 0) {
     return status;

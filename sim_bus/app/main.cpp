@@ -109,6 +109,8 @@ constexpr const char* kUsage =
     "                       picture, with --json: its row)\n"
     "  --engine-failure-share P  share of missions with an engine failure, 0..1 (default 0: engine\n"
     "                       out is not in this build, see docs/campaign.md)\n"
+    "  --climb-margin-deg M the engine-aware policy plans climbs M deg inside the live limit,\n"
+    "                       0..20 (default: the product's 0.5); a sensitivity study\n"
     "  --json FILE|-        counts per policy with their intervals, and one row per mission\n"
     "  --markdown FILE      the result section of docs/campaign.md\n"
     "  --svg FILE, --png FILE  outcome rates per policy and example flights where they differ\n"
@@ -166,6 +168,12 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
       throw uavcli::UsageError("--duration-s must be 60..100000 for --campaign");
     }
     o.campaign_duration_s = *d;
+  }
+  if (auto m = a.number("climb-margin-deg")) {
+    if (!(*m >= 0.0 && *m <= 20.0)) {
+      throw uavcli::UsageError("--climb-margin-deg must be 0..20");
+    }
+    o.climb_margin_deg = *m;
   }
   if (auto p = a.number("engine-failure-share")) {
     if (!(*p >= 0.0 && *p <= 1.0)) {
@@ -229,7 +237,8 @@ Options parse(int argc, char** argv) {
   uavcli::Args a(argc - 1, argv + 1,
                  {"can", "replay", "scenario", "profile", "faults", "log", "app-log", "duration-s", "after-goal-s", "json", "svg",
                   "png", "markdown", "seed", "rate-hz", "time-scale", "replay-tolerance-m",
-                  "replay-start-tolerance-m", "sched-fifo", "missions", "jobs", "mission", "engine-failure-share"},
+                  "replay-start-tolerance-m", "sched-fifo", "missions", "jobs", "mission", "engine-failure-share",
+                  "climb-margin-deg"},
                  {"lockstep", "flyability", "campaign", "quiet"});
   Options o;
   if (a.help_requested()) {
@@ -273,7 +282,7 @@ Options parse(int argc, char** argv) {
     parse_campaign(a, o);
     return o;
   }
-  for (const char* c : {"missions", "jobs", "mission", "engine-failure-share"}) {
+  for (const char* c : {"missions", "jobs", "mission", "engine-failure-share", "climb-margin-deg"}) {
     if (a.value(c)) {
       throw uavcli::UsageError(std::string("--") + c + " is for --campaign");
     }

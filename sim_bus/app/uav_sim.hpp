@@ -44,6 +44,7 @@ struct Options {
   std::optional<std::size_t> only_mission;  // --mission K: fly only mission K
   double campaign_duration_s = 900.0;
   double engine_failure_share = 0.0;
+  std::optional<double> climb_margin_deg;  // --climb-margin-deg
   std::string command_line;  // as typed, for the report
 };
 

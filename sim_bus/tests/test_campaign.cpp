@@ -280,3 +280,63 @@ TEST(Campaign, EngineAwareKeepsTheClearanceWhereTheOfflinePoliciesHitTheTerrain)
   EXPECT_LT(ea.planned_theta_deg, dp.planned_theta_deg);
   EXPECT_GE(ea.routes_flown, 2U);
 }
+
+// The counts and the feasibility witness on hand-made results.
+TEST(Campaign, CountsAndTheFeasibilityWitnessOnHandMadeResults) {
+  std::vector<sim_runner::MissionResult> v(4);
+  const auto at = [&v](std::size_t i, Policy p) -> sim_runner::PolicyOutcome& {
+    return v[i].outcome[static_cast<std::size_t>(p)];
+  };
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i].mission.index = static_cast<std::uint32_t>(i);
+    for (Policy p : sim_runner::kPolicies) {
+      at(i, p).route = true;
+      at(i, p).goal_reached = true;
+    }
+  }
+  // 0: all safe. 1: engine-aware contact, design-point safe at the goal.
+  // 2: engine-aware violation, both others unsafe. 3: engine-aware without a
+  // route, generic safe at the goal but below stall once.
+  at(1, Policy::kEngineAware) = {};
+  at(1, Policy::kEngineAware).route = true;
+  at(1, Policy::kEngineAware).ground_contact = true;
+  at(1, Policy::kEngineAware).clearance_violation = true;
+  at(2, Policy::kEngineAware).clearance_violation = true;
+  at(2, Policy::kDesignPoint).clearance_violation = true;
+  at(2, Policy::kGeneric).ground_contact = true;
+  at(2, Policy::kGeneric).clearance_violation = true;
+  at(2, Policy::kGeneric).goal_reached = false;
+  at(3, Policy::kEngineAware).route = false;
+  at(3, Policy::kEngineAware).goal_reached = false;
+  at(3, Policy::kDesignPoint).goal_reached = false;
+  at(3, Policy::kGeneric).stall = true;
+  EXPECT_STREQ(sim_runner::feasible_witness(v[0]), "design-point");
+  EXPECT_STREQ(sim_runner::feasible_witness(v[1]), "design-point");
+  EXPECT_EQ(sim_runner::feasible_witness(v[2]), nullptr);
+  EXPECT_EQ(sim_runner::feasible_witness(v[3]), nullptr);
+  const sim_runner::PolicyCounts ea = sim_runner::count(v, Policy::kEngineAware);
+  using O = sim_runner::Outcome;
+  EXPECT_EQ(ea.missions, 4U);
+  EXPECT_EQ(ea.count[static_cast<std::size_t>(O::kGoalReached)], 2U);
+  EXPECT_EQ(ea.count[static_cast<std::size_t>(O::kClearanceViolation)], 2U);
+  EXPECT_EQ(ea.count[static_cast<std::size_t>(O::kGroundContact)], 1U);
+  EXPECT_EQ(ea.count[static_cast<std::size_t>(O::kNoRoute)], 1U);
+  EXPECT_EQ(sim_runner::count(v, Policy::kGeneric).count[static_cast<std::size_t>(O::kStall)], 1U);
+  EXPECT_EQ(sim_runner::engine_aware_exceptions(v), (std::vector<std::size_t>{1, 2}));
+  const sim_runner::PolicyCounts routed = sim_runner::count(
+      v, Policy::kEngineAware, [](const sim_runner::MissionResult& r) { return r.outcome[0].route; });
+  EXPECT_EQ(routed.missions, 3U);
+}
+
+TEST(Campaign, TheClimbMarginReachesTheApplicationOnly) {
+  sim_runner::CampaignSetup s = setup(1, 10);
+  const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 2);
+  const double product = sim_runner::make_campaign_mission(s, d).app.planning_margin.theta_rad;
+  EXPECT_NEAR(product * 180.0 / std::numbers::pi, 0.5, 1e-12);  // the product's default
+  s.options.engine_aware_climb_margin_deg = 3.0;
+  EXPECT_NEAR(sim_runner::make_campaign_mission(s, d).app.planning_margin.theta_rad, 3.0 * std::numbers::pi / 180.0,
+              1e-15);
+  EXPECT_EQ(sim_runner::draw_mission(s, 2).mission.start_m, d.mission.start_m);  // the same mission
+  s.options.engine_aware_climb_margin_deg = 25.0;
+  EXPECT_THROW(sim_runner::validate(s.options), std::invalid_argument);
+}

@@ -164,7 +164,8 @@ TEST(CampaignCli, BadUsageExitsTwo) {
   for (const char* args : {"--campaign --jobs 0", "--campaign --missions 0", "--campaign --mission 5 --missions 5",
                            "--campaign --scenario scenarios/paper-uav1.toml", "--campaign --profile nonexistent.toml",
                            "--lockstep --missions 5 --scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml",
-                           "--campaign --svg out.png"}) {
+                           "--campaign --svg out.png", "--campaign --climb-margin-deg 21",
+                           "--lockstep --climb-margin-deg 1 --scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml"}) {
     const Result r = run(uav_sim() + " " + args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
     EXPECT_TRUE(contains(r.output, "uav-sim: error:")) << args << "\n" << r.output;

@@ -130,6 +130,10 @@ void validate(const CampaignOptions& o) {
   share(o.dropout_share, "dropout_share");
   share(o.sensor_bias_share, "sensor_bias_share");
   share(o.engine_failure_share, "engine_failure_share");
+  if (!std::isnan(o.engine_aware_climb_margin_deg) &&
+      !(o.engine_aware_climb_margin_deg >= 0.0 && o.engine_aware_climb_margin_deg <= 20.0)) {
+    throw std::invalid_argument("campaign: engine_aware_climb_margin_deg must be 0..20");
+  }
   if (!(o.isa_offset_min_k <= o.isa_offset_max_k && o.isa_offset_min_k >= -50.0 && o.isa_offset_max_k <= 50.0)) {
     throw std::invalid_argument("campaign: ISA offset range must be ordered and within +-50 K");
   }
@@ -339,6 +343,9 @@ Mission make_campaign_mission(const CampaignSetup& setup, const DrawnMission& d)
   Mission m = make_mission(ac.profile, d.scenario, make_fault_schedule(d.mission), d.mission.seed);
   m.profile_name = ac.name;
   m.scenario_name = "campaign mission " + std::to_string(d.mission.index);
+  if (!std::isnan(setup.options.engine_aware_climb_margin_deg)) {
+    m.app.planning_margin.theta_rad = setup.options.engine_aware_climb_margin_deg * kDegToRad;
+  }
   // Every policy starts on the same explicit heading.
   m.sim.start.heading_rad = sim_heading(d.mission.start_heading_deg * kDegToRad);
   return m;

@@ -197,6 +197,16 @@ std::string describe_outcome(const PolicyOutcome& o) {
   return s;
 }
 
+const char* feasible_witness(const MissionResult& r) noexcept {
+  for (Policy p : {Policy::kDesignPoint, Policy::kGeneric}) {
+    const PolicyOutcome& o = r.outcome[static_cast<std::size_t>(p)];
+    if (o.route && o.goal_reached && !unsafe(o) && !o.stall) {
+      return title(p);
+    }
+  }
+  return nullptr;
+}
+
 std::vector<std::size_t> engine_aware_exceptions(const std::vector<MissionResult>& results) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -344,6 +354,11 @@ void write_campaign_json(const CampaignSetup& setup, const std::vector<MissionRe
   j.end_array();
   j.key("generic_theta_deg").number(o.generic_theta_deg, 2);
   j.key("generic_beta_deg").number(o.generic_beta_deg, 2);
+  if (std::isnan(o.engine_aware_climb_margin_deg)) {
+    j.key("engine_aware_climb_margin_deg").null();
+  } else {
+    j.key("engine_aware_climb_margin_deg").number(o.engine_aware_climb_margin_deg, 3);
+  }
   j.key("shares").begin_object(true);
   j.key("power_loss").number(o.power_loss_share, 3);
   j.key("cht_overheat").number(o.cht_overheat_share, 3);
@@ -467,7 +482,12 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
   os << n << " missions, campaign seed " << o.seed << ", each flown under the three policies (" << 3 * n
      << " flights); " << run.jobs << (run.jobs == 1 ? " process" : " worker processes") << ", "
      << fixed(run.wall_s, 1) << " s wall time, " << fixed(run.cpu_s, 1) << " s CPU (" << fixed(run.cpu_s / std::max<double>(1.0, static_cast<double>(n)) * 1e3, 0)
-     << " ms per mission).\n\n";
+     << " ms per mission).";
+  if (!std::isnan(o.engine_aware_climb_margin_deg)) {
+    os << " Engine-aware climb planning margin " << fixed(o.engine_aware_climb_margin_deg, 1)
+       << " deg (not the product's 0.5 deg).";
+  }
+  os << "\n\n";
 
   os << "### Outcomes per policy\n\n";
   os << "Counts of missions, the share and its 95 % Wilson score interval. A clearance violation is any time "
@@ -612,12 +632,34 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
   os << "\n### Engine-aware exceptions (clearance violation, ground contact or stall)\n\n";
   if (exc.empty()) {
     os << "None.\n";
+  } else {
+    // A feasible route certainly existed where another policy flew one to
+    // the goal with the clearance kept (the simulator's truth is the
+    // witness); where none did, the campaign cannot tell.
+    std::array<std::size_t, kCauseCount> with{};
+    std::array<std::size_t, kCauseCount> without{};
+    for (std::size_t i : exc) {
+      const auto c = static_cast<std::size_t>(cause_of(results[i].outcome[kEa]));
+      (feasible_witness(results[i]) ? with : without)[c] += 1U;
+    }
+    os << exc.size() << " missions. A feasible route existed for certain where another policy flew the mission to "
+          "the goal with the clearance kept (the witness column); where neither did, the campaign cannot tell "
+          "whether one existed.\n\n";
+    os << "| cause | another policy flew it safely | no policy did |\n|---|---|---|\n";
+    for (std::size_t c = 1; c < kCauseCount; ++c) {
+      os << "| " << to_string(static_cast<Cause>(c)) << " | " << with[c] << " | " << without[c] << " |\n";
+    }
+    os << "\n";
   }
   for (std::size_t i : exc) {
     const MissionResult& r = results[i];
     const PolicyOutcome& e = r.outcome[kEa];
+    const char* witness = feasible_witness(r);
     os << "- **mission " << r.mission.index << "** (mission seed " << r.mission.seed << "), cause: "
-       << to_string(cause_of(e)) << ". "
+       << to_string(cause_of(e)) << "; "
+       << (witness != nullptr ? std::string("a feasible route existed (") + witness + " flew it safely)"
+                              : std::string("no policy flew it safely"))
+       << ". "
        << describe_mission(setup, r.mission) << ".\n  - engine-aware: " << describe_outcome(e) << "; "
        << e.replans << " replans, " << e.plans_without_route
        << " plans without a route, " << e.routes_kept << " kept, " << e.fallback_entries << " fallback entries.\n";

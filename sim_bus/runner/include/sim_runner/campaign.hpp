@@ -90,6 +90,11 @@ struct CampaignOptions {
   // policy glides into the terrain and the campaign would only count that,
   // so the default is 0; see docs/campaign.md.
   double engine_failure_share = 0.0;
+  // The engine-aware policy's climb planning margin (firmware::AppConfig::
+  // planning_margin.theta_rad), degrees; NaN: the product's own (0.5 deg).
+  // A sensitivity knob for docs/campaign.md, section 6; the offline policies
+  // plan at their limits as given.
+  double engine_aware_climb_margin_deg = std::numeric_limits<double>::quiet_NaN();
   double isa_offset_min_k = -10.0;
   double isa_offset_max_k = 30.0;
   double start_altitude_min_m = 300.0;

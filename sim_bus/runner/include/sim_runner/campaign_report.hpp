@@ -84,6 +84,11 @@ inline constexpr std::size_t kCauseCount = 6;
 [[nodiscard]] const char* to_string(Cause c) noexcept;
 [[nodiscard]] Cause cause_of(const PolicyOutcome& o) noexcept;
 
+// The offline policy ("design-point", "generic") that flew the mission to
+// the goal with the clearance kept and above the stall - proof, on the
+// simulator's truth, that a feasible route existed; nullptr when neither did.
+[[nodiscard]] const char* feasible_witness(const MissionResult& r) noexcept;
+
 // Missions where the engine-aware policy had a clearance violation, a ground
 // contact or a stall (in mission order).
 [[nodiscard]] std::vector<std::size_t> engine_aware_exceptions(const std::vector<MissionResult>& results);
