@@ -515,6 +515,34 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
           "no flight can end at a landing site; the column is 0 by construction, not a measurement.\n";
   }
 
+  // How long and how deep below the required clearance.
+  os << "\nBelow the required clearance, the flights with a violation: time below it (median, longest) and the "
+        "lowest height above the terrain of the flights that did not touch it (median, worst).\n\n";
+  os << "| policy | flights below | time below, median | time below, longest | lowest without contact, median | "
+        "lowest without contact, worst |\n|---|---|---|---|---|---|\n";
+  for (Policy p : kPolicies) {
+    std::vector<double> below;
+    std::vector<double> lowest;
+    for (const MissionResult& r : results) {
+      const PolicyOutcome& x = r.outcome[static_cast<std::size_t>(p)];
+      if (!x.clearance_violation) {
+        continue;
+      }
+      below.push_back(x.time_below_clearance_s);
+      if (!x.ground_contact) {
+        lowest.push_back(x.min_clearance_m);
+      }
+    }
+    std::sort(below.begin(), below.end());
+    std::sort(lowest.begin(), lowest.end());
+    const auto med = [](const std::vector<double>& v, const char* unit) {
+      return v.empty() ? std::string("-") : f1(v[v.size() / 2]) + unit;
+    };
+    os << "| " << title(p) << " | " << below.size() << " | " << med(below, " s") << " | "
+       << (below.empty() ? std::string("-") : f1(below.back()) + " s") << " | " << med(lowest, " m") << " | "
+       << (lowest.empty() ? std::string("-") : f1(lowest.front()) + " m") << " |\n";
+  }
+
   // What the goal costs: time to the goal of the flights that reached it.
   {
     os << "\nTime to the goal (flights that reached it): ";
