@@ -536,7 +536,8 @@ struct GroundRoute {
 };
 
 // The ground station's plan before take-off: the App's planner, settings,
-// clearance margin floor, start lift and roadmap retries, from the start
+// clearance margin floor and start lift (one plan: the planner's attempts
+// are the App's whole retry policy), from the start
 // state the aircraft has at mission time 0 (position and heading), under
 // `limits` (the offline policies do not add the App's planning margin:
 // nothing replans, so there is no churn to avoid).
@@ -563,22 +564,19 @@ GroundRoute ground_plan(const Mission& m, const planner::Limits& limits) {
   opt.goal_m = q.goal_m;
   auto check = std::make_unique<planner::RouteCheck<firmware::kMaxRouteWaypoints>>();
   GroundRoute out;
-  for (std::uint16_t off = 0; off <= m.app.max_roadmap_reseeds; ++off) {
-    pc.seed = m.app.planner.seed + off;
-    if (p->reset(m.app.world, pc) != planner::PlanStatus::kNotStarted) {
-      throw std::invalid_argument("campaign: the planner refuses the world or its settings");
-    }
-    const auto& res = p->plan(q, limits);
-    const bool usable = res.status == planner::PlanStatus::kOk ||
-                        (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
-    if (!usable || !planner::check_route(m.app.world, res.route, limits, opt, *check)) {
-      continue;
-    }
+  // One plan, as the App makes it: the planner's own attempts are the whole
+  // retry policy.
+  if (p->reset(m.app.world, pc) != planner::PlanStatus::kNotStarted) {
+    throw std::invalid_argument("campaign: the planner refuses the world or its settings");
+  }
+  const auto& res = p->plan(q, limits);
+  const bool usable = res.status == planner::PlanStatus::kOk ||
+                      (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
+  if (usable && planner::check_route(m.app.world, res.route, limits, opt, *check)) {
     for (std::size_t i = 0; i < res.route.count; ++i) {
       out.points.push_back({res.route.points[i].x(), res.route.points[i].y(), res.route.points[i].z()});
     }
     out.cost_m = res.route.cost_m;
-    return out;
   }
   return out;  // no route
 }

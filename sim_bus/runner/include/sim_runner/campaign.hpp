@@ -15,8 +15,8 @@
 //   kGeneric      the same with fixed limits: 45 deg climb, 90 deg turn, the
 //                 profile's l_min.
 // All three use the same planner, planner settings, clearance margin (the
-// App's floor), start lift rule and roadmap retries, from the same start
-// state; only the limits and the replanning differ. The offline routes are
+// App's floor), start lift rule and one plan (the planner's own attempts),
+// from the same start state; only the limits and the replanning differ. The offline routes are
 // flown by the same simulator with the same faults (fly_fixed_route); a
 // policy without a route flies the autopilot's no-route hold.
 //
