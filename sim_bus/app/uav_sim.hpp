@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
@@ -12,7 +13,7 @@
 
 namespace uav_sim {
 
-enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability, kEngineOutStudy };
+enum class Mode : std::uint8_t { kLockstep, kCan, kReplay, kFlyability, kEngineOutStudy, kCampaign };
 
 struct Options {
   bool help = false;
@@ -39,12 +40,29 @@ struct Options {
   bool quiet = false;
   std::size_t study_times = 52;  // --engine-out-study
   std::string study_aircraft;    // its label (default: the profile's file stem)
+  // --campaign
+  std::vector<std::string> profiles;  // the aircraft (--profile A,B)
+  std::size_t missions = 1000;
+  std::size_t jobs = 1;
+  std::optional<std::size_t> only_mission;  // --mission K: fly only mission K
+  double campaign_duration_s = 900.0;
+  double engine_failure_share = 0.0;
+  std::optional<double> climb_margin_deg;  // --climb-margin-deg
+  std::string command_line;  // as typed, for the report
 };
 
 // --can IFACE: the simulator on a real SocketCAN interface (uav-planner runs
 // as its own process). Returns the exit status; writes the outputs through
 // `files` (declared and checked by main before the run).
 int run_can(const Options& o, const sim_runner::Mission& mission, uavcli::OutputFiles& files);
+
+// --campaign: the Monte Carlo campaign (docs/campaign.md). Returns the exit
+// status: 0 the campaign ran and the engine-aware policy had no clearance
+// violation or ground contact in a mission where it flew a route; 1 it had;
+// 2 bad input or an output that could not be written. Outputs go through
+// `files` (declare_campaign_files declares and checks them first).
+void declare_campaign_files(const Options& o, uavcli::OutputFiles& files);
+int run_campaign_mode(const Options& o, uavcli::OutputFiles& files);
 
 // Writes --json / --svg / --png and the text summary. Returns 0 when
 // written, 2 when a file could not be written (message printed).
