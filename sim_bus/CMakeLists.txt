@@ -1,5 +1,5 @@
 # sim_bus: in-process virtual bus, truth models, aircraft and guidance, the
-# simulated autopilot, faults, candump logs (library sim_bus: hal + Eigen
+# simulated autopilot, faults, candump logs (library sim_bus: hal
 # only), and the loaders that read the project's TOML files into it (library
 # sim_bus_config: + uavcfg from tools/, + engine_monitor's profile struct).
 # Host-only: exceptions and heap at init; the per-step loop does not allocate.
@@ -9,7 +9,7 @@ endif()
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sim_bus STATIC ${SIM_SOURCES})
 target_include_directories(sim_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_bus PUBLIC hal_core uav_eigen)
+target_link_libraries(sim_bus PUBLIC hal_core)
 uav_host_target(sim_bus)
 
 # Separate library so that tools/ (uav_tools_common links sim_bus) and sim_bus
