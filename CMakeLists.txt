@@ -58,3 +58,12 @@ if(UAV_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Layering (docs/ARCHITECTURE.md): no flight target links tools/ or sim_bus/,
+# except tools/' configuration loader and command-line parser, which the
+# flight process uav-planner needs at init. Fails the configuration otherwise.
+get_property(UAV_FLIGHT_TARGETS GLOBAL PROPERTY UAV_FLIGHT_TARGETS)
+uav_check_flight_layering(
+  FLIGHT ${UAV_FLIGHT_TARGETS} firmware_setup firmware_loop uav-planner
+  FORBIDDEN ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/sim_bus
+  ALLOWED uav_config uav_cli)

@@ -4,6 +4,8 @@
 # Every target gets -ffp-contract=off so that host and MCU builds compute
 # bit-identical floating-point results (no silent FMA contraction).
 
+include(${CMAKE_CURRENT_LIST_DIR}/UavLayering.cmake)
+
 set(UAV_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
     -Wdouble-promotion -Wnon-virtual-dtor -Wcast-align)
 
@@ -38,6 +40,7 @@ endfunction()
 
 function(uav_flight_target target)
   uav_common_flags(${target})
+  uav_mark_flight_target(${target})
   target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>)
 endfunction()
 

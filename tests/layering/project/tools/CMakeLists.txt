@@ -1,0 +1,4 @@
+add_library(tools_config INTERFACE)
+target_link_libraries(tools_config INTERFACE flight_core)
+add_library(tools_render INTERFACE)
+target_link_libraries(tools_render INTERFACE tools_config)
