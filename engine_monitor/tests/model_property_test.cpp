@@ -42,11 +42,6 @@ FlightLimits run(const Profile& p, const FlightCondition& c) {
   return out;
 }
 
-// Measured power that gives health factor `health` at condition c.
-FlightCondition with_health(const Profile& p, FlightCondition c, double health) {
-  c.measured_power_w = health * run(p, c).model_power_w;
-  return c;
-}
 
 bool all_limits_finite(const FlightLimits& L) {
   bool ok = std::isfinite(L.theta_max_rad) && std::isfinite(L.theta_max_exact_rad) && std::isfinite(L.theta_best_rad) &&
@@ -62,8 +57,9 @@ bool all_limits_finite(const FlightLimits& L) {
 }
 
 // ---------------------------------------------------------------------------
-// Second implementation: the formulas written out directly from FORMULAS.md
-// with libm and a different root finder.
+// Second implementation: the formulas written out directly from
+// docs/performance-model.md (section 3 and appendix A) with libm and a
+// different root finder.
 struct Ref {
   double theta, rate, beta, r, n, v_turn, v_max, range, td;
   bool level, sustained;
@@ -84,6 +80,35 @@ RefAir ref_air(double h, double dt) {
     p = 101325.0 * std::pow(216.65 / 288.15, 5.25588) * std::exp(-g * (h - 11000.0) / (R * 216.65));
   }
   return {p, t + dt, p / (R * (t + dt))};
+}
+
+// Full-throttle power the corrected lapse (8) gives at ISA altitude h and
+// offset dt, written out from the profile's sea-level power and the ISA
+// above, not through the model: P = P0 max(0, 1.11 (p/p0) sqrt(T0/T) - 0.11).
+double ref_lapse_power_w(const Profile& p, double h, double dt) {
+  const RefAir air = ref_air(h, dt);
+  const double x = air.p / 101325.0 * std::sqrt(288.15 / air.t);
+  return p.engine.power_sl_w * std::max(0.0, 1.11 * x - 0.11);
+}
+
+// Measured power that gives health factor `health` at condition c (an ISA
+// altitude and offset, as cond() builds it): health times the independent
+// lapse power, so the model's health factor (measured / its own lapse power)
+// is checked against a power it did not compute.
+FlightCondition with_health(const Profile& p, FlightCondition c, double health) {
+  c.measured_power_w = health * ref_lapse_power_w(p, c.altitude_m, c.isa_offset_k);
+  return c;
+}
+
+// The same health factor to the last bit at another condition, for
+// comparisons of band values with single points (band semantics, not the
+// health factor, is what those check; the health factor itself is checked
+// with with_health above): scaled from the model's own lapse power.
+FlightCondition with_exact_health(const Profile& p, FlightCondition c, double health_factor) {
+  FlightLimits nominal{};
+  compute_limits(p, c, nominal);
+  c.measured_power_w = health_factor * nominal.model_power_w;
+  return c;
 }
 
 // Larger root of a v^4 - E v + b = 0 by Newton from the right (convex: monotone).
@@ -232,7 +257,7 @@ TEST(Properties, PrintedLawRaisesClimbOnAHotDay) {
   const FlightLimits std_day = run(p, cond(0.0));
   const FlightLimits hot = run(p, cond(0.0, 20.0));
   EXPECT_GT(hot.available_power_w, std_day.available_power_w);
-  EXPECT_NEAR(hot.available_power_w / std_day.available_power_w, 1.0379, 1e-4);  // FORMULAS 1.1: +3.8 %
+  EXPECT_NEAR(hot.available_power_w / std_day.available_power_w, 1.0379, 1e-4);  // docs/performance-model.md A.2: +3.8 %
   EXPECT_GT(hot.theta_max_rad, std_day.theta_max_rad);
 }
 
@@ -243,7 +268,7 @@ TEST(Properties, HeavierMeansSmallerClimbAngleAndRate) {
     double prev_theta = kInf;
     double prev_rate = kInf;
     // From the dry mass up (lighter than that the model climbs vertically:
-    // T_a = eta P / v has no static-thrust limit, FORMULAS A4).
+    // T_a = eta P / v has no static-thrust limit, docs/performance-model.md assumption A4).
     for (double m = dry; m <= 1.4 * takeoff_mass_kg(p); m += 0.02 * dry) {
       FlightCondition c = cond(1000.0);
       c.mass_kg = m;
@@ -281,8 +306,8 @@ TEST(Properties, HealthFactorScalesPowerAndEveryBand) {
         // the same dT and health (band semantics, independent of the band code).
         const double lo_h = L.bands[i].altitude_m;
         const double hi_h = lo_h + L.band_step_m;
-        const FlightLimits lo = run(p, with_health(p, cond(lo_h, 10.0), health));
-        const FlightLimits hi = run(p, with_health(p, cond(hi_h, 10.0), health));
+        const FlightLimits lo = run(p, with_exact_health(p, cond(lo_h, 10.0), L.health_factor));
+        const FlightLimits hi = run(p, with_exact_health(p, cond(hi_h, 10.0), L.health_factor));
         EXPECT_DOUBLE_EQ(L.bands[i].theta_max_rad, std::min(lo.theta_max_rad, hi.theta_max_rad));
         EXPECT_DOUBLE_EQ(L.bands[i].climb_rate_max_mps, std::min(lo.climb_rate_max_mps, hi.climb_rate_max_mps));
         EXPECT_NEAR(L.bands[i].beta_max_rad, std::min(lo.beta_max_rad, hi.beta_max_rad), 1e-12);
@@ -301,7 +326,7 @@ TEST(Properties, BandValueHoldsOverTheWholeBand) {
         for (std::uint8_t i = 0; i < L.band_count; ++i) {
           for (int s = 0; s <= 10; ++s) {
             const double h = L.bands[i].altitude_m + L.band_step_m * s / 10.0;
-            const FlightLimits at = run(p, with_health(p, cond(h, dt), health));
+            const FlightLimits at = run(p, with_exact_health(p, cond(h, dt), L.health_factor));
             EXPECT_LE(L.bands[i].theta_max_rad, at.theta_max_rad + 1e-15) << name << " " << h;
             EXPECT_LE(L.bands[i].beta_max_rad, at.beta_max_rad + 1e-12) << name << " " << h;
             EXPECT_LE(L.bands[i].climb_rate_max_mps, at.climb_rate_max_mps + 1e-15) << name << " " << h;

@@ -59,33 +59,48 @@ TEST_F(LimitsTest, SwitchToTheFallbackTableWhenDegradedAndBack) {
   EXPECT_EQ(out.beta_max_rad, expected_fallback.beta_max_rad);
   EXPECT_EQ(out.range_m, expected_fallback.range_m);
 
-  // The engine delivers 80 % of what the model predicts at this condition.
-  FlightCondition probe = FlightCondition::unknown();
-  probe.static_pressure_pa = 89874.6;
-  probe.oat_k = 281.65;
-  FlightLimits model_only{};
-  ASSERT_EQ(compute_limits(profile, probe, model_only), LimitsStatus::kOk);
-  const double measured_w = std::round(0.8 * model_only.model_power_w / 10.0) * 10.0;  // 10 W resolution
+  // What the test puts on the bus, in SI (AIR_DATA: 0.1 Pa and 0.01 K
+  // resolution, so both values are exact on the bus).
+  constexpr double kBusPressurePa = 89874.6;
+  constexpr double kBusOatK = 281.65;
+  // The engine delivers 80 % of its full-throttle power at this condition:
+  // the corrected lapse (8) written out here from the profile's sea-level
+  // power, P = P0 (1.11 (p/p0) sqrt(T0/T) - 0.11), not taken from the model.
+  const double lapse_w =
+      profile.engine.power_sl_w * (1.11 * (kBusPressurePa / 101325.0) * std::sqrt(288.15 / kBusOatK) - 0.11);
+  const double measured_w = std::round(0.8 * lapse_w / 10.0) * 10.0;  // 10 W resolution
   feed(make(eng_fast(), MsgId::kEngFast));
   feed(make(eng_aux(measured_w), MsgId::kEngAux));
-  feed(make(air_data(89874.6, 281.65), MsgId::kAirData));
+  feed(make(air_data(kBusPressurePa, kBusOatK), MsgId::kAirData));
   update();
   ASSERT_FALSE(mon.degraded());
   EXPECT_EQ(limits_from_telemetry(profile, mon, out, origin), LimitsStatus::kOk);
   EXPECT_EQ(origin, LimitsOrigin::kLive);
   EXPECT_FALSE(out.is_fallback);
   EXPECT_NEAR(out.health_factor, 0.8, 1e-3);
+  // The condition the limits were computed for is the one on the bus.
+  EXPECT_NEAR(out.static_pressure_pa, kBusPressurePa, 1e-6);
+  EXPECT_NEAR(out.oat_k, kBusOatK, 1e-9);
+  EXPECT_NEAR(out.available_power_w, measured_w, 1e-6);
+  FlightCondition full = FlightCondition::unknown();
+  full.static_pressure_pa = kBusPressurePa;
+  full.oat_k = kBusOatK;
+  FlightLimits model_only{};
+  ASSERT_EQ(compute_limits(profile, full, model_only), LimitsStatus::kOk);
   EXPECT_LT(out.theta_max_rad, model_only.theta_max_rad);  // a weaker engine climbs less
-  // Same as calling the model by hand with the decoded values.
+  // Same as calling the model by hand with the values put on the bus (not the
+  // decoded state, which would hide a scaling error of the decoder); the bus
+  // values come back within their resolution, hence a near-equality.
   FlightCondition fc = FlightCondition::unknown();
-  fc.static_pressure_pa = mon.state().static_pressure_pa;
-  fc.oat_k = mon.state().oat_k;
+  fc.static_pressure_pa = kBusPressurePa;
+  fc.oat_k = kBusOatK;
   fc.measured_power_w = measured_w;
   FlightLimits by_hand{};
   ASSERT_EQ(compute_limits(profile, fc, by_hand), LimitsStatus::kOk);
-  EXPECT_EQ(out.theta_max_rad, by_hand.theta_max_rad);
-  EXPECT_EQ(out.beta_max_rad, by_hand.beta_max_rad);
-  EXPECT_EQ(out.available_power_w, by_hand.available_power_w);
+  EXPECT_NEAR(out.theta_max_rad, by_hand.theta_max_rad, 1e-9);
+  EXPECT_NEAR(out.beta_max_rad, by_hand.beta_max_rad, 1e-9);
+  EXPECT_NEAR(out.range_m, by_hand.range_m, 1e-6);
+  EXPECT_NEAR(out.available_power_w, by_hand.available_power_w, 1e-6);
 
   // AIR_DATA goes stale: the next cycle is the fallback again.
   clock.advance_ns(151 * kMs);

@@ -19,12 +19,18 @@ TEST(PlannerAlloc, NegativeControlVector) {
   EXPECT_EQ(v.size(), 100U);
 }
 
+// The probe claims to observe the malloc family (plain build: replaced libc
+// entry points; ASan: the sanitizer's hooks); a direct malloc/free pair must
+// show up as such, not only as some allocator activity.
 TEST(PlannerAlloc, NegativeControlMalloc) {
-  ASSERT_TRUE(alloc_probe::observes_malloc() || true);  // operator new is always observed
+  ASSERT_TRUE(alloc_probe::observes_malloc());
   alloc_probe::Scope scope;
   void* volatile p = std::malloc(64);
   std::free(p);
-  EXPECT_GE(scope.counts().total(), 2U);
+  const alloc_probe::Counts c = scope.counts();
+  EXPECT_GE(c.mallocs, 1U);
+  EXPECT_GE(c.frees, 1U);
+  EXPECT_GE(c.bytes, 64U);
 }
 
 TEST(PlannerAlloc, PlanReplanAndCheckAllocateNothing) {

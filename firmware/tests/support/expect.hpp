@@ -2,11 +2,21 @@
 // Independent expectations for the application tests: limits computed from
 // the truth the peer sends (not from the application's state), the route the
 // autopilot received as a planner route, and a quantisation allowance.
+//
+// The flight limits come from engine_monitor::compute_limits, the model
+// itself, whose results are checked on their own against the seed's Table 2
+// and a second implementation (engine_monitor/tests: model_table2_test,
+// model_property_test). The step from FlightLimits to the planner's Limits,
+// which the App does with firmware::to_planner_limits, is written here a
+// second time from its documented mapping (firmware/limits_adapter.hpp,
+// docs/firmware.md), so a bug in the App's adapter shows up in the lockstep
+// expectations instead of being copied into them.
 #include <cmath>
+#include <cstddef>
 
+#include "engine_monitor/config.hpp"
 #include "engine_monitor/performance_model.hpp"
 #include "firmware/app.hpp"
-#include "firmware/limits_adapter.hpp"
 #include "peer.hpp"
 #include "planner/route_checker.hpp"
 
@@ -31,18 +41,50 @@ inline engine_monitor::FlightLimits truth_flight_limits(const firmware::AppConfi
   return fl;
 }
 
-inline planner::Limits truth_limits(const firmware::AppConfig& cfg, const Truth& t) {
+// The documented mapping FlightLimits -> planner::Limits, written out here
+// (not firmware::to_planner_limits): theta, l_min and range copied; beta
+// copied where a sustained turn exists and 0 (straight flight only) where it
+// does not, for the current limits and for every band; the band table
+// shifted from pressure altitude to the flight box's z by
+// `z_minus_pressure_altitude_m`. Limits the App would refuse (an invalid
+// profile, an implausible model result, more bands than the model can
+// produce, values the planner rejects) give all-zero limits, as the App's
+// adapter leaves its output untouched then.
+inline planner::Limits expected_planner_limits(const engine_monitor::FlightLimits& in,
+                                               double z_minus_pressure_altitude_m) {
+  using engine_monitor::LimitsStatus;
+  if (in.status == LimitsStatus::kInvalidProfile || in.status == LimitsStatus::kImplausible ||
+      in.band_count > engine_monitor::kMaxAltitudeBands) {
+    return planner::Limits{};
+  }
   planner::Limits l{};
-  (void)firmware::to_planner_limits(truth_flight_limits(cfg, t), l, cfg.z_minus_pressure_altitude_m);
+  l.theta_max_rad = in.theta_max_rad;
+  l.beta_max_rad = in.sustained_turn ? in.beta_max_rad : 0.0;
+  l.min_segment_m = in.min_segment_m;
+  l.range_m = in.range_m;
+  l.band_count = in.band_count;
+  l.band_base_m = in.band_base_m + z_minus_pressure_altitude_m;
+  l.band_step_m = in.band_step_m;
+  for (std::size_t i = 0; i < in.band_count; ++i) {
+    l.bands[i].theta_max_rad = in.bands[i].theta_max_rad;
+    l.bands[i].beta_max_rad = in.bands[i].sustained_turn ? in.bands[i].beta_max_rad : 0.0;
+  }
+  // The planner's own validation (planner/limits.hpp), not the adapter's.
+  planner::PreparedLimits check;
+  if (check.prepare(l) != planner::LimitsStatus::kOk) {
+    return planner::Limits{};
+  }
   return l;
+}
+
+inline planner::Limits truth_limits(const firmware::AppConfig& cfg, const Truth& t) {
+  return expected_planner_limits(truth_flight_limits(cfg, t), cfg.z_minus_pressure_altitude_m);
 }
 
 inline planner::Limits fallback_limits(const firmware::AppConfig& cfg) {
   engine_monitor::FlightLimits fl{};
   engine_monitor::make_fallback_limits(cfg.profile, fl);
-  planner::Limits l{};
-  (void)firmware::to_planner_limits(fl, l, cfg.z_minus_pressure_altitude_m);
-  return l;
+  return expected_planner_limits(fl, cfg.z_minus_pressure_altitude_m);
 }
 
 // Largest |change| of the climb / turn limit over the bands the flight box uses.
