@@ -1,6 +1,6 @@
 // Planner benchmarks (docs/performance.md has the figures and how to rerun):
 //   <build>/bin/bench_planner --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
-// Every case runs on the seed scenario (SCENARIO-paper.md):
+// Every case runs on the seed scenario (docs/seed-scenario.md):
 //   FullPlan/300, /1000     reset + plan: sampling, grid, connection, start/goal
 //                           connection, edge-state A*, refinement
 //   FullPlanSeeds/300       the same, cycling seeds 1..100 (cost spread over roadmaps)

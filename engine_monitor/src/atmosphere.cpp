@@ -1,4 +1,4 @@
-// ISA atmosphere (ISO 2533 constants as in FORMULAS.md A1).
+// ISA atmosphere (ISO 2533 constants as in docs/performance-model.md A.1).
 #include "engine_monitor/atmosphere.hpp"
 
 #include "model_math.hpp"

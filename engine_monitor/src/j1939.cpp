@@ -1,5 +1,5 @@
 // J1939 parameter-group decoders (see j1939.hpp). Scaling and byte positions
-// follow J1939-71 as summarised in CAN-NOTES 3b; byte n below is 1-based in
+// follow J1939-71 as summarised in docs/can-notes.md 3b; byte n below is 1-based in
 // the standard and data[n-1] here.
 #include "engine_monitor/j1939.hpp"
 

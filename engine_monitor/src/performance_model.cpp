@@ -1,4 +1,4 @@
-// Seed formulas (3)-(33) in SI (FORMULAS.md section 1), corrected lapse (8),
+// Seed formulas (3)-(33) in SI (docs/performance-model.md section 3), corrected lapse (8),
 // health calibration, band table. Every loop is bounded by a constant from
 // config.hpp; nothing allocates.
 #include "engine_monitor/performance_model.hpp"
@@ -250,7 +250,7 @@ Climb climb_at(const Aircraft& ac, const Point& pt, const Speeds& sp, double cli
 
 void best_angle(const Aircraft& ac, const Point& pt, const Speeds& sp, double& theta_rad, double& speed_mps,
                 ModelWork& work) noexcept {
-  // d(T_a - D)/dv = 0  <=>  q(v) = 2 a v^4 + eta P v - 2 b = 0 (FORMULAS 1.2);
+  // d(T_a - D)/dv = 0  <=>  q(v) = 2 a v^4 + eta P v - 2 b = 0 (docs/performance-model.md A.3);
   // q rises with v, so the maximum over v >= v_stall is at max(root, v_stall).
   const Polar pol = make_polar(ac, pt);
   const auto q = [&](double v) { return 2.0 * pol.a * v * v * v * v + pt.thrust_power_w * v - 2.0 * pol.b; };

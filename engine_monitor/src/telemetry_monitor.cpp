@@ -463,7 +463,7 @@ void TelemetryMonitor::map_ice_status(const dronecan::IceStatus& s, std::uint64_
   offer_or_na(Quantity::kCoolantTemp, m, static_cast<double>(s.coolant_temperature_k), false, now_ns);
   offer_or_na(Quantity::kOilTemp, m, static_cast<double>(s.oil_temperature_k), false, now_ns);
   offer_or_na(Quantity::kFuelFlow, m, static_cast<double>(s.fuel_consumption_rate_cm3pm), false, now_ns);
-  // The ECU's barometer is a fallback for static pressure only (CAN-NOTES 5.4).
+  // The ECU's barometer is a fallback for static pressure only (docs/can-notes.md 5.4).
   offer_or_na(Quantity::kStaticPressure, m, static_cast<double>(s.atmospheric_pressure_kpa) * 1000.0, false, now_ns,
               Grade::kFallback);
   // The maxima over the cylinders. Each cylinder is range-checked on its own:

@@ -6,10 +6,10 @@ set(EM_MODEL_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 uav_add_gtest(NAME model_math_test SOURCES model_math_test.cpp LIBS engine_monitor LABELS unit)
 target_include_directories(model_math_test PRIVATE ${EM_MODEL_PRIVATE_INCLUDE})
 
-# ISA against ISO 2533 figures; lapse (8) against FORMULAS.md 1.1.
+# ISA against ISO 2533 figures; lapse (8) against docs/performance-model.md A.2.
 uav_add_gtest(NAME model_atmosphere_test SOURCES model_atmosphere_test.cpp LIBS engine_monitor LABELS unit)
 
-# Seed Table 2 and FORMULAS figures through the shipped profiles (load_profile).
+# Seed Table 2 and docs/performance-model.md appendix A figures through the shipped profiles (load_profile).
 uav_add_gtest(NAME model_table2_test SOURCES model_table2_test.cpp LIBS engine_monitor uav_tools_common
               LABELS unit)
 

@@ -1,6 +1,6 @@
 // ISA atmosphere against ISO 2533 (= US Standard Atmosphere 1976 below 20 km,
 // geopotential altitude) and the lapse (8) against the independent reference
-// table of FORMULAS.md section 1.1.
+// table of docs/performance-model.md appendix A.2.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,7 +99,7 @@ namespace {
 struct LapseRow {
   double h_m, printed, corrected, printed_hot, corrected_hot, sigma, sigma_hot;
 };
-// FORMULAS.md 1.1 (reference model, 4 decimals): P_H/P_0, ISA and ISA+20 K.
+// docs/performance-model.md A.2 (reference model, 4 decimals): P_H/P_0, ISA and ISA+20 K.
 constexpr LapseRow kLapse[] = {
     {0.0, 1.0000, 1.0000, 1.0379, 0.9634, 1.0000, 0.9351},    {1000.0, 0.8634, 0.8859, 0.8974, 0.8523, 0.9075, 0.8473},
     {2000.0, 0.7410, 0.7812, 0.7714, 0.7505, 0.8216, 0.7659}, {3000.0, 0.6316, 0.6854, 0.6587, 0.6574, 0.7421, 0.6907},

@@ -116,5 +116,5 @@ TEST(LimitsCli, PrintedLapseOverride) {
   const CliResult r = run(profile("uav1.toml") + " --altitude-m 3000 --lapse printed --json");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(text_field(r.out, "lapse"), "printed");
-  EXPECT_NEAR(field(r.out, "theta_max_deg"), 14.84, 0.006);  // FORMULAS 1.1
+  EXPECT_NEAR(field(r.out, "theta_max_deg"), 14.84, 0.006);  // docs/performance-model.md A.2
 }

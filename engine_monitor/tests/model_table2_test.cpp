@@ -1,4 +1,4 @@
-// The seed's Table 2 and the reference figures of FORMULAS.md, through the
+// The seed's Table 2 and the reference figures of docs/performance-model.md (appendix A), through the
 // shipped profile files (load_profile), so the files are what is tested.
 #include <gtest/gtest.h>
 
@@ -73,7 +73,7 @@ TEST(Table2, FitCReproducesAllEightEntries) {
 }
 
 TEST(Table2, FitBEnduranceDiffersFromTable2AsDocumented) {
-  // (32) t_d = R / v_mp for Fit B: 4.495 h and 5.203 h (FORMULAS 3.1) against
+  // (32) t_d = R / v_mp for Fit B: 4.495 h and 5.203 h (docs/performance-model.md A.7) against
   // Table 2's 2.5 h and 3.8 h: the one-airframe fit cannot match R / t_d.
   constexpr double kFormulasTd[] = {4.495, 5.203};
   for (int i = 0; i < 2; ++i) {
@@ -86,7 +86,7 @@ TEST(Table2, FitBEnduranceDiffersFromTable2AsDocumented) {
 }
 
 TEST(Table2, BreguetEnduranceIsAboutSeventhShorterThanFormula32) {
-  // FORMULAS 1.5: t_Breguet / (R / v_mp) = 0.875 for the fitted airframes (-> sqrt(3)/2 for f -> 0).
+  // docs/performance-model.md A.5: t_Breguet / (R / v_mp) = 0.875 for the fitted airframes (-> sqrt(3)/2 for f -> 0).
   for (const Table2& t : kTable2) {
     for (const char* name : {t.fit_b, t.fit_c}) {
       const FlightLimits L = at(load(name), 1000.0);
@@ -97,7 +97,7 @@ TEST(Table2, BreguetEnduranceIsAboutSeventhShorterThanFormula32) {
 }
 
 TEST(Formulas, FitBCharacteristicSpeedsAt1000m) {
-  // FORMULAS 3.1: v_s, v_md, v_mp, v_max at 1000 m ISA, take-off mass.
+  // docs/performance-model.md A.7: v_s, v_md, v_mp, v_max at 1000 m ISA, take-off mass.
   const double expected[2][4] = {{15.95, 23.18, 17.61, 50.96}, {17.22, 25.02, 19.01, 59.08}};
   for (int i = 0; i < 2; ++i) {
     const FlightLimits L = at(load(kTable2[i].fit_b), 1000.0);
@@ -113,7 +113,7 @@ TEST(Formulas, FitBCharacteristicSpeedsAt1000m) {
 }
 
 TEST(Formulas, ExactAndBestClimbAngles) {
-  // FORMULAS 1.2 and (10): theta with L = G cos(theta) 27.56 / 36.48 deg; at
+  // docs/performance-model.md A.3 and (10): theta with L = G cos(theta) 27.56 / 36.48 deg; at
   // v_s (the propeller's best angle is at the stall speed) 42.27 / 58.68 deg.
   const double exact[2] = {27.56, 36.48};
   const double best[2] = {42.27, 58.68};
@@ -127,7 +127,7 @@ TEST(Formulas, ExactAndBestClimbAngles) {
 }
 
 TEST(Formulas, LapseLawEffectOnThetaMax) {
-  // FORMULAS 1.1: UAV1 theta_max at 3000 m ISA: corrected 16.64, printed 14.84 deg;
+  // docs/performance-model.md A.2: UAV1 theta_max at 3000 m ISA: corrected 16.64, printed 14.84 deg;
   // 500 m, ISA -> ISA+20: corrected 30.08 -> 27.36, printed 29.58 -> 29.74;
   // UAV2: corrected 39.60 -> 35.90, printed 38.91 -> 39.13.
   Profile p1 = load("uav1.toml");
@@ -144,12 +144,12 @@ TEST(Formulas, LapseLawEffectOnThetaMax) {
   EXPECT_NEAR(at(p1, 500.0, 20.0).theta_max_rad * kDeg, 29.74, 0.006);
   EXPECT_NEAR(at(p2, 500.0).theta_max_rad * kDeg, 38.91, 0.006);
   EXPECT_NEAR(at(p2, 500.0, 20.0).theta_max_rad * kDeg, 39.13, 0.006);
-  // The same angles hold for Fit C (FORMULAS 1.1).
+  // The same angles hold for Fit C (docs/performance-model.md A.2).
   EXPECT_NEAR(at(load("uav1-fitc.toml"), 3000.0).theta_max_rad * kDeg, 16.64, 0.006);
 }
 
 TEST(Formulas, FixedCruiseSpeedIsHypersensitive) {
-  // FORMULAS 1.3 and the lead's check: at the fixed v_c, (25) gives 136 deg at
+  // docs/performance-model.md A.4 and the lead's check: at the fixed v_c, (25) gives 136 deg at
   // 0 m and 99.3 / 94.2 deg at 500 m (unclamped), 47.34 at 1000 m and no
   // sustained turn a little above 1000 m, at 3000 m and after a power loss.
   const double at500[2] = {99.3, 94.2};

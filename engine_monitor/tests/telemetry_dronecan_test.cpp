@@ -87,7 +87,7 @@ TEST(DroneCanFloat16, KnownCodes) {
 }
 
 TEST(DroneCanIds, SignatureSeedsArePublishedValues) {
-  // Generated DroneCAN headers publish these seeds (CAN-NOTES 3a, [DC-GEN]).
+  // Generated DroneCAN headers publish these seeds (docs/can-notes.md 3a, [DC-GEN]).
   EXPECT_EQ(dc::signature_crc_seed(dc::kIceStatusSignature), 0x41D9U);
   EXPECT_EQ(dc::signature_crc_seed(dc::kStaticPressureSignature), 0xEBF4U);
 }
@@ -129,7 +129,7 @@ TEST(DroneCanGolden, AppendixAIceStatus) {
 
   dc::IceStatus s;
   ASSERT_EQ(dc::decode_ice_status(feed.last_payload, s), dc::PayloadStatus::kOk);
-  // Published content of the vector (CAN-NOTES Appendix A).
+  // Published content of the vector (docs/can-notes.md Appendix A).
   EXPECT_EQ(s.state, 2U);
   EXPECT_EQ(s.flags, dc::ice_flag::kTemperatureSupported);
   EXPECT_EQ(s.engine_load_percent, 55U);

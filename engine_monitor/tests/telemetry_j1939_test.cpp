@@ -47,7 +47,7 @@ TEST(J1939Raw, ClassBoundaries) {
   EXPECT_EQ(j::classify_u4(15), j::RawClass::kNotAvailable);
 }
 
-// CAN-NOTES Appendix A: EEC1 5200 rpm / 60 %, ET1 85 / 95 degC, LFE 15 L/h /
+// docs/can-notes.md Appendix A: EEC1 5200 rpm / 60 %, ET1 85 / 95 degC, LFE 15 L/h /
 // 62 %, AMB 90 kPa / 8.5 degC / inlet 20 degC.
 TEST(J1939Golden, AppendixAFrames) {
   j::Eec1 e;

@@ -56,7 +56,7 @@ inline std::vector<hal::CanFrame> parse_all(std::initializer_list<const char*> f
   return out;
 }
 
-// CAN-NOTES Appendix A (published vectors).
+// docs/can-notes.md Appendix A (published vectors).
 inline const std::vector<hal::CanFrame>& appendix_a_ice_status() {
   static const std::vector<hal::CanFrame> v =
       parse_all({"10046014#6FE4820000000085", "10046014#006EA028007EA025", "10046014#555055B05C007E05",

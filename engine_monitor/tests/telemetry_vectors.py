@@ -3,13 +3,13 @@
 
 Written apart from the C++ code, from the published rules:
   * J1939: packed and scaled by Debian's python3-canmatrix from
-    telemetry_j1939.dbc (J1939-71 positions and scaling, CAN-NOTES 3b);
+    telemetry_j1939.dbc (J1939-71 positions and scaling, docs/can-notes.md 3b);
     expectations are the physical values put in, converted to SI here.
   * DroneCAN: serialised by the small DSDL encoder below (bit-packed MSB
     first, little-endian scalars with a left-aligned last byte, IEEE half
     floats via struct 'e', tail-array optimisation, multi-frame split with
     the signature-seeded CRC-16/CCITT-FALSE). Before writing anything the
-    encoder must reproduce the CAN-NOTES Appendix A frames byte for byte.
+    encoder must reproduce the docs/can-notes.md Appendix A frames byte for byte.
   * Native: packed here by hand from the bit layout of
     hal/protocol/native_table.hpp, CRC-8/SAE-J1850 computed here.
 

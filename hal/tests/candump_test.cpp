@@ -1,5 +1,5 @@
 // candump -L lines and cansend strings: examples from can-utils' own usage
-// texts and README (see CAN-NOTES 2.1-2.5), and malformed input.
+// texts and README (see docs/can-notes.md 2.1-2.5), and malformed input.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -61,7 +61,7 @@ TEST(Cansend, UsageExamples) {
 
 TEST(Cansend, ErrorFramesUseBit29) {
   // Bus-off error frame as candump logs it. python-can 4.1 misreads this as a
-  // 29-bit data frame with id 0x40 (CAN-NOTES 2.6); we must not.
+  // 29-bit data frame with id 0x40 (docs/can-notes.md 2.6); we must not.
   const CanFrame f = parse_ok("20000040#0000000000000000");
   EXPECT_TRUE(f.is_error());
   EXPECT_FALSE(f.is_extended());

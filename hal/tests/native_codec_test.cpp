@@ -34,7 +34,7 @@ TEST(Crc, FrameCrcCoversIdLowHighThenSevenBytes) {
   const std::array<std::uint8_t, 8> d{0x80, 0xA2, 0x0A, 0x0F, 0x9B, 0x02, 0x03, 0x00};
   const std::uint8_t bytes[] = {0x10, 0x03, 0x80, 0xA2, 0x0A, 0x0F, 0x9B, 0x02, 0x03};
   EXPECT_EQ(frame_crc8(0x310, d), hal::crc8_sae_j1850(bytes));
-  EXPECT_EQ(frame_crc8(0x310, d), 0x0A);  // CAN-NOTES Appendix A ENG_FAST
+  EXPECT_EQ(frame_crc8(0x310, d), 0x0A);  // docs/can-notes.md Appendix A ENG_FAST
 }
 
 CanFrame eng_fast_frame(const Codec& c, std::uint8_t counter = 3) {

@@ -2,8 +2,8 @@
 //
 // Expected frames were NOT produced by the C++ encoder: they come from
 // tests/interop/native_vectors.py (canmatrix packing from the DBC, Decimal
-// scaling, its own CRC-8), and the four marked "CAN-NOTES A" are the
-// independent Appendix A vectors of /work/shared/docs/CAN-NOTES.md, which
+// scaling, its own CRC-8), and the four marked "docs/can-notes.md A" are the
+// independent Appendix A vectors of docs/can-notes.md, which
 // that script reproduces byte for byte. A few are also worked by hand in
 // the comments.
 #include <gtest/gtest.h>
@@ -140,7 +140,7 @@ TEST_F(Golden, RouteReqAck) {
 }
 
 TEST_F(Golden, EngFast) {
-  // CAN-NOTES A: 5200 rpm / 0.125 = 41600 = 0xA280; 38.5 kW / 10 W = 3850 = 0x0F0A; 62 % / 0.4 = 155.
+  // docs/can-notes.md A: 5200 rpm / 0.125 = 41600 = 0xA280; 38.5 kW / 10 W = 3850 = 0x0F0A; 62 % / 0.4 = 155.
   const EngFast a{5200, 38500, 62, EngineState::kRunning, PowerSource::kMeasured, false, false, false, false};
   EXPECT_EQ(text_of(enc(a, 3)), "310#80A20A0F9B02030A");
   const auto d = dec<EngFast>("310#80A20A0F9B02030A", 3);
@@ -178,13 +178,13 @@ TEST_F(Golden, EngFast) {
 }
 
 TEST_F(Golden, EngTempAux) {
-  // CAN-NOTES A.
+  // docs/can-notes.md A.
   EXPECT_EQ(text_of(enc(EngTemp{453.1, 973.2, 368.1}, 3)), "311#B3110426610E03A5");
   const auto t = dec<EngTemp>("311#B3110426610E03A5", 3);
   expect_phys(t.cht_max_k, 453.1, 0.1);
   expect_phys(t.egt_max_k, 973.2, 0.1);
   expect_phys(t.oil_temp_k, 368.1, 0.1);
-  // CAN-NOTES A: coolant not available -> FFFF.
+  // docs/can-notes.md A: coolant not available -> FFFF.
   EXPECT_EQ(text_of(enc(EngAux{52000, 250, kNA, false, false}, 3)), "312#5014C409FFFF035F");
   const auto a = dec<EngAux>("312#5014C409FFFF035F", 3);
   expect_phys(a.max_available_power_w, 52000, 10);
@@ -202,7 +202,7 @@ TEST_F(Golden, FuelState) {
 }
 
 TEST_F(Golden, AirDataSpeed) {
-  // CAN-NOTES A: 89874.6 Pa / 0.1 = 898746 = 0x0DB6BA; 281.65 K / 0.01 = 28165 = 0x6E05.
+  // docs/can-notes.md A: 89874.6 Pa / 0.1 = 898746 = 0x0DB6BA; 281.65 K / 0.01 = 28165 = 0x6E05.
   EXPECT_EQ(text_of(enc(AirData{89874.6, 281.65, OatSource::kExternalProbe}, 3)), "318#BAB60D056E000383");
   const auto a = dec<AirData>("318#BAB60D056E000383", 3);
   expect_phys(a.static_pressure_pa, 89874.6, 0.1);

@@ -15,7 +15,7 @@ using namespace hal::native;
 using hal::CanFrame;
 using hal::kNsPerMs;
 
-// The seed's UAV1 route (SCENARIO-paper.md), in metres.
+// The seed's UAV1 route (docs/seed-scenario.md), in metres.
 const std::vector<RouteWaypoint> kSeedRoute{{2000, 1000, 500},
                                             {3242.88, 1709.32, 622.507},
                                             {5737.77, 2607.75, 1399.62},
@@ -77,7 +77,7 @@ std::uint16_t crc_over(const RouteFrames& f) {
 }
 
 TEST(RouteCrc, ReproducesCanNotesAppendixA) {
-  // HDR and the five WP frames of CAN-NOTES Appendix A (draft layout); its END says 0x9F00.
+  // HDR and the five WP frames of docs/can-notes.md Appendix A (draft layout); its END says 0x9F00.
   const std::uint8_t frames[6][8] = {{0x01, 0x05, 0x01, 0x7E, 0x03, 0xD7, 0x00, 0x00},
                                      {0x00, 0x20, 0x4E, 0x00, 0x71, 0x02, 0x98, 0x3A},
                                      {0x01, 0xAD, 0x7E, 0x50, 0x2C, 0x04, 0x61, 0x3F},

@@ -270,7 +270,7 @@ TEST_F(SocketCan, OpenSetsEveryOptionBeforeBind) {
   // The pitfall the EFF/RTR bits avoid: a plain 11-bit mask lets 29-bit frames in.
   EXPECT_TRUE(kernel_match(can_filter{0x300, 0x7C0}, CAN_EFF_FLAG | 0x12345310));
   // DroneCAN ice.reciprocating.Status (1120) from any node, messages only.
-  EXPECT_TRUE(kernel_match(fl[1], CAN_EFF_FLAG | 0x10046014));   // prio 16, node 20 (CAN-NOTES A)
+  EXPECT_TRUE(kernel_match(fl[1], CAN_EFF_FLAG | 0x10046014));   // prio 16, node 20 (docs/can-notes.md A)
   EXPECT_FALSE(kernel_match(fl[1], CAN_EFF_FLAG | 0x10040415));  // StaticPressure 1028
   EXPECT_FALSE(kernel_match(fl[1], CAN_EFF_FLAG | 0x100460A0));  // service bit set
   EXPECT_FALSE(kernel_match(fl[1], 0x014));                       // 11-bit

@@ -1,5 +1,5 @@
 // The independent route checker against published figures (the seed's own
-// routes: climb angles and cost printed in the paper, SCENARIO-paper.md) and
+// routes: climb angles and cost printed in the paper, docs/seed-scenario.md) and
 // hand-built routes that break exactly one limit each.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Shared fixtures of the planner tests: the seed scenario (SCENARIO-paper.md)
+// Shared fixtures of the planner tests: the seed scenario (docs/seed-scenario.md)
 // built directly (not through the loader), Table 2's limits, and the check
 // every test applies to every route the planner returns.
 #include <gtest/gtest.h>

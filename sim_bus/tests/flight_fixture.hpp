@@ -1,6 +1,6 @@
 #pragma once
 // Shared set-up for the closed-loop flight tests: the seed's UAV1 (Fit B of
-// FORMULAS.md 3.1) as truth airframe and engine, and an independent
+// docs/performance-model.md A.7) as truth airframe and engine, and an independent
 // implementation of the drag polar / thrust relations to check against.
 #include <cmath>
 

@@ -31,7 +31,7 @@ TEST(Atmosphere, MatchesTheStandardAtmosphereTable) {
     EXPECT_NEAR(s.pressure_pa / r.p_pa, 1.0, 2e-5) << r.h_m;
     EXPECT_NEAR(s.density_kgpm3 / r.rho, 1.0, 1e-4) << r.h_m;
   }
-  // Density ratios quoted in FORMULAS.md section 1.1.
+  // Density ratios quoted in docs/performance-model.md appendix A.2.
   EXPECT_NEAR(a.at(1000.0).sigma, 0.9075, 5e-5);
   EXPECT_NEAR(a.at(3000.0).sigma, 0.7421, 5e-5);
   EXPECT_NEAR(a.at(0.0).speed_of_sound_mps, 340.294, 1e-3);
@@ -88,7 +88,7 @@ TEST(Atmosphere, HotDayIsWarmerAndThinnerAtEveryHeight) {
     EXPECT_NEAR(hot.temperature_k(h) - isa.temperature_k(h), 20.0, 1e-9);
     EXPECT_LT(hot.density_kgpm3(h), isa.density_kgpm3(h));
   }
-  // Sea level, same pressure: rho ratio = T_ISA / T_hot (FORMULAS A2 sigma = 0.9351).
+  // Sea level, same pressure: rho ratio = T_ISA / T_hot (docs/performance-model.md assumption A2 sigma = 0.9351).
   EXPECT_NEAR(hot.at(0.0).sigma, 288.15 / 308.15, 1e-12);
   EXPECT_NEAR(hot.at(0.0).sigma, 0.9351, 5e-5);
   // Above sea level the warm column holds more air above: higher pressure than ISA.

@@ -35,7 +35,7 @@ TEST(CandumpLog, WritesCanUtilsLinesWithSixDecimals) {
   CanFrame err = frame(hal::kCanErrFlag | hal::kCanErrBusOff, {0, 0, 0, 0, 0, 0, 0, 0}, 2'000'000ULL);
   w.write(err);
   w.write(frame(0x323, {}, 3'000'000ULL));
-  // Same text as can-utils' candump -L (CAN-NOTES Appendix A), truncated to microseconds.
+  // Same text as can-utils' candump -L (docs/can-notes.md Appendix A), truncated to microseconds.
   EXPECT_EQ(out,
             "(1700000000.000000) vcan0 310#80A20A0F9B02030A\n"
             "(1700000001.000150) vcan0 10046014#6FE4\n"

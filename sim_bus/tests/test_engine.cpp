@@ -1,5 +1,5 @@
 // Piston-engine truth model: lapse laws against the published figures of
-// FORMULAS.md section 1.1, fuel burn, events and the thermal behaviour.
+// docs/performance-model.md appendix A.2, fuel burn, events and the thermal behaviour.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +15,7 @@ using sim_bus::EngineStatus;
 using sim_bus::LapseLaw;
 using sim_bus::PistonEngine;
 
-// ISA pressure at h and temperature T_ISA + dT (FORMULAS A2: the hot day at
+// ISA pressure at h and temperature T_ISA + dT (docs/performance-model.md assumption A2: the hot day at
 // the same pressure), built by hand from the ISA closed form.
 AirState condition(double h_m, double dt_k) {
   const double t_isa = 288.15 - 0.0065 * h_m;
@@ -31,7 +31,7 @@ AirState condition(double h_m, double dt_k) {
 }
 
 TEST(EngineLapse, GaggFerrarMatchesThePublishedTable) {
-  // FORMULAS.md 1.1, column "1.132 sigma - 0.132" (ISA) and "G-F, ISA+20".
+  // docs/performance-model.md A.2, column "1.132 sigma - 0.132" (ISA) and "G-F, ISA+20".
   struct Row {
     double h, isa, hot;
   };
@@ -56,7 +56,7 @@ TEST(EngineLapse, OtherLawsMatchTheirColumns) {
 }
 
 TEST(EngineLapse, TemperatureSensitivityAtSeaLevel) {
-  // d ln P / d ln T at fixed pressure: Gagg-Ferrar -1.132, corrected (8) -0.555 (FORMULAS 1.1).
+  // d ln P / d ln T at fixed pressure: Gagg-Ferrar -1.132, corrected (8) -0.555 (docs/performance-model.md A.2).
   auto slope = [](LapseLaw law) {
     const double e = 1e-4;
     AirState lo = condition(0.0, 0.0);

@@ -186,7 +186,7 @@ TEST(SimSetup, ProfileParametersReachTheTruthModels) {
   sim_bus::SimConfig cfg;
   cfg.engine.lapse = sim_bus::LapseLaw::kGaggFerrar;
   sim_bus_config::apply_profile(profile, cfg);
-  // UAV1 (FORMULAS 3.1): dry 86 + 25.5 kg, fuel 4.637 kg of 116.14 kg.
+  // UAV1 (docs/performance-model.md A.7): dry 86 + 25.5 kg, fuel 4.637 kg of 116.14 kg.
   EXPECT_NEAR(cfg.airframe.mass_empty_kg, 111.5, 1e-9);
   EXPECT_NEAR(cfg.airframe.fuel_mass_kg, 4.637, 1e-3);
   EXPECT_DOUBLE_EQ(cfg.airframe.wing_area_m2, 5.75);
@@ -203,7 +203,7 @@ TEST(SimSetup, ScenarioWorldStartAndGoal) {
   const auto sc = uavcfg::load_scenario(source_dir() + "/scenarios/paper-uav1.toml");
   sim_bus::SimConfig cfg;
   sim_bus_config::apply_scenario(sc, cfg);
-  // SCENARIO-paper.md: two peaks, start (2000, 1000, 500), goal (7000, 7000, 800), 100 m clearance.
+  // docs/seed-scenario.md: two peaks, start (2000, 1000, 500), goal (7000, 7000, 800), 100 m clearance.
   ASSERT_EQ(cfg.peaks.size(), 2U);
   EXPECT_DOUBLE_EQ(cfg.peaks[0].x_m, 3000.0);
   EXPECT_DOUBLE_EQ(cfg.peaks[1].spread_m, 1200.0);

@@ -421,7 +421,7 @@ TEST(Simulation, FliesTheSeedRouteOverTheSeedTerrainToTheGoal) {
   cfg.peaks = {{3000, 4000, 3000, 1500}, {5000, 4500, 3000, 1200}};
   cfg.clearance_m = 100.0;
   Harness h(cfg);
-  // The seed's own UAV1 result (SCENARIO-paper.md), 8941 m, climbs up to 16.3 deg.
+  // The seed's own UAV1 result (docs/seed-scenario.md), 8941 m, climbs up to 16.3 deg.
   const std::vector<hn::RouteWaypoint> seed{{2000, 1000, 500},
                                             {3242.88, 1709.32, 622.507},
                                             {5737.77, 2607.75, 1399.62},

@@ -1,6 +1,6 @@
 #pragma once
 // The seed scenario as inputs for the tool tests, transcribed from
-// /work/shared/docs/SCENARIO-paper.md (box, peaks, clearance, start, goal) and
+// docs/seed-scenario.md (box, peaks, clearance, start, goal) and
 // the seed's own printed routes (hectometres there, metres here).
 #include "render/plan_picture.hpp"
 
@@ -44,7 +44,7 @@ inline uavexport::LocalRoute uav2_route() {
           {7000.0, 7000.0, 800.0}};
 }
 
-// r_min implied by the seed's Table 2 through formulas (23)-(25) (FORMULAS.md).
+// r_min implied by the seed's Table 2 through formulas (23)-(25) (docs/performance-model.md, appendix A.4).
 inline constexpr double kUav1TurnRadius_m = 726.2;
 
 inline render::PlanScene uav1_scene() {

@@ -17,7 +17,7 @@ inline constexpr double kSeaLevelPressurePa = 101325.0;         // p0
 inline constexpr double kSeaLevelDensityKgM3 =                  // rho0 = p0 / (R T0) = 1.2250
     kSeaLevelPressurePa / (kGasConstantJPerKgK * kSeaLevelTemperatureK);
 inline constexpr double kLapseRateKPerM = 0.0065;               // troposphere temperature gradient
-inline constexpr double kPressureExponent = 5.25588;            // g0 / (R * lapse), as in FORMULAS A1
+inline constexpr double kPressureExponent = 5.25588;            // g0 / (R * lapse), as in docs/performance-model.md assumption A1
 inline constexpr double kTropopauseM = 11000.0;
 inline constexpr double kTropopauseTemperatureK =               // 216.65 K
     kSeaLevelTemperatureK - kLapseRateKPerM * kTropopauseM;

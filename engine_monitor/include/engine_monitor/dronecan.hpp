@@ -35,7 +35,7 @@ inline constexpr std::uint16_t kStaticPressureTypeId = 1028;
 inline constexpr std::uint16_t kStaticTemperatureTypeId = 1029;
 
 // Data type signatures (DSDL normalisation + CRC-64-WE; cross-checked with
-// published generated headers, see CAN-NOTES 3a).
+// published generated headers, see docs/can-notes.md 3a).
 inline constexpr std::uint64_t kIceStatusSignature = 0xD38AA3EE75537EC6ULL;
 inline constexpr std::uint64_t kStaticPressureSignature = 0xCDC7C43412BDC89AULL;
 inline constexpr std::uint64_t kStaticTemperatureSignature = 0x49272A6477D96271ULL;

@@ -145,7 +145,7 @@ enum class ProfileStatus : std::uint8_t {
 [[nodiscard]] const char* to_string(CruiseSpeedPolicy policy) noexcept;
 [[nodiscard]] const char* to_string(ClimbSpeedPolicy policy) noexcept;
 
-// Derived masses (the profile's mass model, FORMULAS A6).
+// Derived masses (the profile's mass model, docs/performance-model.md assumption A6).
 [[nodiscard]] constexpr double dry_mass_kg(const Profile& p) noexcept {
   return p.airframe.mass_kg + p.engine.mass_kg;
 }

@@ -57,7 +57,7 @@ constexpr hal::native::EngFast kEngFast{
     .overheat = true,
 };
 
-// The seed scenario, SI units (SCENARIO-paper.md).
+// The seed scenario, SI units (docs/seed-scenario.md).
 constexpr planner::Box kBox{.x_min_m = 0.0, .x_max_m = 8000.0, .y_min_m = 0.0, .y_max_m = 8000.0,
                             .z_min_m = 0.0, .z_max_m = 3000.0};
 constexpr planner::Peak kPeak1{.x_m = 3000.0, .y_m = 4000.0, .height_m = 3000.0, .spread_m = 1500.0};

@@ -9,7 +9,7 @@
 // every input outside any measured region; results are read back with the
 // accessors below after the call.
 //
-// The inputs are the seed scenario (SCENARIO-paper.md; scenarios/paper-uav1.toml):
+// The inputs are the seed scenario (docs/seed-scenario.md; scenarios/paper-uav1.toml):
 // world, start/goal and the fixed Table 2 limits of UAV1, planner config
 // N = 300 samples, seed 1; and the UAV1 profile (profiles/uav1.toml) at its
 // design point (1000 m ISA, take-off mass). Built in, because an MCU image
@@ -54,7 +54,7 @@ namespace uavw {
 [[nodiscard]] const engine_monitor::FlightCondition& design_condition() noexcept;
 // The ENG_FAST content encoded into the frame that uavw_decode_frame decodes.
 [[nodiscard]] const hal::native::EngFast& eng_fast_input() noexcept;
-// Seed scenario (SCENARIO-paper.md): box, peaks, clearance, start and goal.
+// Seed scenario (docs/seed-scenario.md): box, peaks, clearance, start and goal.
 [[nodiscard]] const planner::DefaultWorld& seed_world() noexcept;
 [[nodiscard]] const planner::Query& seed_query() noexcept;
 [[nodiscard]] const planner::PlannerConfig& seed_config() noexcept;

@@ -31,7 +31,7 @@ inline constexpr std::uint64_t kMs = 1'000'000ULL;
 inline constexpr std::uint64_t kS = 1'000'000'000ULL;
 inline constexpr double kPi = 3.14159265358979323846;
 
-// ISA troposphere (FORMULAS A1), written independently of engine_monitor.
+// ISA troposphere (docs/performance-model.md assumption A1), written independently of engine_monitor.
 double isa_temperature_k(double altitude_m);
 double isa_pressure_pa(double altitude_m);
 // Full-throttle power of the corrected lapse (8): P0 (1.11 (p/p0) sqrt(T0/T) - 0.11).

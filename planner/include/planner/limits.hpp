@@ -2,7 +2,7 @@
 // Flight limits as the planner sees them (a plain value; engine_monitor's
 // FlightLimits is converted by firmware/limits_adapter.hpp).
 //
-// A route p0..pn must satisfy, with the definitions of SCENARIO-paper.md:
+// A route p0..pn must satisfy, with the definitions of docs/seed-scenario.md:
 //   * climb/dive angle of every segment atan(|dz| / horizontal) <= theta_max,
 //     where theta_max is the smallest over the altitude bands the segment spans;
 //   * turn (change of horizontal heading) at every interior waypoint, and at the

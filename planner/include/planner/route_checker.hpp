@@ -1,7 +1,7 @@
 #pragma once
 // Independent route checker. It shares no geometry code with the planner:
 // angles come from std::atan2 / std::atan in degrees exactly as defined in
-// SCENARIO-paper.md, terrain from std::exp, and clearance is checked by
+// docs/seed-scenario.md, terrain from std::exp, and clearance is checked by
 // sampling every segment at steps of at most kCheckStepM PLUS a Lipschitz
 // bound between samples (adaptive subdivision where the bound is not enough),
 // so a violation between samples cannot slip through. It reports

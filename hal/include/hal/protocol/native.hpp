@@ -351,7 +351,7 @@ struct EncodeInfo {
 };
 
 // ---- counter helpers --------------------------------------------------------------
-// Receive-side counter rule (CAN-NOTES 5.4): d = (now - last) mod 16.
+// Receive-side counter rule (docs/can-notes.md 5.4): d = (now - last) mod 16.
 enum class CounterCheck : std::uint8_t { kInSequence, kDuplicate, kGap };
 // `lost` = frames missing in between (d - 1) for kGap, else 0.
 [[nodiscard]] constexpr CounterCheck check_counter(std::uint8_t last, std::uint8_t now,

@@ -1,5 +1,5 @@
 #pragma once
-// Route quantities in the seed's definitions (docs/SCENARIO-paper.md):
+// Route quantities in the seed's definitions (docs/seed-scenario.md):
 // segment climb angle atan(dz / horizontal length), turn angle = change of
 // horizontal heading atan2(dy, dx) wrapped to [-pi, pi] (positive = left,
 // counter-clockwise seen from above), cost = total 3-D length.

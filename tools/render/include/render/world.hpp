@@ -1,6 +1,6 @@
 #pragma once
 // What the pictures show of the world: the scenario box, the terrain (sum of
-// Gaussian peaks as in docs/SCENARIO-paper.md, or any height function),
+// Gaussian peaks as in docs/seed-scenario.md, or any height function),
 // no-fly zones and the clearance. The tools' own plain type; adapters fill it
 // from the planner's world model.
 #include <functional>
