@@ -37,7 +37,8 @@ string(REPLACE ";" " " _uav_cpu "${UAV_MCU_CPU_FLAGS}")
 # -Wno-psabi: GCC notes an AAPCS change of GCC 7.1 for every std::span by
 #   value; irrelevant, everything here is built by one compiler.
 # EIGEN_NO_DEBUG: otherwise a surviving eigen_assert pulls in __assert_func,
-#   fiprintf, newlib stdio and _malloc_r (EMBEDDED-NOTES section 1).
+#   fiprintf, newlib stdio and _malloc_r (seen in the first cross build of
+#   the project: the image then needs an allocator).
 set(_uav_common "${_uav_cpu} -ffunction-sections -fdata-sections -fno-math-errno")
 set(CMAKE_C_FLAGS_INIT "${_uav_common}")
 set(CMAKE_CXX_FLAGS_INIT "${_uav_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -DEIGEN_NO_DEBUG -Wno-psabi")
