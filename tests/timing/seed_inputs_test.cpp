@@ -26,6 +26,45 @@ std::string source_dir() {
 #define EXPECT_SAME_BITS(a, b) \
   EXPECT_EQ(std::bit_cast<std::uint64_t>(static_cast<double>(a)), std::bit_cast<std::uint64_t>(static_cast<double>(b))) << #a
 
+// The built-in world, query and fixed limits against a scenario file, field
+// by field, bit for bit (shared by the seed and the family-worst-case checks).
+void expect_same_world(const planner::DefaultWorld& w, const uavcfg::Scenario& f) {
+  const planner::Box& bb = w.box();
+  const planner::Box& fb = f.world.box();
+  EXPECT_SAME_BITS(bb.x_min_m, fb.x_min_m);
+  EXPECT_SAME_BITS(bb.x_max_m, fb.x_max_m);
+  EXPECT_SAME_BITS(bb.y_min_m, fb.y_min_m);
+  EXPECT_SAME_BITS(bb.y_max_m, fb.y_max_m);
+  EXPECT_SAME_BITS(bb.z_min_m, fb.z_min_m);
+  EXPECT_SAME_BITS(bb.z_max_m, fb.z_max_m);
+  EXPECT_SAME_BITS(w.clearance_m(), f.world.clearance_m());
+  ASSERT_EQ(w.peaks().size(), f.world.peaks().size());
+  for (std::size_t i = 0; i < w.peaks().size(); ++i) {
+    EXPECT_SAME_BITS(w.peaks()[i].x_m, f.world.peaks()[i].x_m);
+    EXPECT_SAME_BITS(w.peaks()[i].y_m, f.world.peaks()[i].y_m);
+    EXPECT_SAME_BITS(w.peaks()[i].height_m, f.world.peaks()[i].height_m);
+    EXPECT_SAME_BITS(w.peaks()[i].spread_m, f.world.peaks()[i].spread_m);
+  }
+  EXPECT_EQ(w.no_fly().size(), f.world.no_fly().size());
+}
+
+void expect_same_query(const planner::Query& q, const uavcfg::Scenario& f) {
+  EXPECT_TRUE(q.start_m == f.query.start_m);
+  EXPECT_TRUE(q.goal_m == f.query.goal_m);
+  EXPECT_EQ(q.has_start_heading, f.query.has_start_heading);
+  if (q.has_start_heading) {
+    EXPECT_SAME_BITS(q.start_heading_rad, f.query.start_heading_rad);
+  }
+}
+
+void expect_same_limits(const planner::Limits& l, const uavcfg::Scenario& f) {
+  EXPECT_SAME_BITS(l.theta_max_rad, f.limits.theta_max_rad);
+  EXPECT_SAME_BITS(l.beta_max_rad, f.limits.beta_max_rad);
+  EXPECT_SAME_BITS(l.min_segment_m, f.limits.min_segment_m);
+  EXPECT_SAME_BITS(l.range_m, f.limits.range_m);
+  EXPECT_EQ(l.band_count, f.limits.band_count);
+}
+
 TEST(SeedInputs, Uav1ProfileEqualsProfileFile) {
   const engine_monitor::Profile f = uavcfg::load_profile(source_dir() + "/profiles/uav1.toml");
   const engine_monitor::Profile& b = uavw::uav1_profile();
@@ -64,36 +103,9 @@ TEST(SeedInputs, Uav1ProfileEqualsProfileFile) {
 
 TEST(SeedInputs, SeedScenarioEqualsScenarioFile) {
   const uavcfg::Scenario f = uavcfg::load_scenario(source_dir() + "/scenarios/paper-uav1.toml");
-  const planner::DefaultWorld& w = uavw::seed_world();
-  const planner::Box& bb = w.box();
-  const planner::Box& fb = f.world.box();
-  EXPECT_SAME_BITS(bb.x_min_m, fb.x_min_m);
-  EXPECT_SAME_BITS(bb.x_max_m, fb.x_max_m);
-  EXPECT_SAME_BITS(bb.y_min_m, fb.y_min_m);
-  EXPECT_SAME_BITS(bb.y_max_m, fb.y_max_m);
-  EXPECT_SAME_BITS(bb.z_min_m, fb.z_min_m);
-  EXPECT_SAME_BITS(bb.z_max_m, fb.z_max_m);
-  EXPECT_SAME_BITS(w.clearance_m(), f.world.clearance_m());
-  ASSERT_EQ(w.peaks().size(), f.world.peaks().size());
-  for (std::size_t i = 0; i < w.peaks().size(); ++i) {
-    EXPECT_SAME_BITS(w.peaks()[i].x_m, f.world.peaks()[i].x_m);
-    EXPECT_SAME_BITS(w.peaks()[i].y_m, f.world.peaks()[i].y_m);
-    EXPECT_SAME_BITS(w.peaks()[i].height_m, f.world.peaks()[i].height_m);
-    EXPECT_SAME_BITS(w.peaks()[i].spread_m, f.world.peaks()[i].spread_m);
-  }
-  EXPECT_EQ(w.no_fly().size(), f.world.no_fly().size());
-
-  const planner::Query& q = uavw::seed_query();
-  EXPECT_TRUE(q.start_m == f.query.start_m);
-  EXPECT_TRUE(q.goal_m == f.query.goal_m);
-  EXPECT_EQ(q.has_start_heading, f.query.has_start_heading);
-
-  const planner::Limits& l = uavw::table2_limits();
-  EXPECT_SAME_BITS(l.theta_max_rad, f.limits.theta_max_rad);
-  EXPECT_SAME_BITS(l.beta_max_rad, f.limits.beta_max_rad);
-  EXPECT_SAME_BITS(l.min_segment_m, f.limits.min_segment_m);
-  EXPECT_SAME_BITS(l.range_m, f.limits.range_m);
-  EXPECT_EQ(l.band_count, f.limits.band_count);
+  expect_same_world(uavw::seed_world(), f);
+  expect_same_query(uavw::seed_query(), f);
+  expect_same_limits(uavw::table2_limits(), f);
 
   const planner::PlannerConfig& c = uavw::seed_config();
   EXPECT_EQ(c.seed, f.config.seed);
@@ -128,35 +140,9 @@ TEST(SeedInputs, SeedScenarioEqualsScenarioFile) {
 // with planner seed 1 (the sweep sets each run's seed).
 TEST(SeedInputs, FamilyWorstCaseEqualsItsScenarioFile) {
   const uavcfg::Scenario f = uavcfg::load_scenario(source_dir() + "/scenarios/family/f110.toml");
-  const planner::DefaultWorld& w = uavw::family_worst_world();
-  const planner::Box& bb = w.box();
-  const planner::Box& fb = f.world.box();
-  EXPECT_SAME_BITS(bb.x_min_m, fb.x_min_m);
-  EXPECT_SAME_BITS(bb.x_max_m, fb.x_max_m);
-  EXPECT_SAME_BITS(bb.y_min_m, fb.y_min_m);
-  EXPECT_SAME_BITS(bb.y_max_m, fb.y_max_m);
-  EXPECT_SAME_BITS(bb.z_min_m, fb.z_min_m);
-  EXPECT_SAME_BITS(bb.z_max_m, fb.z_max_m);
-  EXPECT_SAME_BITS(w.clearance_m(), f.world.clearance_m());
-  ASSERT_EQ(w.peaks().size(), f.world.peaks().size());
-  for (std::size_t i = 0; i < w.peaks().size(); ++i) {
-    EXPECT_SAME_BITS(w.peaks()[i].x_m, f.world.peaks()[i].x_m);
-    EXPECT_SAME_BITS(w.peaks()[i].y_m, f.world.peaks()[i].y_m);
-    EXPECT_SAME_BITS(w.peaks()[i].height_m, f.world.peaks()[i].height_m);
-    EXPECT_SAME_BITS(w.peaks()[i].spread_m, f.world.peaks()[i].spread_m);
-  }
-  EXPECT_EQ(w.no_fly().size(), f.world.no_fly().size());
-  const planner::Query& q = uavw::family_worst_query();
-  EXPECT_TRUE(q.start_m == f.query.start_m);
-  EXPECT_TRUE(q.goal_m == f.query.goal_m);
-  EXPECT_EQ(q.has_start_heading, f.query.has_start_heading);
-  EXPECT_SAME_BITS(q.start_heading_rad, f.query.start_heading_rad);
-  const planner::Limits& l = uavw::family_worst_limits();
-  EXPECT_SAME_BITS(l.theta_max_rad, f.limits.theta_max_rad);
-  EXPECT_SAME_BITS(l.beta_max_rad, f.limits.beta_max_rad);
-  EXPECT_SAME_BITS(l.min_segment_m, f.limits.min_segment_m);
-  EXPECT_SAME_BITS(l.range_m, f.limits.range_m);
-  EXPECT_EQ(l.band_count, f.limits.band_count);
+  expect_same_world(uavw::family_worst_world(), f);
+  expect_same_query(uavw::family_worst_query(), f);
+  expect_same_limits(uavw::family_worst_limits(), f);
   // The file's planner table with the run's seed is the workload's config.
   planner::PlannerConfig expect = f.config;
   expect.seed = 1;
