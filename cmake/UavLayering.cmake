@@ -1,6 +1,6 @@
 # The layering rule of docs/ARCHITECTURE.md, checked at configure time:
 # no flight target reaches host-only code. A flight target is every target
-# built with uav_flight_target() (hal core and linux, engine_monitor,
+# built with uav_flight_target() (detmath, hal core and linux, engine_monitor,
 # planner, firmware_core, the MCU workloads, harnesses and images) plus what
 # the caller names (the Linux flight process uav-planner and its init-time
 # libraries). Host-only code is every target whose SOURCE_DIR lies under one

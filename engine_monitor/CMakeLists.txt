@@ -3,7 +3,7 @@
 file(GLOB EM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(engine_monitor STATIC ${EM_SOURCES})
 target_include_directories(engine_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(engine_monitor PUBLIC hal_core)
+target_link_libraries(engine_monitor PUBLIC hal_core detmath)
 uav_flight_target(engine_monitor)
 
 if(UAV_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)

@@ -6,6 +6,7 @@
 file(GLOB HAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
 add_library(hal_core STATIC ${HAL_CORE_SOURCES})
 target_include_directories(hal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hal_core PRIVATE detmath)
 uav_flight_target(hal_core)
 
 if(NOT CMAKE_CROSSCOMPILING)

@@ -1,7 +1,7 @@
 // ISA atmosphere (ISO 2533 constants as in docs/performance-model.md A.1).
 #include "engine_monitor/atmosphere.hpp"
 
-#include "model_math.hpp"
+#include "detmath/detmath.hpp"
 
 namespace engine_monitor {
 
@@ -17,7 +17,7 @@ constexpr double clamp_altitude(double h) noexcept {
 // without a step).
 double tropopause_pressure_pa() noexcept {
   return kSeaLevelPressurePa *
-         model_math::pow(kTropopauseTemperatureK / kSeaLevelTemperatureK, kPressureExponent);
+         detmath::pow(kTropopauseTemperatureK / kSeaLevelTemperatureK, kPressureExponent);
 }
 
 // g0 / (R T11): pressure scale of the isothermal layer, 1/m.
@@ -34,9 +34,9 @@ double isa_pressure_pa(double pressure_altitude_m) noexcept {
   const double h = clamp_altitude(pressure_altitude_m);
   if (h <= kTropopauseM) {
     const double theta = 1.0 - kLapseRateKPerM * h / kSeaLevelTemperatureK;
-    return kSeaLevelPressurePa * model_math::pow(theta, kPressureExponent);
+    return kSeaLevelPressurePa * detmath::pow(theta, kPressureExponent);
   }
-  return tropopause_pressure_pa() * model_math::exp(-kIsothermalInvScaleHeight * (h - kTropopauseM));
+  return tropopause_pressure_pa() * detmath::exp(-kIsothermalInvScaleHeight * (h - kTropopauseM));
 }
 
 AtmosphereStatus pressure_altitude_from_pressure(double static_pressure_pa, double& altitude_m) noexcept {
@@ -51,10 +51,10 @@ AtmosphereStatus pressure_altitude_from_pressure(double static_pressure_pa, doub
   const double p11 = tropopause_pressure_pa();
   double h = 0.0;
   if (static_pressure_pa >= p11) {
-    const double ratio = model_math::pow(static_pressure_pa / kSeaLevelPressurePa, 1.0 / kPressureExponent);
+    const double ratio = detmath::pow(static_pressure_pa / kSeaLevelPressurePa, 1.0 / kPressureExponent);
     h = kSeaLevelTemperatureK / kLapseRateKPerM * (1.0 - ratio);
   } else {
-    h = kTropopauseM + model_math::log(p11 / static_pressure_pa) / kIsothermalInvScaleHeight;
+    h = kTropopauseM + detmath::log(p11 / static_pressure_pa) / kIsothermalInvScaleHeight;
   }
   altitude_m = clamp_altitude(h);  // guard the last-ulp round trip at the range ends
   return AtmosphereStatus::kOk;

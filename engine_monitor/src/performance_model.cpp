@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "model_core.hpp"
-#include "model_math.hpp"
+#include "detmath/detmath.hpp"
 
 namespace engine_monitor {
 
@@ -23,7 +23,7 @@ constexpr double min2(double a, double b) noexcept { return a < b ? a : b; }
 constexpr double max2(double a, double b) noexcept { return a > b ? a : b; }
 
 // asin of an excess-thrust ratio: 0 for no excess, 90 deg at most.
-double climb_angle(double ratio) noexcept { return ratio <= 0.0 ? 0.0 : model_math::asin(min2(ratio, 1.0)); }
+double climb_angle(double ratio) noexcept { return ratio <= 0.0 ? 0.0 : detmath::asin(min2(ratio, 1.0)); }
 
 // Speed at lift coefficient cl in level flight: sqrt(2 W / (rho S C_L)).
 double speed_at_cl(const model_core::Aircraft& ac, const model_core::Point& pt, double cl) noexcept {
@@ -202,7 +202,7 @@ Speeds characteristic_speeds(const Aircraft& ac, const Point& pt, bool solve_v_m
     // run: a constant cost, no data-dependent exit (config.hpp).
     const double v_md = std::sqrt(std::sqrt(pol.b / pol.a));
     const double tau = pt.thrust_power_w / (pol.a * v_md * v_md * v_md);
-    const double xm = model_math::pow(0.25 * tau, 1.0 / 3.0);
+    const double xm = detmath::pow(0.25 * tau, 1.0 / 3.0);
     const double xm2 = xm * xm;
     const double gm = xm2 * xm2 - tau * xm + 1.0;
     const double c1 = 4.0 * xm2 * xm - tau;
@@ -235,7 +235,7 @@ Climb climb_at(const Aircraft& ac, const Point& pt, const Speeds& sp, double cli
   // di s^2 - G s + excess = 0; the small root, written without cancellation.
   if (excess > 0.0) {
     const double disc = pt.weight_n * pt.weight_n - 4.0 * di * excess;
-    c.theta_exact_rad = disc <= 0.0 ? 0.5 * model_math::kPi
+    c.theta_exact_rad = disc <= 0.0 ? 0.5 * detmath::kPi
                                     : climb_angle(2.0 * excess / (pt.weight_n + std::sqrt(disc)));
   } else {
     c.theta_exact_rad = 0.0;
@@ -550,7 +550,7 @@ LimitsStatus compute_limits(const Profile& profile, const FlightCondition& c, Fl
   const double w1 = (mass_kg - fuel_kg) * kG;
   const bool cruise_md = sp.v_md_mps >= sp.v_stall_mps && pt.thrust_power_w >= power_required(pol, sp.v_md_mps);
   const bool cruise_mp = sp.v_mp_mps >= sp.v_stall_mps && pt.thrust_power_w >= power_required(pol, sp.v_mp_mps);
-  out.range_m = cruise_md && fuel_kg > 0.0 ? ac.eta / g_c * ac.e_max * model_math::log(w0 / w1) : 0.0;
+  out.range_m = cruise_md && fuel_kg > 0.0 ? ac.eta / g_c * ac.e_max * detmath::log(w0 / w1) : 0.0;
   out.endurance_s = out.range_m / sp.v_mp_mps;
   if (cruise_mp && fuel_kg > 0.0) {
     const double cd_star = ac.cd0 + ac.k_induced * ac.cl_star * ac.cl_star;
@@ -696,7 +696,7 @@ GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, 
     out.status = GlideStatus::kInvalidProfile;
     return out.status;
   }
-  if (!(bank_limit_rad > 0.0 && bank_limit_rad <= 75.0 * model_math::kDegToRad)) {
+  if (!(bank_limit_rad > 0.0 && bank_limit_rad <= 75.0 * detmath::kDegToRad)) {
     out.status = GlideStatus::kInvalidBank;
     return out.status;
   }
@@ -740,17 +740,17 @@ GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, 
   out.mass_kg = mass_kg;
   out.density_kg_m3 = rho;
   out.glide_ratio = e;
-  out.glide_path_angle_rad = model_math::asin(sin_g);
+  out.glide_path_angle_rad = detmath::asin(sin_g);
   out.best_glide_speed_mps = v;
   out.horizontal_speed_mps = vh;
   out.sink_rate_mps = v * sin_g;
   out.stall_speed_mps = std::sqrt(2.0 * w / (rho * ac.wing_area_m2 * ac.cl_max));
-  out.bank_limit_rad = model_math::asin(sin_b);
+  out.bank_limit_rad = detmath::asin(sin_b);
   out.turn_load_factor = n;
   out.turn_radius_m = radius;
   out.turn_sink_rate_mps = turn_sink;
   out.height_per_rad_m = turn_sink * radius / vh;
-  out.height_per_deg_m = out.height_per_rad_m * model_math::kDegToRad;
+  out.height_per_deg_m = out.height_per_rad_m * detmath::kDegToRad;
   return out.status;
 }
 

@@ -5,7 +5,7 @@
 #include "engine_monitor/atmosphere.hpp"
 #include "engine_monitor/config.hpp"
 #include "model_core.hpp"
-#include "model_math.hpp"
+#include "detmath/detmath.hpp"
 
 namespace engine_monitor {
 
@@ -55,7 +55,7 @@ ProfileStatus validate_fields(const Profile& p) noexcept {
   if (!in(p.design.altitude_m, isa::kMinAltitudeM, isa::kMaxAltitudeM)) return ProfileStatus::kBadDesignAltitude;
   if (!in(p.design.isa_offset_k, -kMaxAbsIsaOffsetK, kMaxAbsIsaOffsetK)) return ProfileStatus::kBadDesignIsaOffset;
   if (!in(p.limits.min_segment_m, kMinSegmentM, kMaxSegmentM)) return ProfileStatus::kBadMinSegment;
-  if (!in_open_low(p.limits.max_turn_rad, 0.0, model_math::kPi)) return ProfileStatus::kBadMaxTurn;
+  if (!in_open_low(p.limits.max_turn_rad, 0.0, detmath::kPi)) return ProfileStatus::kBadMaxTurn;
   const BandLayout& b = p.bands;
   if (b.count < 1 || b.count > kMaxAltitudeBands || !in_open_low(b.step_m, 0.0, isa::kMaxAltitudeM) ||
       !in(b.base_m, isa::kMinAltitudeM, isa::kMaxAltitudeM) ||
@@ -63,7 +63,7 @@ ProfileStatus validate_fields(const Profile& p) noexcept {
     return ProfileStatus::kBadBandLayout;
   }
   const FallbackData& fb = p.fallback;
-  if (!in(fb.max_climb_rad, 0.0, 0.5 * model_math::kPi - 1.0e-6) || !in(fb.max_turn_rad, 0.0, p.limits.max_turn_rad) ||
+  if (!in(fb.max_climb_rad, 0.0, 0.5 * detmath::kPi - 1.0e-6) || !in(fb.max_turn_rad, 0.0, p.limits.max_turn_rad) ||
       !in(fb.climb_rate_mps, 0.0, 100.0) || !in(fb.range_m, 0.0, 1.0e8) || !in(fb.endurance_s, 0.0, 1.0e7)) {
     return ProfileStatus::kBadFallback;
   }

@@ -3,6 +3,7 @@
 // plausibility, the "not available" rule and the mapping into the state.
 #include <cmath>
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/native_input.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 
@@ -13,7 +14,7 @@ namespace {
 using hal::native::MsgId;
 using native_input::signal_bit;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+using detmath::kDegToRad;
 
 constexpr std::uint32_t kEfSpeed = signal_bit(MsgId::kEngFast, "EngineSpeed");
 constexpr std::uint32_t kEfPower = signal_bit(MsgId::kEngFast, "ShaftPower");

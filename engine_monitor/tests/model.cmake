@@ -2,9 +2,7 @@
 # formulas (3)-(33), profiles, uav-plan limits). Included by CMakeLists.txt.
 set(EM_MODEL_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 
-# Own deterministic exp/log/pow/asin against libm.
-uav_add_gtest(NAME model_math_test SOURCES model_math_test.cpp LIBS engine_monitor LABELS unit)
-target_include_directories(model_math_test PRIVATE ${EM_MODEL_PRIVATE_INCLUDE})
+# (exp/log/pow/asin against libm: detmath_test, detmath/tests.)
 
 # ISA against ISO 2533 figures; lapse (8) against docs/performance-model.md A.2.
 uav_add_gtest(NAME model_atmosphere_test SOURCES model_atmosphere_test.cpp LIBS engine_monitor LABELS unit)

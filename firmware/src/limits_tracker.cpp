@@ -2,6 +2,7 @@
 // inputs they rest on, the limits epoch.
 #include "firmware/limits_tracker.hpp"
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/performance_model.hpp"
 #include "engine_monitor/telemetry_limits.hpp"
 #include "firmware/limits_adapter.hpp"
@@ -10,7 +11,7 @@ namespace firmware {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::kRadToDeg;
 
 bool is_nan(double v) noexcept { return v != v; }
 

@@ -1,10 +1,12 @@
 // Navigation state and mission goal from the telemetry.
 #include "firmware/mission_inputs.hpp"
 
+#include "detmath/detmath.hpp"
+
 namespace firmware {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using detmath::kPi;
 }  // namespace
 
 void MissionInputs::reset(const AppConfig& cfg, Logger& log) noexcept {

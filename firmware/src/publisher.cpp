@@ -1,13 +1,14 @@
 // Periodic publication: limits and heartbeat.
 #include "firmware/publisher.hpp"
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/native_input.hpp"
 
 namespace firmware {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::kRadToDeg;
 
 // Next due time of a periodic message: one period after the last due time,
 // or one period from now when the loop fell behind (no catch-up bursts).

@@ -1,11 +1,13 @@
 // Limits hysteresis, replan reasons, airspeed filter.
 #include "firmware/replan_policy.hpp"
 
+#include "detmath/detmath.hpp"
+
 namespace firmware {
 
 namespace {
 
-bool finite(double v) noexcept { return v == v && v - v == 0.0; }
+using detmath::finite;
 
 // |a - b| > tol, with any NaN counting as "beyond".
 bool beyond(double a, double b, double tol) noexcept {
@@ -26,17 +28,9 @@ bool valid(const LimitsHysteresis& h) noexcept {
 
 std::size_t band_index(const planner::Limits& l, double z_m) noexcept {
   if (l.band_count <= 1U) {
-    return 0;
+    return 0;  // also no division by a step of 0 (scalar limits)
   }
-  const double rel = (z_m - l.band_base_m) / l.band_step_m;
-  if (!(rel > 0.0)) {
-    return 0;  // also NaN
-  }
-  const auto last = static_cast<std::size_t>(l.band_count - 1U);
-  if (rel >= static_cast<double>(last)) {
-    return last;
-  }
-  return static_cast<std::size_t>(rel);  // truncation = floor for rel > 0
+  return detmath::band_index((z_m - l.band_base_m) / l.band_step_m, l.band_count);
 }
 
 bool limits_differ(const planner::Limits& now, const planner::Limits& ref, const LimitsHysteresis& h, double z_lo_m,

@@ -19,8 +19,8 @@ const char* to_string(LimitsStatus s) noexcept {
 }
 
 namespace {
-bool valid_theta(double t) noexcept { return detail::finite(t) && t >= 0.0 && t < det::kPi / 2.0; }
-bool valid_beta(double b) noexcept { return detail::finite(b) && b >= 0.0 && b <= det::kPi; }
+bool valid_theta(double t) noexcept { return det::finite(t) && t >= 0.0 && t < det::kPi / 2.0; }
+bool valid_beta(double b) noexcept { return det::finite(b) && b >= 0.0 && b <= det::kPi; }
 
 double tan_with_margin(double theta) noexcept {
   const double t = theta - PreparedLimits::kAngleMarginRad;
@@ -43,14 +43,14 @@ LimitsStatus PreparedLimits::prepare(const Limits& limits) noexcept {
   if (!supported::in_range(limits.min_segment_m, supported::kMinSegmentM, supported::kMaxSegmentM)) {
     return LimitsStatus::kInvalidSegment;
   }
-  if (!detail::finite(limits.range_m) || limits.range_m <= 0.0) {
+  if (!det::finite(limits.range_m) || limits.range_m <= 0.0) {
     return LimitsStatus::kInvalidRange;
   }
   if (limits.band_count > kMaxLimitBands) {
     return LimitsStatus::kInvalidBands;
   }
   if (limits.band_count > 0) {
-    if (!detail::finite(limits.band_base_m) || !detail::finite(limits.band_step_m) || limits.band_step_m <= 0.0) {
+    if (!det::finite(limits.band_base_m) || !det::finite(limits.band_step_m) || limits.band_step_m <= 0.0) {
       return LimitsStatus::kInvalidBands;
     }
     for (std::size_t i = 0; i < limits.band_count; ++i) {

@@ -2,8 +2,7 @@
 # the independent route checker (test_support.hpp: expect_checked_route).
 set(PLANNER_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Deterministic exp/sin/cos/tan against libm; generators; world; limits.
-uav_add_gtest(NAME planner_math_test SOURCES math_test.cpp LIBS planner LABELS unit)
+# Generators; world; limits (exp/sin/cos/tan against libm: detmath_test).
 uav_add_gtest(NAME planner_sampler_test SOURCES sampler_test.cpp LIBS planner LABELS unit)
 uav_add_gtest(NAME planner_world_test SOURCES world_test.cpp LIBS planner LABELS unit)
 # Certified segment clearance against dense sampling; no-fly chord geometry.
@@ -34,7 +33,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   uav_add_gtest(NAME planner_cli_test SOURCES cli_test.cpp LIBS planner uav_cli_runner LABELS unit)
   add_dependencies(planner_cli_test uav-plan)
 endif()
-foreach(t planner_search_units_test planner_math_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
+foreach(t planner_search_units_test planner_sampler_test planner_world_test planner_clearance_test planner_checker_test
           planner_check_session_test
           planner_plan_test planner_alloc_test planner_sweep_test)
   target_include_directories(${t} PRIVATE ${PLANNER_TEST_SUPPORT})

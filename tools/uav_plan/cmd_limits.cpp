@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/config.hpp"
 #include "engine_monitor/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
@@ -21,7 +22,7 @@ using engine_monitor::InputFault;
 using engine_monitor::LimitsStatus;
 using engine_monitor::Profile;
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::kRadToDeg;
 
 constexpr const char* kHelp =
     "usage: uav-plan limits --profile FILE [--pressure-pa P | --altitude-m H]\n"

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "detmath/detmath.hpp"
 #include "export/json_writer.hpp"
 #include "plan_common.hpp"
 #include "planner/config.hpp"
@@ -22,7 +23,7 @@
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / planner::det::kPi;
+using detmath::kRadToDeg;
 
 constexpr const char* kHelpHead =
     "usage: uav-plan plan SCENARIO [--seed S] [--labels N] [--json OUT|-]\n"

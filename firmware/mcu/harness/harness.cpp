@@ -2,6 +2,7 @@
 
 #include <cstdint>
 
+#include "detmath/detmath.hpp"
 #include "planner/route_checker.hpp"
 #include "report.hpp"
 #include "workload.hpp"
@@ -9,7 +10,7 @@
 namespace uavmcu {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::kRadToDeg;
 
 // The route checker's report (~1.6 KB): one static scratch, not on the stack.
 planner::RouteCheck<planner::kDefaultMaxWaypoints> g_check;

@@ -5,13 +5,13 @@
 // tests/timing/seed_inputs_test can require field-by-field equality.
 #include <limits>
 
+#include "detmath/detmath.hpp"
 #include "workload.hpp"
 
 namespace uavw {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+using detmath::kDegToRad;
 
 constexpr engine_monitor::Profile kUav1{
     .airframe = {.mass_kg = 86.0, .wing_area_m2 = 5.75, .cd0 = 0.033, .k_induced = 0.075, .cl_max = 1.4,

@@ -1,5 +1,6 @@
 // Workloads: compute_limits at the design point, and one native-protocol
 // encode (PLN_LIMITS_A) and decode (ENG_FAST).
+#include "detmath/detmath.hpp"
 #include "workload.hpp"
 
 namespace {
@@ -8,7 +9,7 @@ engine_monitor::FlightLimits g_limits{};
 uavw::FrameResults g_frames{};
 const hal::native::Codec g_codec{};
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::kRadToDeg;
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 
 #include <string_view>
 
+#include "detmath/detmath.hpp"
 #include "hal/crc.hpp"
 
 namespace hal::native {
@@ -31,7 +32,7 @@ constexpr SignalDef kLat = must_find(MsgId::kPlnRouteOrigin, "OriginLatitude");
 constexpr SignalDef kLon = must_find(MsgId::kPlnRouteOrigin, "OriginLongitude");
 
 [[nodiscard]] constexpr bool within(const SignalDef& s, double v) noexcept { return v >= s.min && v <= s.max; }
-[[nodiscard]] constexpr bool finite(double v) noexcept { return v == v && v - v == 0.0; }  // NaN and inf fail
+using detmath::finite;  // NaN and inf fail
 
 [[nodiscard]] bool is_route_msg(MsgId m) noexcept {
   return m == MsgId::kPlnRouteHdr || m == MsgId::kPlnRouteOrigin || m == MsgId::kPlnRouteWp ||

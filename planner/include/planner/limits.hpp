@@ -21,6 +21,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "planner/det_math.hpp"
+
 namespace planner {
 
 inline constexpr std::size_t kMaxLimitBands = 32;  // = engine_monitor::kMaxAltitudeBands (checked in the adapter)
@@ -68,18 +70,7 @@ class PreparedLimits {
   [[nodiscard]] LimitsStatus prepare(const Limits& limits) noexcept;
 
   [[nodiscard]] std::size_t band_of(double z_m) const noexcept {
-    if (band_count_ <= 1) {
-      return 0;
-    }
-    const double rel = (z_m - base_m_) * inv_step_;
-    if (!(rel > 0.0)) {
-      return 0;
-    }
-    const double last = static_cast<double>(band_count_ - 1);
-    if (rel >= last) {
-      return band_count_ - 1;
-    }
-    return static_cast<std::size_t>(rel);
+    return det::band_index((z_m - base_m_) * inv_step_, band_count_);
   }
   // tan(theta_max) allowed for a segment spanning altitudes [z0, z1] (any order).
   [[nodiscard]] double tan_climb(double z0_m, double z1_m) const noexcept {

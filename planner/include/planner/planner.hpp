@@ -146,7 +146,7 @@ class Planner {
       result_.limits_status = static_cast<std::uint8_t>(ls);
       return finish(PlanStatus::kInvalidLimits);
     }
-    if (query.has_start_heading && !detail::finite(query.start_heading_rad)) {
+    if (query.has_start_heading && !det::finite(query.start_heading_rad)) {
       result_.start_fault = PointFault::kNotFinite;
       return finish(PlanStatus::kStartInvalid);
     }
@@ -225,7 +225,7 @@ class Planner {
   static constexpr std::size_t kMaxStepsPerPlan = 1000000;
 
   // ---------------------------------------------------------------- setup
-  static bool in(double v, double lo, double hi) noexcept { return detail::finite(v) && v >= lo && v <= hi; }
+  static bool in(double v, double lo, double hi) noexcept { return det::finite(v) && v >= lo && v <= hi; }
   static bool config_valid(const PlannerConfig& c) noexcept {
     return in(c.len_short, 1.0, 4.0) && in(c.len_long, c.len_short, 8.0) && in(c.jitter, 0.0, 0.5) &&
            in(c.bin_xy_lmin, 0.05, 4.0) && in(c.bin_z_m, 1.0, 1000.0) && c.heading_bins >= 4 &&

@@ -96,10 +96,6 @@ enum class PointFault : std::uint8_t {
 
 [[nodiscard]] const char* to_string(PointFault f) noexcept;
 
-namespace detail {
-[[nodiscard]] inline bool finite(double v) noexcept { return v == v && v - v == 0.0; }
-}  // namespace detail
-
 template <std::size_t MaxPeaks, std::size_t MaxNoFly>
 class World {
   static_assert(MaxPeaks >= 1 && MaxPeaks <= 64, "peak capacity must be 1..64");
@@ -276,7 +272,7 @@ class World {
   // Classifies a point; extra_clearance_m is added to the world's clearance
   // (the planner's internal safety margin) and to the no-fly zones.
   [[nodiscard]] PointFault classify(const Vec3& p, double extra_clearance_m) const noexcept {
-    if (!(detail::finite(p.x()) && detail::finite(p.y()) && detail::finite(p.z()))) {
+    if (!(det::finite(p.x()) && det::finite(p.y()) && det::finite(p.z()))) {
       return PointFault::kNotFinite;
     }
     if (!inside_box(p)) {
@@ -328,9 +324,9 @@ class World {
     for (const char c : s.name) {
       terminated = terminated || c == '\0';
     }
-    const bool ok = terminated && s.name[0] != '\0' && detail::finite(s.x_m) && detail::finite(s.y_m) &&
-                    detail::finite(s.elevation_m) && detail::finite(s.length_m) && s.length_m > 0.0 &&
-                    (!s.has_heading || detail::finite(s.heading_rad)) && s.x_m >= box_.x_min_m &&
+    const bool ok = terminated && s.name[0] != '\0' && det::finite(s.x_m) && det::finite(s.y_m) &&
+                    det::finite(s.elevation_m) && det::finite(s.length_m) && s.length_m > 0.0 &&
+                    (!s.has_heading || det::finite(s.heading_rad)) && s.x_m >= box_.x_min_m &&
                     s.x_m <= box_.x_max_m && s.y_m >= box_.y_min_m && s.y_m <= box_.y_max_m &&
                     s.elevation_m >= box_.z_min_m && s.elevation_m <= box_.z_max_m;
     if (!ok) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/config.hpp"
 
 namespace uavcfg {
@@ -15,8 +16,7 @@ using engine_monitor::LapseLaw;
 using engine_monitor::Profile;
 using engine_monitor::ProfileStatus;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+using detmath::kDegToRad;
 constexpr double kWPerKw = 1000.0;
 constexpr double kJPerKwh = 3.6e6;
 constexpr double kMPerKm = 1000.0;

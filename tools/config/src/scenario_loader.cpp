@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "detmath/detmath.hpp"
 #include "engine_monitor/performance_model.hpp"
 #include "export/origin_config.hpp"
 #include "firmware/limits_adapter.hpp"
@@ -16,7 +17,7 @@ namespace uavcfg {
 
 namespace {
 
-constexpr double kDegToRad = planner::det::kPi / 180.0;
+using detmath::kDegToRad;
 
 std::string fmt(double v) {
   std::ostringstream os;
