@@ -46,6 +46,13 @@ inline constexpr double kDegToRad = kPi / 180.0;
 // Angle of (x, y) in (-pi, pi]; atan2(0, 0) = 0.
 [[nodiscard]] double atan2(double y, double x) noexcept;
 
+// Capacity of every altitude-band table of the flight code: the performance
+// model's FlightLimits::bands (engine_monitor::kMaxAltitudeBands) and the
+// planner's Limits::bands (planner::kMaxLimitBands) are this one number, so a
+// table computed by one always fits the other. band_count fields are uint8_t.
+inline constexpr std::size_t kMaxAltitudeBands = 32;
+static_assert(kMaxAltitudeBands >= 1 && kMaxAltitudeBands <= 255, "band_count is a uint8_t");
+
 // The altitude-band lookup of a band table (planner::Limits, FlightLimits):
 // `rel` is the position in band steps above the first band's base,
 // (z - base) / step, computed by the caller (the planner multiplies by a

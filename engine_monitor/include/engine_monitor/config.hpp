@@ -1,14 +1,35 @@
 #pragma once
-// engine_monitor capacities, iteration budgets and input validity ranges for
-// the performance model. One place, checked with static_assert, so the cost
-// bound documented on compute_limits() follows from the numbers here.
+// engine_monitor capacities (the performance model's band table and the
+// telemetry monitor's ports, slots and buffers), iteration budgets and input
+// validity ranges. One place, checked with static_assert, so the cost bound
+// documented on compute_limits() follows from the numbers here.
 #include <cstddef>
 #include <cstdint>
 
+#include "detmath/detmath.hpp"
+
 namespace engine_monitor {
 
-// Fixed capacity of the per-altitude band table in FlightLimits.
-inline constexpr std::size_t kMaxAltitudeBands = 32;
+// Fixed capacity of the per-altitude band table in FlightLimits: the flight
+// code's one band-table capacity (detmath/detmath.hpp), shared with the planner.
+inline constexpr std::size_t kMaxAltitudeBands = detmath::kMaxAltitudeBands;
+
+// Telemetry (TelemetryMonitor, telemetry_config.hpp):
+// CAN interfaces one monitor listens to (e.g. can0 flight bus, can1 engine).
+inline constexpr std::size_t kTelemetryMaxPorts = 4;
+// DroneCAN (data type, source node) pairs tracked per port. The three types
+// from one ECU and one air-data node need 3; the rest is headroom for
+// redundant nodes. When full, a new pair is dropped and counted
+// (RxStatus::kSlotsExhausted) unless a slot has been silent for 2 s.
+inline constexpr std::size_t kDroneCanRxSlots = 8;
+// Largest DroneCAN transfer payload (ICE status with 16 cylinders = 195 B).
+inline constexpr std::size_t kDroneCanTransferCapacity = 195;
+// Staleness: no accepted frame for this many nominal periods.
+inline constexpr std::uint32_t kStalePeriods = 3;
+
+static_assert(kTelemetryMaxPorts >= 1 && kTelemetryMaxPorts <= 8, "port bitmasks are 8 bits");
+static_assert(kDroneCanRxSlots >= 3 && kDroneCanRxSlots <= 64, "slot search is linear");
+static_assert(kStalePeriods >= 2, "one lost frame must not make an input stale");
 
 // Root finding, with fixed iteration counts (no data-dependent exit):
 //  - v_max, the full-throttle top speed in level flight (once per point

@@ -1,6 +1,6 @@
 #pragma once
-// Telemetry side of engine_monitor: capacities (checked with static_assert)
-// and the init-time configuration of TelemetryMonitor: which decoders run on
+// Telemetry side of engine_monitor: the init-time configuration of
+// TelemetryMonitor: which decoders run on
 // which port, the source priority, nominal periods, plausibility ranges and
 // the constants the optional decoders need (rated power, reference torque).
 //
@@ -11,27 +11,13 @@
 #include <cstdint>
 #include <limits>
 
+#include "engine_monitor/config.hpp"
 #include "engine_monitor/telemetry.hpp"
 
 namespace engine_monitor {
 
-// ---------------------------------------------------------------- capacities
-
-// CAN interfaces one monitor listens to (e.g. can0 flight bus, can1 engine).
-inline constexpr std::size_t kTelemetryMaxPorts = 4;
-// DroneCAN (data type, source node) pairs tracked per port. The three types
-// from one ECU and one air-data node need 3; the rest is headroom for
-// redundant nodes. When full, a new pair is dropped and counted
-// (RxStatus::kSlotsExhausted) unless a slot has been silent for 2 s.
-inline constexpr std::size_t kDroneCanRxSlots = 8;
-// Largest DroneCAN transfer payload (ICE status with 16 cylinders = 195 B).
-inline constexpr std::size_t kDroneCanTransferCapacity = 195;
-// Staleness: no accepted frame for this many nominal periods.
-inline constexpr std::uint32_t kStalePeriods = 3;
-
-static_assert(kTelemetryMaxPorts >= 1 && kTelemetryMaxPorts <= 8, "port bitmasks are 8 bits");
-static_assert(kDroneCanRxSlots >= 3 && kDroneCanRxSlots <= 64, "slot search is linear");
-static_assert(kStalePeriods >= 2, "one lost frame must not make an input stale");
+// Capacities (ports, DroneCAN slots and transfer size, staleness periods):
+// engine_monitor/config.hpp, the one capacity header of engine_monitor.
 
 // --------------------------------------------------------------- messages
 
@@ -250,5 +236,13 @@ enum class ConfigStatus : std::uint8_t {
 }
 
 [[nodiscard]] ConfigStatus validate(const TelemetryConfig& cfg) noexcept;
+
+// Which decoders run on at least one of the configured ports.
+struct DecodersInUse {
+  bool native = false;
+  bool dronecan = false;
+  bool j1939 = false;
+};
+[[nodiscard]] DecodersInUse decoders_in_use(const TelemetryConfig& cfg) noexcept;
 
 }  // namespace engine_monitor

@@ -15,6 +15,9 @@ namespace firmware {
 using AppPlanner = planner::DefaultPlanner;
 using AppWorld = planner::DefaultWorld;
 using AppRoute = planner::DefaultRoute;
+// Onboard route capacity: the waypoints of one route the application plans,
+// checks, stores and sends (its planner's route). The transfer format could
+// carry more (hal::native::kMaxWireRouteWaypoints, 255).
 inline constexpr std::size_t kMaxRouteWaypoints = planner::kDefaultMaxWaypoints;
 
 // CAN ports the application reads (one TelemetryMonitor port each); frames
@@ -30,7 +33,7 @@ inline constexpr std::uint16_t kMaxRxFramesPerPort = 4096;
 inline constexpr std::size_t kLogTextCapacity = 120;
 
 // A route transfer never exceeds what the wire format can carry.
-static_assert(kMaxRouteWaypoints <= hal::native::kMaxRouteWaypoints, "route capacity above the transfer format's");
+static_assert(kMaxRouteWaypoints <= hal::native::kMaxWireRouteWaypoints, "onboard route capacity above the wire format's maximum");
 static_assert(kMaxPorts >= 1 && kMaxPorts <= 8, "ports are indexed by uint8_t and bit masks");
 static_assert(kLogTextCapacity >= 64 && kLogTextCapacity <= 255, "log length is a uint8_t");
 

@@ -33,7 +33,7 @@ void Peer::reserve(std::size_t n) {
   limits_a_.reserve(n);
   limits_a_ns_.reserve(n);
   limits_b_.reserve(n);
-  path_.reserve(hal::native::kMaxRouteWaypoints + 1U);
+  path_.reserve(hal::native::kMaxWireRouteWaypoints + 1U);
 }
 
 void Peer::enable(MsgId m, bool on) { enabled_[static_cast<std::size_t>(m)] = on; }

@@ -6,8 +6,10 @@
 
 namespace hal::config {
 
-// Route transfer: NumWaypoints is an 8-bit field, 1..255.
-inline constexpr std::size_t kMaxRouteWaypoints = 255U;
+// Route transfer: the wire format's maximum (NumWaypoints is an 8-bit field,
+// 1..255). Not an onboard capacity: the application holds at most
+// firmware::kMaxRouteWaypoints (its planner's route), checked there.
+inline constexpr std::size_t kMaxWireRouteWaypoints = 255U;
 // Signals per message: DecodeInfo/EncodeInfo masks are 32 bits wide.
 inline constexpr std::size_t kMaxSignalsPerMessage = 32U;
 // SocketCAN: extra receive filters per socket beyond the native block
@@ -18,7 +20,7 @@ inline constexpr std::uint16_t kDefaultMaxReadsPerReceive = 32U;
 // Linux interface names: IFNAMSIZ - 1.
 inline constexpr std::size_t kMaxInterfaceName = 15U;
 
-static_assert(kMaxRouteWaypoints >= 1U && kMaxRouteWaypoints <= 255U, "NumWaypoints is 8 bits");
+static_assert(kMaxWireRouteWaypoints >= 1U && kMaxWireRouteWaypoints <= 255U, "NumWaypoints is 8 bits");
 static_assert(kMaxSignalsPerMessage <= 32U, "per-signal masks are uint32_t");
 static_assert(kMaxExtraRxFilters + 1U <= 512U, "CAN_RAW_FILTER_MAX");
 static_assert(kDefaultMaxReadsPerReceive >= 1U);

@@ -67,7 +67,7 @@ RouteEncodeStatus encode_route(const Codec& codec, const RouteDescription& desc,
   if (waypoints.empty()) {
     return RouteEncodeStatus::kNoWaypoints;
   }
-  if (waypoints.size() > kMaxRouteWaypoints) {
+  if (waypoints.size() > kMaxWireRouteWaypoints) {
     return RouteEncodeStatus::kTooManyWaypoints;
   }
   if (desc.route_id == kRouteIdLatest) {

@@ -25,7 +25,9 @@
 
 namespace planner {
 
-inline constexpr std::size_t kMaxLimitBands = 32;  // = engine_monitor::kMaxAltitudeBands (checked in the adapter)
+// The flight code's one band-table capacity (detmath/detmath.hpp), the same
+// number as engine_monitor::kMaxAltitudeBands.
+inline constexpr std::size_t kMaxLimitBands = det::kMaxAltitudeBands;
 
 struct BandLimits {
   double theta_max_rad = 0.0;

@@ -35,11 +35,13 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hal/config.hpp"
 #include "sim_bus/aircraft.hpp"
 
 namespace sim_bus {
 
-inline constexpr std::size_t kMaxRouteWaypoints = 255;
+// The simulated autopilot follows any route the wire format can carry.
+inline constexpr std::size_t kMaxRouteWaypoints = hal::config::kMaxWireRouteWaypoints;
 
 struct RoutePoint {
   double e_m = 0.0;

@@ -359,7 +359,7 @@ class Simulation final : private TxFaultHook {
   RouteFollower follower_{};
   World world_{};
   Xoshiro256 fault_rng_{1};
-  hal::native::RouteAssembler<hal::native::kMaxRouteWaypoints> assembler_;
+  hal::native::RouteAssembler<hal::native::kMaxWireRouteWaypoints> assembler_;
   SimRoute route_buf_{};
 
   bool started_ = false;

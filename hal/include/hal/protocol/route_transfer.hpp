@@ -28,8 +28,8 @@
 
 namespace hal::native {
 
-inline constexpr std::size_t kMaxRouteWaypoints = config::kMaxRouteWaypoints;
-inline constexpr std::size_t kMaxRouteFrames = kMaxRouteWaypoints + 3U;  // HDR + ORIGIN + WPs + END
+inline constexpr std::size_t kMaxWireRouteWaypoints = config::kMaxWireRouteWaypoints;  // wire-format maximum
+inline constexpr std::size_t kMaxRouteFrames = kMaxWireRouteWaypoints + 3U;  // HDR + ORIGIN + WPs + END
 inline constexpr std::uint64_t kRouteTransferTimeoutNs = 1000ULL * kNsPerMs;
 inline constexpr std::uint8_t kRouteIdLatest = 0xFFU;  // in ROUTE_REQ only; never a route's id
 inline constexpr double kRoutePlanTimeMaxS = 40.0;     // PlanTime saturates here (informational field)
@@ -239,9 +239,9 @@ struct RouteBuffers {
   std::array<RouteWaypoint, Capacity> work_b{};
 };
 
-template <std::size_t Capacity = kMaxRouteWaypoints>
+template <std::size_t Capacity = kMaxWireRouteWaypoints>
 class RouteAssembler : private RouteBuffers<Capacity>, public RouteAssemblerCore {
-  static_assert(Capacity >= 1U && Capacity <= kMaxRouteWaypoints, "a route has 1..255 waypoints");
+  static_assert(Capacity >= 1U && Capacity <= kMaxWireRouteWaypoints, "a route has 1..255 waypoints");
 
  public:
   explicit RouteAssembler(const Codec& codec) noexcept

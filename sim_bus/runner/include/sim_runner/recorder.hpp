@@ -56,7 +56,7 @@ class RouteCollector final : public sim_bus::BusTap {
   void on_decided() noexcept;
 
   hal::native::Codec codec_{};
-  hal::native::RouteAssembler<hal::native::kMaxRouteWaypoints> assembler_;
+  hal::native::RouteAssembler<hal::native::kMaxWireRouteWaypoints> assembler_;
   std::vector<BusRoute> routes_;
   std::uint64_t complete_ = 0;
   std::uint64_t failed_ = 0;
