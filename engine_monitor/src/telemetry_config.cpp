@@ -17,18 +17,21 @@ constexpr std::uint64_t kMaxPeriodNs = 60ULL * 1'000'000'000ULL;
 
 }  // namespace
 
+DecodersInUse decoders_in_use(const TelemetryConfig& cfg) noexcept {
+  DecodersInUse d{};
+  for (std::size_t p = 0; p < cfg.port_count && p < kTelemetryMaxPorts; ++p) {
+    d.native = d.native || cfg.ports[p].native;
+    d.dronecan = d.dronecan || cfg.ports[p].dronecan;
+    d.j1939 = d.j1939 || cfg.ports[p].j1939;
+  }
+  return d;
+}
+
 ConfigStatus validate(const TelemetryConfig& cfg) noexcept {
   if (cfg.port_count == 0U || cfg.port_count > kTelemetryMaxPorts) {
     return ConfigStatus::kBadPortCount;
   }
-  bool native = false;
-  bool dronecan = false;
-  bool j1939 = false;
-  for (std::size_t p = 0; p < cfg.port_count; ++p) {
-    native = native || cfg.ports[p].native;
-    dronecan = dronecan || cfg.ports[p].dronecan;
-    j1939 = j1939 || cfg.ports[p].j1939;
-  }
+  const auto [native, dronecan, j1939] = decoders_in_use(cfg);
   if (!native && !dronecan && !j1939) {
     return ConfigStatus::kNoDecoder;
   }

@@ -66,14 +66,7 @@ ConfigStatus TelemetryMonitor::init(const TelemetryConfig& cfg) noexcept {
   for (std::size_t r = 0; r < kTelemetrySourceCount; ++r) {
     order_[r] = static_cast<std::uint8_t>(src_index(cfg.source_priority[r]));
   }
-  bool native = false;
-  bool dronecan = false;
-  bool j1939 = false;
-  for (std::size_t p = 0; p < cfg.port_count; ++p) {
-    native = native || cfg.ports[p].native;
-    dronecan = dronecan || cfg.ports[p].dronecan;
-    j1939 = j1939 || cfg.ports[p].j1939;
-  }
+  const auto [native, dronecan, j1939] = decoders_in_use(cfg);
   const auto set = [this](TelemetryMessage m, bool enabled, std::uint64_t period_ns, std::uint64_t stale_ns) {
     MessageSlot& s = messages_[to_index(m)];
     s.enabled = enabled;

@@ -142,12 +142,20 @@ void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch,
   r.valid = route.count >= 2U;
   active_ = next;
   if (!r.valid || !sender_->load(r)) {
-    ++counters_->route_encode_failures;
-    r.valid = false;
-    active_ = prev;
-    (void)sender_->load(routes_[active_]);
+    keep_previous(r, prev);
     return;
   }
+  activated(now_ns);
+}
+
+void RouteSession::keep_previous(ActiveRoute& r, std::size_t prev) noexcept {
+  ++counters_->route_encode_failures;
+  r.valid = false;
+  active_ = prev;
+  (void)sender_->load(routes_[active_]);
+}
+
+void RouteSession::activated(std::uint64_t now_ns) noexcept {
   sender_->on_new_route();
   next_route_id_ = static_cast<std::uint8_t>(next_route_id_ >= 254U ? 0U : next_route_id_ + 1U);
   no_solution_ = false;
@@ -317,18 +325,11 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
   if (!sender_->load(r)) {
     // Cannot happen for a route inside a box that init() checked against the
     // transfer's ranges; if it does, the previous route stays in force.
-    ++counters_->route_encode_failures;
-    r.valid = false;
-    active_ = prev;
-    (void)sender_->load(routes_[active_]);
+    keep_previous(r, prev);
     plan_failed("route encoding", now_ns);
     return;
   }
-  sender_->on_new_route();
-  next_route_id_ = static_cast<std::uint8_t>(next_route_id_ >= 254U ? 0U : next_route_id_ + 1U);
-  no_solution_ = false;
-  ++counters_->routes_activated;
-  sender_->start(now_ns);
+  activated(now_ns);
   if (log_->begin(LogLevel::kInfo, LogEvent::kRoute, now_ns)) {
     log_->text()
         .str("route ")

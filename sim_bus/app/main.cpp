@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <cmath>
 #include <ctime>
 #include <exception>
@@ -147,16 +148,10 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
     o.profiles.push_back(p);
     pos = end + 1;
   }
-  if (auto n = a.integer("missions")) {
-    if (*n < 1 || *n > 1'000'000) {
-      throw uavcli::UsageError("--missions must be 1..1000000");
-    }
+  if (auto n = a.integer_in("missions", 1, 1'000'000, "--missions must be 1..1000000")) {
     o.missions = static_cast<std::size_t>(*n);
   }
-  if (auto j = a.integer("jobs")) {
-    if (*j < 1 || *j > 64) {
-      throw uavcli::UsageError("--jobs must be 1..64");
-    }
+  if (auto j = a.integer_in("jobs", 1, 64, "--jobs must be 1..64")) {
     o.jobs = static_cast<std::size_t>(*j);
   }
   if (auto k = a.integer("mission")) {
@@ -165,28 +160,16 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
     }
     o.only_mission = static_cast<std::size_t>(*k);
   }
-  if (auto s = a.integer("seed")) {
-    if (*s < 0) {
-      throw uavcli::UsageError("--seed must be >= 0");
-    }
+  if (auto s = a.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max(), "--seed must be >= 0")) {
     o.seed = static_cast<std::uint64_t>(*s);
   }
-  if (auto d = a.number("duration-s")) {
-    if (!(*d >= 60.0 && *d <= 1e5)) {
-      throw uavcli::UsageError("--duration-s must be 60..100000 for --campaign");
-    }
+  if (auto d = a.number_in("duration-s", 60.0, 1e5, "--duration-s must be 60..100000 for --campaign")) {
     o.campaign_duration_s = *d;
   }
-  if (auto m = a.number("climb-margin-deg")) {
-    if (!(*m >= 0.0 && *m <= 20.0)) {
-      throw uavcli::UsageError("--climb-margin-deg must be 0..20");
-    }
+  if (auto m = a.number_in("climb-margin-deg", 0.0, 20.0, "--climb-margin-deg must be 0..20")) {
     o.climb_margin_deg = *m;
   }
-  if (auto p = a.number("engine-failure-share")) {
-    if (!(*p >= 0.0 && *p <= 1.0)) {
-      throw uavcli::UsageError("--engine-failure-share must be 0..1");
-    }
+  if (auto p = a.number_in("engine-failure-share", 0.0, 1.0, "--engine-failure-share must be 0..1")) {
     o.engine_failure_share = *p;
   }
   for (const auto& [name, out] : {std::pair<const char*, std::optional<std::string>*>{"json", &o.json},
@@ -343,49 +326,28 @@ Options parse(int argc, char** argv) {
     }
     o.duration_s = *d;
   }
-  if (auto d = a.number("after-goal-s")) {
-    if (!(*d >= 0.0 && *d <= 1e4)) {
-      throw uavcli::UsageError("--after-goal-s must be in [0, 1e4]");
-    }
+  if (auto d = a.number_in("after-goal-s", 0.0, 1e4, "--after-goal-s must be in [0, 1e4]")) {
     o.after_goal_s = *d;
   }
-  if (auto s = a.integer("seed")) {
-    if (*s < 0) {
-      throw uavcli::UsageError("--seed must be >= 0");
-    }
+  if (auto s = a.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max(), "--seed must be >= 0")) {
     o.seed = static_cast<std::uint64_t>(*s);
   }
-  if (auto r = a.number("rate-hz")) {
-    if (!(*r >= 1.0 && *r <= 1000.0)) {
-      throw uavcli::UsageError("--rate-hz must be 1..1000");
-    }
+  if (auto r = a.number_in("rate-hz", 1.0, 1000.0, "--rate-hz must be 1..1000")) {
     o.rate_hz = *r;
   }
-  if (auto x = a.number("time-scale")) {
-    if (!(*x >= 0.01 && *x <= 1000.0)) {
-      throw uavcli::UsageError("--time-scale must be 0.01..1000");
-    }
+  if (auto x = a.number_in("time-scale", 0.01, 1000.0, "--time-scale must be 0.01..1000")) {
     if (o.mode != Mode::kCan && o.mode != Mode::kReplay) {
       throw uavcli::UsageError("--time-scale is for --can and --replay (lockstep runs as fast as the CPU allows)");
     }
     o.time_scale = *x;
   }
-  if (auto m = a.number("replay-tolerance-m")) {
-    if (!(*m >= 0.0 && *m <= 10000.0)) {
-      throw uavcli::UsageError("--replay-tolerance-m must be 0..10000");
-    }
+  if (auto m = a.number_in("replay-tolerance-m", 0.0, 10000.0, "--replay-tolerance-m must be 0..10000")) {
     o.replay_tolerance_m = *m;
   }
-  if (auto m = a.number("replay-start-tolerance-m")) {
-    if (!(*m >= 0.0 && *m <= 10000.0)) {
-      throw uavcli::UsageError("--replay-start-tolerance-m must be 0..10000");
-    }
+  if (auto m = a.number_in("replay-start-tolerance-m", 0.0, 10000.0, "--replay-start-tolerance-m must be 0..10000")) {
     o.replay_start_tolerance_m = *m;
   }
-  if (auto p = a.integer("sched-fifo")) {
-    if (*p < 1 || *p > 99) {
-      throw uavcli::UsageError("--sched-fifo must be 1..99");
-    }
+  if (auto p = a.integer_in("sched-fifo", 1, 99, "--sched-fifo must be 1..99")) {
     if (o.mode != Mode::kCan) {
       throw uavcli::UsageError("--sched-fifo is for --can");
     }
@@ -393,10 +355,7 @@ Options parse(int argc, char** argv) {
   }
   o.quiet = a.flag("quiet");
   bool study_option = false;
-  if (auto n = a.integer("study-times")) {
-    if (*n < 1 || *n > 1000) {
-      throw uavcli::UsageError("--study-times must be 1..1000");
-    }
+  if (auto n = a.integer_in("study-times", 1, 1000, "--study-times must be 1..1000")) {
     o.study_times = static_cast<std::size_t>(*n);
     study_option = true;
   }

@@ -88,6 +88,11 @@ class RouteSession {
   // A plan produced no usable route: check whether the route in force still
   // fits (kept), else NO_SOLUTION.
   void plan_failed(const char* why, std::uint64_t now_ns) noexcept;
+  // The new route r (at routes_[active_]) could not be loaded into the sender:
+  // count it, mark it invalid and keep the route prev in force.
+  void keep_previous(ActiveRoute& r, std::size_t prev) noexcept;
+  // The route at routes_[active_] is loaded: a new id, counted, sending starts.
+  void activated(std::uint64_t now_ns) noexcept;
   void after_kept_check(bool fits, std::uint64_t now_ns) noexcept;
   void activate(const AppRoute& route, std::uint64_t now_ns) noexcept;
   // Starts a check of the active route's remaining part (from the segment

@@ -309,6 +309,20 @@ class LatticeSearch {
   }
 
   // ------------------------------------------------------------ pushes
+  // A label's position (float, as stored), costs and parent; the key is the
+  // caller's (an improved label keeps its own).
+  static void set_label(SearchLabel& l, const Vec3& q, double g, double f, double slack, double excess,
+                        std::uint16_t parent) noexcept {
+    l.x = static_cast<float>(q.x());
+    l.y = static_cast<float>(q.y());
+    l.z = static_cast<float>(q.z());
+    l.g = static_cast<float>(g);
+    l.f = static_cast<float>(f);
+    l.slack = static_cast<float>(slack);
+    l.excess = static_cast<float>(excess);
+    l.parent = parent;
+  }
+
   // Pushes the segment parent -> (x, y, z). Positions are stored as float:
   // the limits are re-checked on the rounded point (the lattice aims a hair
   // inside them, so rounding never tips a segment over).
@@ -341,14 +355,7 @@ class LatticeSearch {
       if (!store_.is_open(i) || !(static_cast<float>(f) < l.f)) {
         return;
       }
-      l.x = static_cast<float>(q.x());
-      l.y = static_cast<float>(q.y());
-      l.z = static_cast<float>(q.z());
-      l.g = static_cast<float>(g);
-      l.f = static_cast<float>(f);
-      l.slack = static_cast<float>(slack);
-      l.excess = static_cast<float>(excess);
-      l.parent = parent;
+      set_label(l, q, g, f, slack, excess, parent);
       ++rules.work().labels_improved;
       store_.decreased(i);
       return;
@@ -366,15 +373,8 @@ class LatticeSearch {
       }
     }
     SearchLabel& l = store_[i];
-    l.x = static_cast<float>(q.x());
-    l.y = static_cast<float>(q.y());
-    l.z = static_cast<float>(q.z());
-    l.g = static_cast<float>(g);
-    l.f = static_cast<float>(f);
-    l.slack = static_cast<float>(slack);
-    l.excess = static_cast<float>(excess);
+    set_label(l, q, g, f, slack, excess, parent);
     l.key = key;
-    l.parent = parent;
     store_.insert(key, i);
     store_.push(i);
     ++rules.work().labels_pushed;

@@ -79,6 +79,24 @@ std::optional<std::int64_t> Args::integer(const std::string& name) const {
   return parse_integer(*v, "--" + name);
 }
 
+std::optional<double> Args::number_in(const std::string& name, double lo, double hi,
+                                      const std::string& message) const {
+  auto v = number(name);
+  if (v && !(*v >= lo && *v <= hi)) {
+    throw UsageError(message);
+  }
+  return v;
+}
+
+std::optional<std::int64_t> Args::integer_in(const std::string& name, std::int64_t lo, std::int64_t hi,
+                                             const std::string& message) const {
+  auto v = integer(name);
+  if (v && (*v < lo || *v > hi)) {
+    throw UsageError(message);
+  }
+  return v;
+}
+
 void Args::expect_positional(std::size_t min, std::size_t max, const std::string& what) const {
   if (positional_.size() < min) {
     throw UsageError("missing " + what);

@@ -27,6 +27,12 @@ class Args {
   [[nodiscard]] std::optional<std::string> value(const std::string& name) const;
   [[nodiscard]] std::optional<double> number(const std::string& name) const;
   [[nodiscard]] std::optional<std::int64_t> integer(const std::string& name) const;
+  // The option's value when given; throws UsageError(message) unless it lies
+  // in [lo, hi] (NaN never does).
+  [[nodiscard]] std::optional<double> number_in(const std::string& name, double lo, double hi,
+                                                const std::string& message) const;
+  [[nodiscard]] std::optional<std::int64_t> integer_in(const std::string& name, std::int64_t lo, std::int64_t hi,
+                                                       const std::string& message) const;
   [[nodiscard]] const std::vector<std::string>& positional() const { return positional_; }
   // Throws unless 'min'..'max' positional arguments were given.
   void expect_positional(std::size_t min, std::size_t max, const std::string& what) const;

@@ -1,26 +1,23 @@
 #pragma once
 // What the pictures show of the world: the scenario box, the terrain (sum of
 // Gaussian peaks as in docs/seed-scenario.md, or any height function),
-// no-fly zones and the clearance. The tools' own plain type; adapters fill it
-// from the planner's world model.
+// no-fly zones and the clearance. The tools' own plain type (its peaks are the
+// planner's); adapters fill it from the planner's world model.
 #include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "export/local_types.hpp"
+#include "planner/world.hpp"
 
 namespace render {
 
 using Point3 = uavexport::LocalPoint;
 
-// z = height_m * exp(-((x - x_m)/spread_m)^2 - ((y - y_m)/spread_m)^2)
-struct Peak {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double height_m = 0.0;
-  double spread_m = 1.0;
-};
+// z = height_m * exp(-((x - x_m)/spread_m)^2 - ((y - y_m)/spread_m)^2): the
+// planner's peak (planner/world.hpp), the one definition.
+using Peak = planner::Peak;
 
 // Vertical cylinder: forbidden between floor_m and ceiling_m (floor -inf = from the
 // ground up, as the planner's zones; ceiling +inf = no top).
