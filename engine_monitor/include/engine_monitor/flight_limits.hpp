@@ -4,6 +4,7 @@
 // fixed size, no pointers, copyable into the planner's own limits type.
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "engine_monitor/config.hpp"
 
@@ -52,78 +53,82 @@ enum class TurnLimit : std::uint8_t {
 // value of its two edges, so it is valid over the whole band (the limits are
 // monotone in altitude at a constant dT; tests check the interior).
 struct BandLimits {
-  double altitude_m;           // pressure altitude of the band's lower edge
-  double theta_max_rad;        // (11) at the climb speed
-  double beta_max_rad;         // (25) at the policy's cruise speed, clamped
-  double r_min_m;              // (22); kNoTurnRadiusM without a sustained turn
-  double climb_rate_max_mps;   // (14)
-  bool sustained_turn;
+  double altitude_m = 0.0;     // pressure altitude of the band's lower edge
+  double theta_max_rad = 0.0;  // (11) at the climb speed
+  double beta_max_rad = 0.0;   // (25) at the policy's cruise speed, clamped
+  double r_min_m = 0.0;        // (22); kNoTurnRadiusM without a sustained turn
+  double climb_rate_max_mps = 0.0; // (14)
+  bool sustained_turn = false;
 };
 
 // Work done by one compute_limits() call (for cost bounds in tests).
 struct ModelWork {
-  std::uint32_t point_evaluations;
-  std::uint32_t root_iterations;
+  std::uint32_t point_evaluations = 0;
+  std::uint32_t root_iterations = 0;
 };
 
 struct FlightLimits {
-  LimitsStatus status;
-  InputFault input_fault;
-  bool is_fallback;            // values come from the [fallback] table, not the model
+  LimitsStatus status{};
+  InputFault input_fault{};
+  bool is_fallback = false;    // values come from the [fallback] table, not the model
 
   // Condition actually used (NaN in a fallback value: not available).
-  double pressure_altitude_m;
-  double static_pressure_pa;
-  double oat_k;
-  double isa_offset_k;         // OAT - ISA(pressure altitude): the dT used for every band
-  double density_kg_m3;
-  double mass_kg;
-  double fuel_kg;
-  double turn_airspeed_mps;    // speed of (21)-(25) (0 with kFractionOfVmax when no level flight is possible)
-  double cruise_speed_mps;     // the policy's cruise speed at this condition (cap on live TAS)
-  double climb_speed_mps;      // speed of theta_max
+  double pressure_altitude_m = 0.0;
+  double static_pressure_pa = 0.0;
+  double oat_k = 0.0;
+  double isa_offset_k = 0.0;   // OAT - ISA(pressure altitude): the dT used for every band
+  double density_kg_m3 = 0.0;
+  double mass_kg = 0.0;
+  double fuel_kg = 0.0;
+  double turn_airspeed_mps = 0.0; // speed of (21)-(25) (0 with kFractionOfVmax when no level flight is possible)
+  double cruise_speed_mps = 0.0; // the policy's cruise speed at this condition (cap on live TAS)
+  double climb_speed_mps = 0.0; // speed of theta_max
 
   // Power.
-  double model_power_w;        // P_0 * lapse (8) at this condition
-  double health_factor;        // measured / model, 1 when no measurement
-  bool health_clamped;         // the ratio was below kMinHealthFactor
-  double available_power_w;    // model_power_w * health_factor: used for every prediction
+  double model_power_w = 0.0;  // P_0 * lapse (8) at this condition
+  double health_factor = 0.0;  // measured / model, 1 when no measurement
+  bool health_clamped = false; // the ratio was below kMinHealthFactor
+  double available_power_w = 0.0; // model_power_w * health_factor: used for every prediction
 
   // Climb (9)-(14).
-  double theta_max_rad;        // (11): (eta P / v - D(L = G)) / G at climb_speed_mps, >= 0
-  double theta_max_exact_rad;  // same speed, induced drag with L = G cos(theta)
-  double theta_best_rad;       // max over v >= v_stall of the excess thrust (level drag)
-  double theta_best_speed_mps;
-  double climb_rate_max_mps;   // (14) at max(v_mp, v_stall), >= 0
-  bool climb_possible;
+  double theta_max_rad = 0.0;  // (11): (eta P / v - D(L = G)) / G at climb_speed_mps, >= 0
+  double theta_max_exact_rad = 0.0; // same speed, induced drag with L = G cos(theta)
+  double theta_best_rad = 0.0; // max over v >= v_stall of the excess thrust (level drag)
+  double theta_best_speed_mps = 0.0;
+  double climb_rate_max_mps = 0.0; // (14) at max(v_mp, v_stall), >= 0
+  bool climb_possible = false;
 
   // Turn (15)-(25) at turn_airspeed_mps.
-  double n_z_max;              // min(thrust (21), C_L,max, structural); may be < 1
-  TurnLimit n_z_limit;
-  double r_min_m;              // (22); kNoTurnRadiusM when !sustained_turn
-  double beta_max_rad;         // (25) clamped to the profile's max turn; 0 when !sustained_turn
-  bool sustained_turn;
+  double n_z_max = 0.0;        // min(thrust (21), C_L,max, structural); may be < 1
+  TurnLimit n_z_limit{};
+  double r_min_m = 0.0;        // (22); kNoTurnRadiusM when !sustained_turn
+  double beta_max_rad = 0.0;   // (25) clamped to the profile's max turn; 0 when !sustained_turn
+  bool sustained_turn = false;
 
   // Mission (26)-(33) from the current mass and fuel.
-  double min_segment_m;        // l_min
-  double range_m;              // (31) SI Breguet at L/D = E_max (0 if level flight at v_md is impossible)
-  double endurance_s;          // (32) range_m / v_mp
-  double endurance_breguet_s;  // Breguet endurance at C_L* (0 if level flight at v_mp is impossible)
+  double min_segment_m = 0.0;  // l_min
+  double range_m = 0.0;        // (31) SI Breguet at L/D = E_max (0 if level flight at v_md is impossible)
+  double endurance_s = 0.0;    // (32) range_m / v_mp
+  double endurance_breguet_s = 0.0; // Breguet endurance at C_L* (0 if level flight at v_mp is impossible)
 
   // Characteristic speeds (true airspeed) at this condition and mass.
-  double v_stall_mps;
-  double v_md_mps;
-  double v_mp_mps;
-  double v_max_mps;            // full-throttle top speed; 0 when no level flight is possible
-  bool level_flight;
+  double v_stall_mps = 0.0;
+  double v_md_mps = 0.0;
+  double v_mp_mps = 0.0;
+  double v_max_mps = 0.0;      // full-throttle top speed; 0 when no level flight is possible
+  bool level_flight = false;
 
-  std::array<BandLimits, kMaxAltitudeBands> bands;
-  std::uint8_t band_count;
-  double band_base_m;
-  double band_step_m;
+  std::array<BandLimits, kMaxAltitudeBands> bands{};
+  std::uint8_t band_count = 0;
+  double band_base_m = 0.0;
+  double band_step_m = 0.0;
 
-  ModelWork work;
+  ModelWork work{};
 };
+// Every member has a zero default (issue 13), so a FlightLimits is never read
+// uninitialised; it stays a plain aggregate that is copied as bytes, and an
+// object with static storage stays constant-initialised to zero (.bss).
+static_assert(std::is_aggregate_v<FlightLimits> && std::is_trivially_copyable_v<FlightLimits>);
 
 [[nodiscard]] const char* to_string(LimitsStatus status) noexcept;
 [[nodiscard]] const char* to_string(InputFault fault) noexcept;

@@ -5,6 +5,7 @@
 // TOML with uavcfg::load_profile; an MCU image can hold it as a constant) and
 // then only read. validate_profile() checks every field and the design point.
 #include <cstdint>
+#include <type_traits>
 
 namespace engine_monitor {
 
@@ -27,86 +28,89 @@ enum class CruiseSpeedPolicy : std::uint8_t { kFixed, kFractionOfVmax };
 enum class ClimbSpeedPolicy : std::uint8_t { kMinDrag, kMinPower, kFixed };
 
 struct AirframeData {
-  double mass_kg;           // m_af: airframe + payload + systems, without engine and fuel
-  double wing_area_m2;      // S
-  double cd0;               // zero-lift drag coefficient C_D0
-  double k_induced;         // induced-drag factor K_D in C_D = C_D0 + K_D C_L^2
-  double cl_max;            // maximum lift coefficient (stall, turn load-factor cap)
-  double n_z_structural;    // structural load-factor limit (turn cap)
+  double mass_kg = 0.0;     // m_af: airframe + payload + systems, without engine and fuel
+  double wing_area_m2 = 0.0; // S
+  double cd0 = 0.0;         // zero-lift drag coefficient C_D0
+  double k_induced = 0.0;   // induced-drag factor K_D in C_D = C_D0 + K_D C_L^2
+  double cl_max = 0.0;      // maximum lift coefficient (stall, turn load-factor cap)
+  double n_z_structural = 0.0; // structural load-factor limit (turn cap)
 };
 
 struct EngineData {
-  double power_sl_w;        // P_0: full-throttle shaft power at sea level ISA
-  double mass_kg;           // installed engine mass
-  double sfc_kg_per_j;      // specific fuel consumption c (kg per joule of shaft work)
+  double power_sl_w = 0.0;  // P_0: full-throttle shaft power at sea level ISA
+  double mass_kg = 0.0;     // installed engine mass
+  double sfc_kg_per_j = 0.0; // specific fuel consumption c (kg per joule of shaft work)
 };
 
 struct PropellerData {
-  double efficiency;        // eta, constant with speed (seed formula (6))
+  double efficiency = 0.0;  // eta, constant with speed (seed formula (6))
 };
 
 struct FuelData {
-  double fraction;          // f = take-off fuel mass / take-off mass (all of it usable)
+  double fraction = 0.0;    // f = take-off fuel mass / take-off mass (all of it usable)
 };
 
 struct CruiseData {
-  double speed_mps;             // v_c at the design point
-  CruiseSpeedPolicy policy;
+  double speed_mps = 0.0;       // v_c at the design point
+  CruiseSpeedPolicy policy{};
 };
 
 struct ClimbData {
-  ClimbSpeedPolicy policy;
-  double speed_mps;             // used only with ClimbSpeedPolicy::kFixed
+  ClimbSpeedPolicy policy{};
+  double speed_mps = 0.0;       // used only with ClimbSpeedPolicy::kFixed
 };
 
 struct DesignPoint {
-  double altitude_m;            // pressure altitude of the design point (the fit's 1000 m)
-  double isa_offset_k;          // temperature offset of the design day (0 = ISA)
+  double altitude_m = 0.0;      // pressure altitude of the design point (the fit's 1000 m)
+  double isa_offset_k = 0.0;    // temperature offset of the design day (0 = ISA)
 };
 
 struct PlanningData {
-  double min_segment_m;         // l_min of (23): shortest route segment
-  double max_turn_rad;          // clamp on beta_max (90 deg: beta <= 90 deg needs r >= l_min/pi)
+  double min_segment_m = 0.0;   // l_min of (23): shortest route segment
+  double max_turn_rad = 0.0;    // clamp on beta_max (90 deg: beta <= 90 deg needs r >= l_min/pi)
 };
 
 // Band i covers [base_m + i step_m, base_m + (i + 1) step_m].
 struct BandLayout {
-  double base_m;                // pressure altitude of band 0's lower edge
-  double step_m;                // spacing between bands
-  std::uint8_t count;           // 1..kMaxAltitudeBands
+  double base_m = 0.0;          // pressure altitude of band 0's lower edge
+  double step_m = 0.0;          // spacing between bands
+  std::uint8_t count = 0;       // 1..kMaxAltitudeBands
 };
 
 // Conservative limits used when telemetry is stale or invalid (make_fallback_limits).
 struct FallbackData {
-  double max_climb_rad;
-  double max_turn_rad;          // r_min follows from (23)-(24): r = l_min / (2 beta)
-  double climb_rate_mps;
-  double range_m;
-  double endurance_s;
+  double max_climb_rad = 0.0;
+  double max_turn_rad = 0.0;    // r_min follows from (23)-(24): r = l_min / (2 beta)
+  double climb_rate_mps = 0.0;
+  double range_m = 0.0;
+  double endurance_s = 0.0;
 };
 
 struct ModelOptions {
-  LapseLaw lapse;         // law used for every prediction
+  LapseLaw lapse{};       // law used for every prediction
   // Law under which the design point (v_c, the fit) is defined: used only for
   // the design-point check and the kFractionOfVmax fraction, so switching
   // `lapse` for a comparison keeps the airframe's cruise fraction. The loader
   // sets both from [model] lapse.
-  LapseLaw design_lapse;
+  LapseLaw design_lapse{};
 };
 
 struct Profile {
-  AirframeData airframe;
-  EngineData engine;
-  PropellerData propeller;
-  FuelData fuel;
-  CruiseData cruise;
-  ClimbData climb;
-  DesignPoint design;
-  PlanningData limits;
-  BandLayout bands;
-  FallbackData fallback;
-  ModelOptions model;
+  AirframeData airframe{};
+  EngineData engine{};
+  PropellerData propeller{};
+  FuelData fuel{};
+  CruiseData cruise{};
+  ClimbData climb{};
+  DesignPoint design{};
+  PlanningData limits{};
+  BandLayout bands{};
+  FallbackData fallback{};
+  ModelOptions model{};
 };
+// Every member has a zero default (issue 13); still a plain aggregate
+// (designated initialisers, constexpr profiles such as the MCU workload's).
+static_assert(std::is_aggregate_v<Profile> && std::is_trivially_copyable_v<Profile>);
 
 // One named status per field that can be wrong (the loader maps each to its
 // TOML key), plus the checks that need the model.
