@@ -6,6 +6,7 @@ uav_add_gtest(NAME hal_native_golden_test SOURCES native_golden_test.cpp LIBS ha
 uav_add_gtest(NAME hal_native_codec_test SOURCES native_codec_test.cpp LIBS hal_core LABELS unit)
 uav_add_gtest(NAME hal_route_transfer_test SOURCES route_transfer_test.cpp LIBS hal_core LABELS unit)
 uav_add_gtest(NAME hal_candump_test SOURCES candump_test.cpp LIBS hal_core LABELS unit)
+uav_add_gtest(NAME hal_text_writer_test SOURCES text_writer_test.cpp LIBS hal_core LABELS unit)
 uav_add_gtest(NAME hal_clock_test SOURCES clock_test.cpp LIBS hal_core LABELS unit)
 uav_add_gtest(NAME hal_socketcan_test SOURCES socketcan_test.cpp LIBS hal_linux LABELS unit)
 uav_add_gtest(NAME hal_no_heap_test SOURCES no_heap_test.cpp LIBS hal_linux uav_alloc_probe LABELS unit)

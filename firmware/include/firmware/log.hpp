@@ -10,13 +10,15 @@
 // repeats every cycle (a flood, a bus-off) costs one formatted line per
 // interval, and the sink never sees more than kCount records per interval.
 //
-// Cost: TextBuffer appends are O(characters); no heap, no libc formatting.
+// Cost: TextBuffer appends are O(characters) (hal::TextWriter); no heap, no
+// libc formatting.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
 #include "firmware/config.hpp"
+#include "hal/text_writer.hpp"
 
 namespace firmware {
 
@@ -49,7 +51,8 @@ inline constexpr std::size_t kLogEventCount = static_cast<std::size_t>(LogEvent:
 [[nodiscard]] const char* to_string(LogLevel l) noexcept;
 [[nodiscard]] const char* to_string(LogEvent e) noexcept;
 
-// Bounded text builder: appends until full, then marks the text truncated
+// Log text of a fixed capacity, formatted by hal::TextWriter (the project's
+// one bounded writer): appends until full, then marks the text truncated
 // (the last character becomes '~'). Never writes past the array.
 class TextBuffer {
  public:
@@ -72,6 +75,9 @@ class TextBuffer {
   }
 
  private:
+  template <typename Append>
+  TextBuffer& append(Append&& fn) noexcept;
+
   std::array<char, kLogTextCapacity> buf_{};
   std::size_t len_ = 0;
   bool truncated_ = false;

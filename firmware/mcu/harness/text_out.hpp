@@ -1,25 +1,14 @@
 #pragma once
 // Allocation-free text output for the harnesses: the same bytes on the host
 // and on the Cortex-M7, with no printf (newlib-nano stdio allocates) and no
-// locale. Doubles are printed exactly, as C99 hexadecimal floating point in
-// glibc's "%a" spelling (0x1.8p+1, -0x0p+0, 0x0.0000000000001p-1022, inf,
-// nan), so two outputs are equal exactly when the values are bit-identical.
+// locale. The fields are formatted by hal::TextWriter (the project's one
+// bounded writer); doubles are printed exactly, in "%a" form, so two outputs
+// are equal exactly when the values are bit-identical.
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
 namespace uavmcu {
-
-// Longest results: "-0x1.fffffffffffffp+1023" (23 chars), "18446744073709551615" (20).
-inline constexpr std::size_t kHexDoubleMaxChars = 24;
-inline constexpr std::size_t kDecimalMaxChars = 21;
-
-// Write v in "%a" form into out; returns the number of chars (no NUL), or 0
-// if out is too small. Cost: O(1), ~30 digit steps.
-std::size_t format_hex_double(double v, std::span<char> out) noexcept;
-// Unsigned / signed decimal.
-std::size_t format_u64(std::uint64_t v, std::span<char> out) noexcept;
-std::size_t format_i64(std::int64_t v, std::span<char> out) noexcept;
 
 // Where the text goes: semihosting on the target, stdout on the host.
 class Sink {

@@ -1,10 +1,10 @@
 // can-utils compact-frame and candump -L log-line parsing and formatting.
 #include "hal/candump.hpp"
 
+#include "hal/text_writer.hpp"
+
 namespace hal::candump {
 namespace {
-
-constexpr char kHexUpper[] = "0123456789ABCDEF";
 
 [[nodiscard]] constexpr int hex_value(char c) noexcept {
   if (c >= '0' && c <= '9') {
@@ -21,52 +21,6 @@ constexpr char kHexUpper[] = "0123456789ABCDEF";
 [[nodiscard]] constexpr bool is_blank(char c) noexcept { return c == ' ' || c == '\t'; }
 [[nodiscard]] constexpr bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
 
-// Small bounded writer over a caller buffer.
-class Writer {
- public:
-  explicit Writer(std::span<char> out) noexcept : out_(out) {}
-  void put(char c) noexcept {
-    if (n_ < out_.size()) {
-      out_[n_] = c;
-    } else {
-      overflow_ = true;
-    }
-    ++n_;
-  }
-  void put(std::string_view s) noexcept {
-    for (char c : s) {
-      put(c);
-    }
-  }
-  void hex(std::uint32_t v, unsigned digits) noexcept {
-    for (unsigned i = digits; i > 0; --i) {
-      put(kHexUpper[(v >> (4U * (i - 1U))) & 0xFU]);
-    }
-  }
-  // Decimal, at least `min_digits` wide, zero-padded.
-  void dec(std::uint64_t v, unsigned min_digits) noexcept {
-    std::array<char, 20> tmp{};
-    unsigned k = 0;
-    do {
-      tmp[k++] = static_cast<char>('0' + static_cast<int>(v % 10U));
-      v /= 10U;
-    } while (v != 0U && k < tmp.size());
-    while (k < min_digits && k < tmp.size()) {
-      tmp[k++] = '0';
-    }
-    while (k > 0) {
-      put(tmp[--k]);
-    }
-  }
-  [[nodiscard]] bool overflow() const noexcept { return overflow_; }
-  [[nodiscard]] std::size_t size() const noexcept { return n_; }
-
- private:
-  std::span<char> out_;
-  std::size_t n_ = 0;
-  bool overflow_ = false;
-};
-
 [[nodiscard]] bool frame_is_valid(const CanFrame& f) noexcept {
   if (f.len > kCanMaxDlc) {
     return false;
@@ -80,7 +34,7 @@ class Writer {
   return (f.id & ~(kCanRtrFlag | kCanSffMask)) == 0U;
 }
 
-void write_frame(Writer& w, const CanFrame& f) noexcept {
+void write_frame(TextWriter& w, const CanFrame& f) noexcept {
   if (f.is_error()) {
     w.hex(f.id & (kCanErrFlag | kCanEffMask), 8);
   } else if (f.is_extended()) {
@@ -88,11 +42,11 @@ void write_frame(Writer& w, const CanFrame& f) noexcept {
   } else {
     w.hex(f.id & kCanSffMask, 3);
   }
-  w.put('#');
+  w.chr('#');
   if (f.is_remote()) {
-    w.put('R');
+    w.chr('R');
     if (f.len > 0U) {
-      w.put(static_cast<char>('0' + f.len));
+      w.chr(static_cast<char>('0' + f.len));
     }
     return;
   }
@@ -335,7 +289,7 @@ FormatStatus format_frame(const CanFrame& f, std::span<char> out, std::size_t& l
   if (!frame_is_valid(f)) {
     return FormatStatus::kInvalidFrame;
   }
-  Writer w(out);
+  TextWriter w(out);
   write_frame(w, f);
   if (w.overflow()) {
     return FormatStatus::kBufferTooSmall;
@@ -358,14 +312,14 @@ FormatStatus format_log_line(std::uint64_t time_us, std::string_view iface, cons
   if (!frame_is_valid(f)) {
     return FormatStatus::kInvalidFrame;
   }
-  Writer w(out);
-  w.put('(');
-  w.dec(time_us / 1'000'000ULL, 10);
-  w.put('.');
-  w.dec(time_us % 1'000'000ULL, 6);
-  w.put(") ");
-  w.put(iface);
-  w.put(' ');
+  TextWriter w(out);
+  w.chr('(');
+  w.u64(time_us / 1'000'000ULL, 10);
+  w.chr('.');
+  w.u64(time_us % 1'000'000ULL, 6);
+  w.str(") ");
+  w.str(iface);
+  w.chr(' ');
   write_frame(w, f);
   if (w.overflow()) {
     return FormatStatus::kBufferTooSmall;
