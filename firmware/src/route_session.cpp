@@ -6,6 +6,13 @@ namespace firmware {
 
 namespace {
 
+// The buffer r (not in force) takes route under the id `id`.
+void stage(ActiveRoute& r, const AppRoute& route, std::uint8_t id) noexcept {
+  r.route = route;
+  r.cost_m = route.cost_m;
+  r.route_id = id;
+}
+
 // Distance from p to the segment a-b (3-D).
 double segment_distance(const planner::Vec3& p, const planner::Vec3& a, const planner::Vec3& b) noexcept {
   const planner::Vec3 ab = b - a;
@@ -122,9 +129,7 @@ void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch,
   const std::size_t prev = active_;
   const std::size_t next = 1U - active_;
   ActiveRoute& r = routes_[next];
-  r.route = route;
-  r.cost_m = route.cost_m;
-  r.route_id = next_route_id_;
+  stage(r, route, next_route_id_);
   r.planned_limits = planner::Limits{};
   r.planned_mode = LimitsMode::kLive;
   r.limits_epoch = epoch;
@@ -302,9 +307,7 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
   const std::size_t prev = active_;
   const std::size_t next = 1U - active_;
   ActiveRoute& r = routes_[next];
-  r.route = route;
-  r.cost_m = route.cost_m;
-  r.route_id = next_route_id_;
+  stage(r, route, next_route_id_);
   r.planned_limits = plan_limits_;
   r.planned_mode = plan_mode_;
   r.limits_epoch = plan_epoch_;
