@@ -39,6 +39,7 @@ if(UAV_BUILD_TESTS)
 endif()
 
 # Flight components (also cross-built for the MCU, see firmware/mcu).
+add_subdirectory(base)
 add_subdirectory(hal)
 add_subdirectory(engine_monitor)
 add_subdirectory(planner)

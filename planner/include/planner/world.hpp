@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <span>
 
+#include "base/fixed_vector.hpp"
 #include "planner/det_math.hpp"
 #include "planner/supported_ranges.hpp"
 #include "planner/vec3.hpp"
@@ -141,12 +142,11 @@ class World {
           p.height_m <= sr::kMaxPeakHeightM && sr::in_range(p.spread_m, sr::kMinPeakSpreadM, sr::kMaxPeakSpreadM))) {
       return WorldStatus::kInvalidPeak;
     }
-    if (peak_count_ >= MaxPeaks) {
+    if (peaks_.full()) {
       return WorldStatus::kCapacityExhausted;
     }
-    peaks_[peak_count_] = p;
-    inv_spread2_[peak_count_] = 1.0 / (p.spread_m * p.spread_m);
-    ++peak_count_;
+    inv_spread2_[peaks_.size()] = 1.0 / (p.spread_m * p.spread_m);
+    (void)peaks_.push_back(p);  // not full: checked above
     return WorldStatus::kOk;
   }
 
@@ -158,12 +158,7 @@ class World {
           z.top_m <= sr::kMaxNoFlyTopM)) {
       return WorldStatus::kInvalidNoFly;
     }
-    if (zone_count_ >= MaxNoFly) {
-      return WorldStatus::kCapacityExhausted;
-    }
-    zones_[zone_count_] = z;
-    ++zone_count_;
-    return WorldStatus::kOk;
+    return zones_.push_back(z) == uav::FixedStatus::kOk ? WorldStatus::kOk : WorldStatus::kCapacityExhausted;
   }
 
   // Adds a landing site. Peaks first: the elevation is checked against the
@@ -173,35 +168,25 @@ class World {
     if (v != WorldStatus::kOk) {
       return v;
     }
-    if (site_count_ >= kMaxLandingSites) {
+    if (sites_.full()) {
       return WorldStatus::kCapacityExhausted;
     }
-    for (std::size_t i = 0; i < site_count_; ++i) {
-      if (same_name(sites_[i].name, site.name)) {
+    for (const LandingSite& s : sites_) {
+      if (same_name(s.name, site.name)) {
         return WorldStatus::kDuplicateSite;
       }
     }
-    sites_[site_count_] = site;
-    ++site_count_;
+    (void)sites_.push_back(site);  // not full: checked above
     return WorldStatus::kOk;
   }
 
-  void clear_sites() noexcept { site_count_ = 0; }
+  void clear_sites() noexcept { sites_.clear(); }
 
   // Removes zone i (later zones move down one place). Returns false when i is
   // out of range.
-  bool remove_no_fly(std::size_t i) noexcept {
-    if (i >= zone_count_) {
-      return false;
-    }
-    for (std::size_t k = i; k + 1 < zone_count_ && k + 1 < MaxNoFly; ++k) {
-      zones_[k] = zones_[k + 1];
-    }
-    --zone_count_;
-    return true;
-  }
+  bool remove_no_fly(std::size_t i) noexcept { return zones_.erase(i) == uav::FixedStatus::kOk; }
 
-  void clear_no_fly() noexcept { zone_count_ = 0; }
+  void clear_no_fly() noexcept { zones_.clear(); }
 
   // Re-checks every stored value (a world copied in from outside may have been
   // built field by field).
@@ -213,21 +198,18 @@ class World {
     if (probe.set_clearance(clearance_m_) != WorldStatus::kOk) {
       return WorldStatus::kInvalidClearance;
     }
-    for (std::size_t i = 0; i < peak_count_; ++i) {
-      if (probe.add_peak(peaks_[i]) != WorldStatus::kOk) {
+    for (const Peak& p : peaks_) {
+      if (probe.add_peak(p) != WorldStatus::kOk) {
         return WorldStatus::kInvalidPeak;
       }
     }
-    for (std::size_t i = 0; i < zone_count_; ++i) {
-      if (probe.add_no_fly(zones_[i]) != WorldStatus::kOk) {
+    for (const NoFlyZone& z : zones_) {
+      if (probe.add_no_fly(z) != WorldStatus::kOk) {
         return WorldStatus::kInvalidNoFly;
       }
     }
-    if (site_count_ > kMaxLandingSites) {
-      return WorldStatus::kCapacityExhausted;
-    }
-    for (std::size_t i = 0; i < site_count_; ++i) {
-      const WorldStatus st = probe.add_site(sites_[i]);
+    for (const LandingSite& site : sites_) {
+      const WorldStatus st = probe.add_site(site);
       if (st != WorldStatus::kOk) {
         return st;
       }
@@ -237,15 +219,15 @@ class World {
 
   [[nodiscard]] const Box& box() const noexcept { return box_; }
   [[nodiscard]] double clearance_m() const noexcept { return clearance_m_; }
-  [[nodiscard]] std::span<const Peak> peaks() const noexcept { return {peaks_.data(), peak_count_}; }
-  [[nodiscard]] std::span<const NoFlyZone> no_fly() const noexcept { return {zones_.data(), zone_count_}; }
-  [[nodiscard]] std::span<const LandingSite> sites() const noexcept { return {sites_.data(), site_count_}; }
+  [[nodiscard]] std::span<const Peak> peaks() const noexcept { return peaks_.span(); }
+  [[nodiscard]] std::span<const NoFlyZone> no_fly() const noexcept { return zones_.span(); }
+  [[nodiscard]] std::span<const LandingSite> sites() const noexcept { return sites_.span(); }
   [[nodiscard]] double inv_spread2(std::size_t i) const noexcept { return inv_spread2_[i]; }
 
   // Terrain height at (x, y). Cost: one det::exp per peak.
   [[nodiscard]] double terrain_m(double x_m, double y_m) const noexcept {
     double z = 0.0;
-    for (std::size_t i = 0; i < peak_count_; ++i) {
+    for (std::size_t i = 0; i < peaks_.size(); ++i) {
       const double dx = x_m - peaks_[i].x_m;
       const double dy = y_m - peaks_[i].y_m;
       z += peaks_[i].height_m * det::exp(-(dx * dx + dy * dy) * inv_spread2_[i]);
@@ -261,8 +243,7 @@ class World {
   // True when p is inside (or on the boundary of) a no-fly zone; `margin_m`
   // inflates radius and top.
   [[nodiscard]] bool in_no_fly(const Vec3& p, double margin_m) const noexcept {
-    for (std::size_t i = 0; i < zone_count_; ++i) {
-      const NoFlyZone& z = zones_[i];
+    for (const NoFlyZone& z : zones_) {
       const double dx = p.x() - z.x_m;
       const double dy = p.y() - z.y_m;
       const double r = z.radius_m + margin_m;
@@ -296,10 +277,10 @@ class World {
   [[nodiscard]] bool same_terrain(const World& o) const noexcept {
     if (!(box_.x_min_m == o.box_.x_min_m && box_.x_max_m == o.box_.x_max_m && box_.y_min_m == o.box_.y_min_m &&
           box_.y_max_m == o.box_.y_max_m && box_.z_min_m == o.box_.z_min_m && box_.z_max_m == o.box_.z_max_m &&
-          clearance_m_ == o.clearance_m_ && peak_count_ == o.peak_count_)) {
+          clearance_m_ == o.clearance_m_ && peaks_.size() == o.peaks_.size())) {
       return false;
     }
-    for (std::size_t i = 0; i < peak_count_; ++i) {
+    for (std::size_t i = 0; i < peaks_.size(); ++i) {
       const Peak& a = peaks_[i];
       const Peak& b = o.peaks_[i];
       if (!(a.x_m == b.x_m && a.y_m == b.y_m && a.height_m == b.height_m && a.spread_m == b.spread_m)) {
@@ -344,13 +325,10 @@ class World {
 
   Box box_{};
   double clearance_m_ = 0.0;
-  std::array<Peak, MaxPeaks> peaks_{};
-  std::array<double, MaxPeaks> inv_spread2_{};
-  std::array<NoFlyZone, MaxNoFly> zones_{};
-  std::array<LandingSite, kMaxLandingSites> sites_{};
-  std::size_t peak_count_ = 0;
-  std::size_t zone_count_ = 0;
-  std::size_t site_count_ = 0;
+  uav::FixedVector<Peak, MaxPeaks> peaks_{};
+  std::array<double, MaxPeaks> inv_spread2_{};  // 1 / s_i^2 of peaks_[i]
+  uav::FixedVector<NoFlyZone, MaxNoFly> zones_{};
+  uav::FixedVector<LandingSite, kMaxLandingSites> sites_{};
 };
 
 }  // namespace planner
