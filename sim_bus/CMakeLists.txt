@@ -9,7 +9,7 @@ endif()
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sim_bus STATIC ${SIM_SOURCES})
 target_include_directories(sim_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_bus PUBLIC hal_core)
+target_link_libraries(sim_bus PUBLIC hal_core planner)
 uav_host_target(sim_bus)
 
 # Separate library so that tools/ (uav_tools_common links sim_bus) and sim_bus

@@ -17,29 +17,28 @@ WorldStatus World::configure(std::span<const Peak> peaks, std::span<const NoFlyZ
   }
   for (const NoFlyZone& z : zones) {
     if (!std::isfinite(z.x_m) || !std::isfinite(z.y_m) || !std::isfinite(z.radius_m) || !(z.radius_m > 0.0) ||
-        std::isnan(z.z_min_m) || std::isnan(z.z_max_m) || !(z.z_max_m > z.z_min_m)) {
+        std::isnan(z.top_m)) {
       return WorldStatus::kInvalidInput;
     }
   }
   if (!std::isfinite(clearance_m) || clearance_m < 0.0) {
     return WorldStatus::kInvalidInput;
   }
-  for (std::size_t i = 0; i < peaks.size(); ++i) {
-    peaks_[i] = peaks[i];
+  peaks_.clear();
+  zones_.clear();
+  for (const Peak& p : peaks) {
+    (void)peaks_.push_back(p);  // fits: checked above
   }
-  for (std::size_t i = 0; i < zones.size(); ++i) {
-    zones_[i] = zones[i];
+  for (const NoFlyZone& z : zones) {
+    (void)zones_.push_back(z);
   }
-  n_peaks_ = peaks.size();
-  n_zones_ = zones.size();
   clearance_m_ = clearance_m;
   return WorldStatus::kOk;
 }
 
 double World::terrain_height_m(double x_m, double y_m) const noexcept {
   double z = 0.0;
-  for (std::size_t i = 0; i < n_peaks_; ++i) {
-    const Peak& p = peaks_[i];
+  for (const Peak& p : peaks_) {
     const double dx = (x_m - p.x_m) / p.spread_m;
     const double dy = (y_m - p.y_m) / p.spread_m;
     z += p.height_m * std::exp(-dx * dx - dy * dy);
@@ -48,11 +47,11 @@ double World::terrain_height_m(double x_m, double y_m) const noexcept {
 }
 
 int World::no_fly_zone_at(double x_m, double y_m, double z_m) const noexcept {
-  for (std::size_t i = 0; i < n_zones_; ++i) {
+  for (std::size_t i = 0; i < zones_.size(); ++i) {
     const NoFlyZone& c = zones_[i];
     const double dx = x_m - c.x_m;
     const double dy = y_m - c.y_m;
-    if (dx * dx + dy * dy <= c.radius_m * c.radius_m && z_m >= c.z_min_m && z_m <= c.z_max_m) {
+    if (dx * dx + dy * dy <= c.radius_m * c.radius_m && z_m <= c.top_m) {
       return static_cast<int>(i);
     }
   }

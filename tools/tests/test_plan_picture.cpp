@@ -266,7 +266,8 @@ TEST(PlanPicture, ProfileShowsRouteTerrainAndClearanceLine) {
 
 TEST(PlanPicture, LegendListsEverySymbol) {
   render::PlanScene s = seed::uav1_scene();
-  s.world.no_fly.push_back({4200.0, 1700.0, 500.0, -std::numeric_limits<double>::infinity(), 1800.0, "NFZ <A&B>"});
+  s.world.no_fly.push_back({4200.0, 1700.0, 500.0, 1800.0});  // x, y, radius, top
+  s.title = "seed <A&B>";                                      // text is escaped
   const Rendered r = render_scene(s, seed_options());
   const minixml::Element* legend = r.root->by_id("legend");
   ASSERT_NE(legend, nullptr);
@@ -280,12 +281,12 @@ TEST(PlanPicture, LegendListsEverySymbol) {
         "route altitude", "terrain under the route", "clearance line (terrain + 100 m)"}) {
     EXPECT_NE(all.find(want), std::string::npos) << want << " missing in " << all;
   }
-  // The zone: drawn with its name escaped, top altitude kept, and the route flies through it.
+  // The zone: drawn with its label and top altitude, and the route flies through it.
   const auto zones = r.root->by_id("no-fly")->all("g", "no-fly");
   ASSERT_EQ(zones.size(), 1U);
   EXPECT_EQ(zones[0]->attr("uav:ceiling-m"), "1800");
-  EXPECT_NE(zones[0]->all_text().find("NFZ <A&B>"), std::string::npos);
-  EXPECT_NE(r.text.find("NFZ &lt;A&amp;B&gt;"), std::string::npos);
+  EXPECT_NE(zones[0]->all_text().find("NFZ 1: radius 500 m, up to 1800 m"), std::string::npos) << zones[0]->all_text();
+  EXPECT_NE(r.text.find("seed &lt;A&amp;B&gt;"), std::string::npos);
   const auto pz = r.root->by_id("profile")->all("g", "profile-nofly");
   ASSERT_EQ(pz.size(), 1U);
   EXPECT_TRUE(pz[0]->has_class("violated"));

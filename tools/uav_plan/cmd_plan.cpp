@@ -85,26 +85,7 @@ void work_json(uavexport::JsonWriter& w, const planner::WorkCounters& c) {
 
 render::PlanScene make_scene(const uavcfg::Scenario& s, const Planner& p, const Route& r, bool with_roadmap) {
   render::PlanScene scene;
-  const planner::Box& b = s.world.box();
-  scene.world.x_min_m = b.x_min_m;
-  scene.world.x_max_m = b.x_max_m;
-  scene.world.y_min_m = b.y_min_m;
-  scene.world.y_max_m = b.y_max_m;
-  scene.world.z_min_m = b.z_min_m;
-  scene.world.z_max_m = b.z_max_m;
-  scene.world.clearance_m = s.world.clearance_m();
-  for (const planner::Peak& pk : s.world.peaks()) {
-    scene.world.peaks.push_back({pk.x_m, pk.y_m, pk.height_m, pk.spread_m});
-  }
-  for (const planner::NoFlyZone& z : s.world.no_fly()) {
-    render::NoFlyZone nz;
-    nz.x_m = z.x_m;
-    nz.y_m = z.y_m;
-    nz.radius_m = z.radius_m;
-    nz.floor_m = -std::numeric_limits<double>::infinity();
-    nz.ceiling_m = z.top_m;
-    scene.world.no_fly.push_back(nz);
-  }
+  scene.world.set_world(s.world.box(), s.world.clearance_m(), s.world.peaks(), s.world.no_fly());
   scene.start = {s.query.start_m.x(), s.query.start_m.y(), s.query.start_m.z()};
   scene.goal = {s.query.goal_m.x(), s.query.goal_m.y(), s.query.goal_m.z()};
   for (std::size_t i = 0; i < r.count; ++i) {

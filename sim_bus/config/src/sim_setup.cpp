@@ -34,19 +34,8 @@ void apply_scenario(const uavcfg::Scenario& scenario, sim_bus::SimConfig& cfg) {
     throw uavcfg::ConfigError(scenario.path + ": the simulator holds at most " + std::to_string(sim_bus::kMaxPeaks) +
                               " peaks and " + std::to_string(sim_bus::kMaxNoFly) + " no-fly zones");
   }
-  cfg.peaks.clear();
-  for (const auto& p : peaks) {
-    cfg.peaks.push_back(sim_bus::Peak{p.x_m, p.y_m, p.height_m, p.spread_m});
-  }
-  cfg.zones.clear();
-  for (const auto& z : zones) {
-    sim_bus::NoFlyZone nz;
-    nz.x_m = z.x_m;
-    nz.y_m = z.y_m;
-    nz.radius_m = z.radius_m;
-    nz.z_max_m = z.top_m;  // from the ground (and below) up to its top
-    cfg.zones.push_back(nz);
-  }
+  cfg.peaks.assign(peaks.begin(), peaks.end());  // one world model: the same types
+  cfg.zones.assign(zones.begin(), zones.end());
   cfg.clearance_m = scenario.world.clearance_m();
   cfg.sites.clear();
   for (const auto& site : scenario.world.sites()) {

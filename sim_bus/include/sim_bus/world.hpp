@@ -9,25 +9,20 @@
 #include <cstdint>
 #include <span>
 
+#include "base/fixed_vector.hpp"
+#include "planner/world.hpp"
+
 namespace sim_bus {
 
 inline constexpr std::size_t kMaxPeaks = 32;
 inline constexpr std::size_t kMaxNoFly = 32;
 
-struct Peak {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double height_m = 0.0;
-  double spread_m = 1.0;
-};
-
-struct NoFlyZone {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double radius_m = 0.0;
-  double z_min_m = -1.0e9;  // vertical extent (a cylinder from the ground up by default)
-  double z_max_m = 1.0e9;
-};
+// The peaks and no-fly zones are the project's one world model's types
+// (planner/world.hpp: a zone spans the ground up to top_m); the simulator
+// keeps its own copy and its own evaluation (std::exp, not the planner's
+// det::exp), so its truth stays independent of the code it tests.
+using Peak = planner::Peak;
+using NoFlyZone = planner::NoFlyZone;
 
 enum class WorldStatus : std::uint8_t { kOk, kCapacityExhausted, kInvalidInput };
 
@@ -38,14 +33,12 @@ class World {
   // Index of the first no-fly zone containing the point, or -1.
   [[nodiscard]] int no_fly_zone_at(double x_m, double y_m, double z_m) const noexcept;
   [[nodiscard]] double required_clearance_m() const noexcept { return clearance_m_; }
-  [[nodiscard]] std::size_t peak_count() const noexcept { return n_peaks_; }
-  [[nodiscard]] std::size_t zone_count() const noexcept { return n_zones_; }
+  [[nodiscard]] std::size_t peak_count() const noexcept { return peaks_.size(); }
+  [[nodiscard]] std::size_t zone_count() const noexcept { return zones_.size(); }
 
  private:
-  std::array<Peak, kMaxPeaks> peaks_{};
-  std::array<NoFlyZone, kMaxNoFly> zones_{};
-  std::size_t n_peaks_ = 0;
-  std::size_t n_zones_ = 0;
+  uav::FixedVector<Peak, kMaxPeaks> peaks_{};
+  uav::FixedVector<NoFlyZone, kMaxNoFly> zones_{};
   double clearance_m_ = 0.0;
 };
 

@@ -745,26 +745,7 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
 // ---- picture -----------------------------------------------------------------------------------
 render::FlightScene make_flight_scene(const MissionReport& r, const Mission& m, const FlightRecorder& rec) {
   render::FlightScene sc;
-  const planner::Box& b = m.box;
-  sc.world.x_min_m = b.x_min_m;
-  sc.world.x_max_m = b.x_max_m;
-  sc.world.y_min_m = b.y_min_m;
-  sc.world.y_max_m = b.y_max_m;
-  sc.world.z_min_m = b.z_min_m;
-  sc.world.z_max_m = b.z_max_m;
-  sc.world.clearance_m = m.sim.clearance_m;
-  for (const sim_bus::Peak& p : m.sim.peaks) {
-    sc.world.peaks.push_back({p.x_m, p.y_m, p.height_m, p.spread_m});
-  }
-  for (const sim_bus::NoFlyZone& z : m.sim.zones) {
-    render::NoFlyZone nz;
-    nz.x_m = z.x_m;
-    nz.y_m = z.y_m;
-    nz.radius_m = z.radius_m;
-    nz.floor_m = -std::numeric_limits<double>::infinity();
-    nz.ceiling_m = z.z_max_m;
-    sc.world.no_fly.push_back(nz);
-  }
+  sc.world.set_world(m.box, m.sim.clearance_m, m.sim.peaks, m.sim.zones);
   sc.title = "uav-sim " + r.mode + ": " + r.scenario + ", " + r.profile +
              (r.faults.empty() ? std::string() : ", " + r.faults);
   sc.subtitle = (r.goal_reached ? "goal reached at " + fx(r.time_to_goal_s, 1) + " s" : std::string("goal not reached")) +

@@ -178,16 +178,9 @@ void draw_no_fly(SvgDocument& svg, const WorldView& w, const MapTransform& t) {
   svg.open("g", {{"id", "no-fly"}, {"clip-path", "url(#map-clip)"}});
   for (std::size_t i = 0; i < w.no_fly.size(); ++i) {
     const NoFlyZone& z = w.no_fly[i];
-    const std::string name = z.name.empty() ? std::string("NFZ ") + std::to_string(i + 1) : z.name;
-    std::string alt;
-    if (std::isinf(z.ceiling_m)) {
-      alt = z.floor_m > 0.0 ? std::string("above ") + metres_label(z.floor_m) : "all altitudes";
-    } else {
-      alt = z.floor_m > 0.0 ? metres_label(z.floor_m) + " to " + metres_label(z.ceiling_m)
-                            : std::string("up to ") + metres_label(z.ceiling_m);
-    }
-    svg.open("g", {{"class", "no-fly"},
-                   {"uav:ceiling-m", std::isinf(z.ceiling_m) ? "inf" : uavexport::fixed_trim(z.ceiling_m, 3)}});
+    const std::string name = std::string("NFZ ") + std::to_string(i + 1);
+    const std::string alt = std::string("up to ") + metres_label(z.top_m);  // from the ground up
+    svg.open("g", {{"class", "no-fly"}, {"uav:ceiling-m", uavexport::fixed_trim(z.top_m, 3)}});
     svg.text_element("title", {}, name + ": radius " + metres_label(z.radius_m) + ", " + alt);
     svg.leaf("circle", {{"cx", num(t.px(z.x_m))},
                         {"cy", num(t.py(z.y_m))},

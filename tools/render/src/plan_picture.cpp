@@ -273,8 +273,8 @@ void draw_profile(SvgDocument& svg, const PlanScene& s, const PlanPictureOptions
     if (inside) {
       nfz.push_back({d0, total, zi});
     }
-    if (!nfz.empty() && nfz.back().zone == zi && std::isfinite(z.ceiling_m)) {
-      hi = std::max(hi, z.ceiling_m);
+    if (!nfz.empty() && nfz.back().zone == zi) {
+      hi = std::max(hi, z.top_m);
     }
   }
   hi = lo + (hi - lo) * 1.08;
@@ -307,14 +307,14 @@ void draw_profile(SvgDocument& svg, const PlanScene& s, const PlanPictureOptions
   svg.open("g", {{"clip-path", "url(#profile-clip)"}});
   for (const Interval& iv : nfz) {
     const NoFlyZone& z = s.world.no_fly[iv.zone];
-    const double top_m = std::isfinite(z.ceiling_m) ? std::min(z.ceiling_m, hi) : hi;
-    const double bottom_m = std::max(z.floor_m, lo);
-    const std::string name = z.name.empty() ? std::string("NFZ ") + std::to_string(iv.zone + 1) : z.name;
+    const double top_m = std::min(z.top_m, hi);
+    const double bottom_m = lo;  // a zone reaches down to the ground
+    const std::string name = std::string("NFZ ") + std::to_string(iv.zone + 1);
     // Does the route itself fly through the zone (not just over or under it)?
     bool entered = false;
     for (const ProfileSample& p : smp) {
       if (p.distance_m >= iv.d0 && p.distance_m <= iv.d1 && std::hypot(p.x_m - z.x_m, p.y_m - z.y_m) <= z.radius_m &&
-          p.route_z_m >= z.floor_m && p.route_z_m <= z.ceiling_m) {
+          p.route_z_m <= z.top_m) {
         entered = true;
         break;
       }

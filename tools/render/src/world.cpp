@@ -16,6 +16,19 @@ double gaussian_terrain_m(const std::vector<Peak>& peaks, double x_m, double y_m
   return z;
 }
 
+void WorldView::set_world(const planner::Box& box, double clearance, std::span<const Peak> world_peaks,
+                          std::span<const NoFlyZone> world_zones) {
+  x_min_m = box.x_min_m;
+  x_max_m = box.x_max_m;
+  y_min_m = box.y_min_m;
+  y_max_m = box.y_max_m;
+  z_min_m = box.z_min_m;
+  z_max_m = box.z_max_m;
+  clearance_m = clearance;
+  peaks.assign(world_peaks.begin(), world_peaks.end());
+  no_fly.assign(world_zones.begin(), world_zones.end());
+}
+
 double WorldView::terrain_at(double x_m, double y_m) const {
   return terrain_height_m ? terrain_height_m(x_m, y_m) : gaussian_terrain_m(peaks, x_m, y_m);
 }
@@ -40,12 +53,10 @@ void WorldView::validate() const {
   }
   for (std::size_t i = 0; i < no_fly.size(); ++i) {
     const NoFlyZone& z = no_fly[i];
-    // The floor may be -inf (the planner's zones reach down to the ground), the ceiling +inf.
     if (!std::isfinite(z.x_m) || !std::isfinite(z.y_m) || !std::isfinite(z.radius_m) || !(z.radius_m > 0.0) ||
-        std::isnan(z.floor_m) || std::isnan(z.ceiling_m) || z.floor_m == std::numeric_limits<double>::infinity() ||
-        !(z.ceiling_m > z.floor_m)) {
+        !std::isfinite(z.top_m)) {
       throw std::invalid_argument(std::string("picture: no-fly zone ") + std::to_string(i + 1) +
-                                  " needs a finite centre, radius > 0 and ceiling above floor");
+                                  " needs a finite centre, radius > 0 and a finite top");
     }
   }
 }

@@ -1,37 +1,26 @@
 #pragma once
 // What the pictures show of the world: the scenario box, the terrain (sum of
 // Gaussian peaks as in docs/seed-scenario.md, or any height function),
-// no-fly zones and the clearance. The tools' own plain type; adapters fill it
-// from the planner's world model.
+// no-fly zones and the clearance. Peaks and zones are the planner's world
+// model types; set_world() copies them from a world, with no conversion.
 #include <functional>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "export/local_types.hpp"
+#include "planner/world.hpp"
 
 namespace render {
 
 using Point3 = uavexport::LocalPoint;
 
-// z = height_m * exp(-((x - x_m)/spread_m)^2 - ((y - y_m)/spread_m)^2)
-struct Peak {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double height_m = 0.0;
-  double spread_m = 1.0;
-};
-
-// Vertical cylinder: forbidden between floor_m and ceiling_m (floor -inf = from the
-// ground up, as the planner's zones; ceiling +inf = no top).
-struct NoFlyZone {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double radius_m = 0.0;
-  double floor_m = 0.0;
-  double ceiling_m = std::numeric_limits<double>::infinity();
-  std::string name;  // optional label
-};
+// The project's one world model's types (planner/world.hpp):
+// z = height_m * exp(-((x - x_m)/spread_m)^2 - ((y - y_m)/spread_m)^2), and a
+// no-fly zone is a vertical cylinder from the ground up to top_m.
+using Peak = planner::Peak;
+using NoFlyZone = planner::NoFlyZone;
 
 struct WorldView {
   double x_min_m = 0.0;
@@ -46,6 +35,10 @@ struct WorldView {
   // Terrain height at (x, y). Empty: the sum of `peaks`.
   std::function<double(double, double)> terrain_height_m;
 
+  // Box, clearance, peaks and zones of a world (planner::World or the
+  // simulator's copy of the same types).
+  void set_world(const planner::Box& box, double clearance, std::span<const Peak> world_peaks,
+                 std::span<const NoFlyZone> world_zones);
   [[nodiscard]] double terrain_at(double x_m, double y_m) const;
   // Throws std::invalid_argument with a clear message (empty box, NaN, ...).
   void validate() const;
