@@ -38,6 +38,7 @@ void EngineOut::reset(const AppConfig& cfg, AppCounters& counters, Logger& log) 
   has_plan_ = false;
   last_plan_ns_ = 0;
   holding_ = false;
+  below_clearance_ = false;
   has_detection_plan_ = false;
   perf_ = engine_monitor::GlidePerformance{};
   plan_ = glide::GlidePlan{};
@@ -105,6 +106,7 @@ bool EngineOut::detect(const engine_monitor::TelemetryState& s, std::uint64_t no
   has_plan_ = false;
   has_detection_plan_ = false;
   holding_ = false;
+  below_clearance_ = false;
   ++counters_->engine_out_detections;
   if (log_->begin(LogLevel::kError, LogEvent::kEngineOut, now_ns)) {
     log_->text()
@@ -152,11 +154,18 @@ bool EngineOut::detect_restart(const engine_monitor::TelemetryState& s, std::uin
 void EngineOut::track(const engine_monitor::TelemetryState& s) noexcept {
   using engine_monitor::Quantity;
   const glide::GlideRoute& r = plan_.route;
-  if (!has_plan_ || r.count < 2U || !s.fresh(Quantity::kPosition)) {
+  if (!s.fresh(Quantity::kPosition)) {
     return;
   }
   const double px = s.position_enu_m[0];
   const double py = s.position_enu_m[1];
+  // One terrain evaluation per step.
+  if (s.position_enu_m[2] - cfg_->world.terrain_m(px, py) < cfg_->world.clearance_m()) {
+    below_clearance_ = true;
+  }
+  if (!has_plan_ || r.count < 2U) {
+    return;
+  }
   const double v = perf_.best_glide_speed_mps > 0.0 ? perf_.best_glide_speed_mps : 20.0;
   const double rt = perf_.turn_radius_m > 0.0 ? perf_.turn_radius_m : 100.0;
   // At most one pass over the legs per step.
@@ -238,7 +247,9 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monit
     st.wind_north_mps = s.wind_en_mps[1];
   }
   // The site route in force: where it would reach its gate from here.
-  const bool in_force = !force && site_route() && session.active().valid && session.active().emergency;
+  // After a pass below the clearance no site route is flown on (below_clearance_).
+  const bool in_force =
+      !force && site_route() && session.active().valid && session.active().emergency && !below_clearance_;
   const double excess =
       in_force ? glide::remaining_gate_height(model, st, c.glide, plan_.route, leg_) - plan_.gate_height_m : 0.0;
   if (in_force && excess >= -c.replan_low_m && excess <= c.replan_high_m && off_leg_m <= c.off_route_m) {
@@ -246,7 +257,9 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monit
     return;  // it still fits: fly it on
   }
   const glide::Target* prefer = site_route() ? &plan_.target : nullptr;
-  const glide::GlideStatus gs = glide::plan_glide(cfg_->world, model, st, c.glide, prefer, ws_, scratch_);
+  glide::GlideConfig gc = c.glide;
+  gc.site_routes = gc.site_routes && !below_clearance_;
+  const glide::GlideStatus gs = glide::plan_glide(cfg_->world, model, st, gc, prefer, ws_, scratch_);
   counters_->glide_terrain_evals += scratch_.terrain_evals;
   if (gs != glide::GlideStatus::kSiteRoute && gs != glide::GlideStatus::kNoReachableSite) {
     ++counters_->glide_plan_failures;
@@ -254,6 +267,14 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monit
       log_->text().str("glide planner: ").str(glide::to_string(gs));
       log_->commit();
     }
+    return;
+  }
+  if (gs == glide::GlideStatus::kSiteRoute && in_force && excess > c.replan_high_m &&
+      scratch_.target.site == plan_.target.site && scratch_.excess_m > c.replan_high_m &&
+      scratch_.excess_m > excess - c.replan_low_m && off_leg_m <= c.off_route_m) {
+    // Judged high, but the new route burns no more (the box or the terrain
+    // leave no room for more): a new route would only restart its first turn.
+    ++counters_->glide_routes_judged_fit;
     return;
   }
   if (gs == glide::GlideStatus::kNoReachableSite && in_force && excess >= -c.keep_site_tolerance_m) {
@@ -284,7 +305,9 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monit
     // the final could only turn away from it).
     const double dx = plan_.gate_m.x() - st.position_m.x();
     const double dy = plan_.gate_m.y() - st.position_m.y();
-    holding_ = plan_.on_final && dx * dx + dy * dy < c.hold_distance_m * c.hold_distance_m;
+    // Not while it is still high (its loops did not fit): the judge replans it.
+    holding_ = plan_.on_final && dx * dx + dy * dy < c.hold_distance_m * c.hold_distance_m &&
+               plan_.excess_m <= c.replan_high_m;
   }
   session.activate_emergency(plan_.route, epoch, now_ns);
   if (log_->begin(gs == glide::GlideStatus::kSiteRoute ? LogLevel::kInfo : LogLevel::kError, LogEvent::kEngineOut,

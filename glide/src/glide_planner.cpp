@@ -364,6 +364,13 @@ void place(Candidate& cand, double final_length_m, double align) noexcept {
   cand.alpha_f = det_atan2(rf.y, rf.x);
 }
 
+// On the final: the shortest leg onto the course line and along it to the gate.
+constexpr double kFinalAlignMinM = 150.0;
+// A route as built may arrive this much below the gate's height (the
+// evaluation's estimate and the built route's turns differ a little); more,
+// and it is not a site route.
+constexpr double kGateLowToleranceM = 5.0;
+
 // The pattern's vertex W: where the orbit meets the downwind (opposite F).
 constexpr std::size_t kW = kOrbitVertices / 2;
 
@@ -777,12 +784,25 @@ bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::si
   V2 pb;
   pattern_points(cand, cand.y, pw, pd, pb);
   V2 first = cand.k > 0 ? vertex(cand, cand.k) : (cand.pattern ? pw : cand.fap);
+  // On the final: onto the course line at a point of it (the loops' tangent
+  // point, or the alignment point), so that the last leg is the landing course.
+  const V2 u = course_vec(cand.course_rad);
+  const double to_gate = dot(cand.gate - p0, u);
+  bool align_final = cand.on_final && (cand.loops > 0U || to_gate > 2.0 * kFinalAlignMinM);
+  const V2 align_pt = cand.loops > 0U ? cand.loop_t : cand.gate - u * (0.5 * to_gate);
   if (cand.on_final) {
-    first = cand.gate;
+    first = align_final ? align_pt : cand.gate;
   } else if (cand.on_downwind) {
     first = pd;
   }
-  const Turn tn = turn_towards(p0, d0, c.r_ground, cand.target.turn, first);
+  Turn tn = turn_towards(p0, d0, c.r_ground, cand.target.turn, first);
+  if (align_final && cand.loops == 0U && (!tn.ok || tn.angle > 0.5 * kPi)) {
+    // The alignment point is too close abeam to turn onto (it would cost a
+    // loop the approach did not plan): straight to the gate.
+    align_final = false;
+    first = cand.gate;
+    tn = turn_towards(p0, d0, c.r_ground, cand.target.turn, first);
+  }
   if (!tn.ok || !arc_clear(c, tn, p0, z0)) {
     turn_failed = true;
     return false;
@@ -802,22 +822,14 @@ bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::si
   }
   const std::size_t straight_from = n - 1U;  // legs from here on are straight (turns at their waypoints)
   route_turn_exit = straight_from;
-  if (cand.on_final && cand.loops > 0U) {
-    // T, around the loop back to T (vertex j at loop_a0 + side x 45 deg x j,
-    // flown from j = 7 down to 1, as the orbits), once per loop.
-    pts[n++] = cand.loop_t;
-    const double step = kTwoPi / static_cast<double>(kOrbitVertices);
-    for (std::size_t l = 0; l < cand.loops && n + kOrbitVertices + 1U < kMaxWaypoints; ++l) {
-      for (std::size_t j = kOrbitVertices - 1U; j >= 1U; --j) {
-        const double a = cand.loop_a0 + (cand.loop_side > 0 ? 1.0 : -1.0) * step * static_cast<double>(j);
-        pts[n++] = cand.loop_c + V2{planner::det::cos(a), planner::det::sin(a)} * cand.radius;
-      }
-      pts[n++] = cand.loop_t;
+  if (cand.on_final) {
+    if (align_final && cand.loops == 0U) {
+      pts[n++] = align_pt;
     }
   } else if (cand.on_downwind) {
     pts[n++] = pd;
     pts[n++] = pb;
-  } else if (!cand.on_final) {
+  } else {
     const std::size_t last = cand.pattern ? kW : 1U;
     for (std::size_t j = cand.k; j >= last && j >= 1U && n + 4 < kMaxWaypoints; --j) {
       pts[n++] = vertex(cand, j % kOrbitVertices);
@@ -827,6 +839,19 @@ bool build_route(const Ctx& c, const Candidate& cand, GlideRoute& route, std::si
       pts[n++] = pb;
     } else {
       pts[n++] = cand.fap;
+    }
+  }
+  if (cand.loops > 0U) {
+    // T on the course line, around the loop back to T (vertex j at loop_a0 +
+    // side x 45 deg x j, flown from j = 7 down to 1, as the orbits), once per loop.
+    pts[n++] = cand.loop_t;
+    const double step = kTwoPi / static_cast<double>(kOrbitVertices);
+    for (std::size_t l = 0; l < cand.loops && n + kOrbitVertices + 1U < kMaxWaypoints; ++l) {
+      for (std::size_t j = kOrbitVertices - 1U; j >= 1U; --j) {
+        const double a = cand.loop_a0 + (cand.loop_side > 0 ? 1.0 : -1.0) * step * static_cast<double>(j);
+        pts[n++] = cand.loop_c + V2{planner::det::cos(a), planner::det::sin(a)} * cand.radius;
+      }
+      pts[n++] = cand.loop_t;
     }
   }
   pts[n++] = cand.gate;
@@ -898,19 +923,23 @@ bool degrade(Candidate& cand) noexcept {
   return false;
 }
 
-// On the final with more height than final_excess_m to spare (a replan
-// late in the approach): full loops tangent to the final, as many as keep
+// More height than final_excess_m to spare at the gate (an orbit or pattern
+// that could not burn it, a replan late in the approach): full loops
+// tangent to the final course line before the gate, as many as keep
 // the gate at its height (at most kMaxFinalLoops, either side; each try a
 // route check). The best route found replaces out.route; w.loops says how
 // many it flies.
-void burn_on_final(const Ctx& c, Candidate& w, GlideWorkspace& ws, GlidePlan& out) noexcept {
-  const V2 p0{c.state.position_m.x(), c.state.position_m.y()};
+void burn_excess(const Ctx& c, Candidate& w, GlideWorkspace& ws, GlidePlan& out) noexcept {
+  // The last leg's start: the aircraft on the final, else the route's point before the gate.
+  const V2 p0 = w.on_final ? V2{c.state.position_m.x(), c.state.position_m.y()}
+                           : V2{out.route.points[out.route.count - 2U].x(), out.route.points[out.route.count - 2U].y()};
   const V2 u = course_vec(w.course_rad);
   const double to_gate = dot(w.gate - p0, u);
-  if (!(to_gate > 300.0)) {
+  if (!(to_gate >= 2.0 * kFinalAlignMinM)) {
     return;  // too close to the gate for a loop
   }
-  const V2 t = p0 + u * (0.5 * to_gate < 600.0 ? 0.5 * to_gate : 600.0);
+  // T on the course line (not on the aircraft's track: the last leg T -> G is the landing course).
+  const V2 t = w.gate - u * (to_gate - (0.5 * to_gate < 600.0 ? 0.5 * to_gate : 600.0));
   double best_excess = out.route.points[out.route.count - 1U].z() - w.gate_height;
   Candidate best = w;
   for (const std::int8_t side : {std::int8_t{1}, std::int8_t{-1}}) {
@@ -1086,7 +1115,8 @@ double det_atan2(double y, double x) noexcept {
 }
 
 bool valid(const GlideConfig& c) noexcept {
-  return finite(c.clearance_margin_m) && c.clearance_margin_m >= 0.0 && finite(c.final_length_m) &&
+  return finite(c.clearance_margin_m) && c.clearance_margin_m >= 0.0 && finite(c.site_min_margin_m) &&
+         c.site_min_margin_m >= 0.0 && c.site_min_margin_m <= c.clearance_margin_m && finite(c.final_length_m) &&
          c.final_length_m > 0.0 && finite(c.gate_margin_m) && c.gate_margin_m >= 0.0 &&
          finite(c.height_loss_factor) && c.height_loss_factor >= 1.0 && c.height_loss_factor <= 2.0 &&
          finite(c.orbit_radius_factor) && c.orbit_radius_factor >= 1.2 && c.orbit_radius_factor <= 10.0 &&
@@ -1213,9 +1243,13 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
   footprint(c, out.footprint);
 
   ws.count = 0;
+  // Too low for a site route (the kept clearance leaves the tracking no
+  // room), or not allowed: the off-field choice.
+  const bool sites_allowed =
+      cfg.site_routes && out.clearance_kept_m >= world.clearance_m() + cfg.site_min_margin_m;
   const auto sites = world.sites();
   const double wind2 = sq(state.wind_east_mps) + sq(state.wind_north_mps);
-  for (std::size_t s = 0; s < sites.size() && s < planner::kMaxLandingSites; ++s) {
+  for (std::size_t s = 0; sites_allowed && s < sites.size() && s < planner::kMaxLandingSites; ++s) {
     // A runway: its two directions. A field: into the wind (straight in
     // when calm), 45 and 90 deg either side of that; its courses stay those
     // of the first plan that chose it.
@@ -1275,8 +1309,11 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
         break;
       }
     }
-    if (ok && w.on_final && out.route.points[out.route.count - 1U].z() - w.gate_height > cfg.final_excess_m) {
-      burn_on_final(c, w, ws, out);
+    if (ok && out.route.points[out.route.count - 1U].z() < w.gate_height - kGateLowToleranceM) {
+      ok = false;  // the route as built (its turns) arrives below the gate: not a site route
+    }
+    if (ok && out.route.points[out.route.count - 1U].z() - w.gate_height > cfg.final_excess_m) {
+      burn_excess(c, w, ws, out);
     }
     if (ok) {
       out.status = GlideStatus::kSiteRoute;
@@ -1284,7 +1321,7 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
       double fc = w.course_rad;
       fc = fc >= kTwoPi ? fc - kTwoPi : (fc < 0.0 ? fc + kTwoPi : fc);
       out.final_course_rad = fc;
-      out.orbit_vertices = w.on_final ? w.loops * kOrbitVertices : w.k;
+      out.orbit_vertices = w.k + w.loops * kOrbitVertices;
       out.margin_m = w.margin;
       out.gate_height_m = w.gate_height;
       out.predicted_gate_height_m = out.route.points[out.route.count - 1U].z();

@@ -295,6 +295,66 @@ TEST(GlidePlan, NoReachableSiteFliesOffField) {
   EXPECT_LE(w->terrain_m(p->offfield_m.x(), p->offfield_m.y()), lowest_end + 150.0);
 }
 
+// A low start: the kept clearance (the height above the terrain less 5 m)
+// must leave site_min_margin_m above the world's clearance for a site route;
+// below that the same site, straight ahead on flat ground, is no site.
+TEST(GlidePlan, TooLowForASiteRoute) {
+  auto w = flat_world();
+  ASSERT_EQ(w->add_site(site("ahead", 20000.0, 23000.0, 0.0, 0.0)), planner::WorldStatus::kOk);
+  const glide::GlideModel m = seed_model();
+  glide::GlideConfig cfg;
+  glide::GlideState st;
+  st.track_rad = 0.0;
+  auto ws = std::make_unique<glide::GlideWorkspace>();
+  auto p = std::make_unique<glide::GlidePlan>();
+  // 500 m: plenty. The gate (1000 m before touchdown) is 2 km ahead.
+  st.position_m = planner::Vec3(20000.0, 20000.0, 500.0);
+  EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  // The same with site routes not allowed (the engine-out unit after a pass below the clearance).
+  cfg.site_routes = false;
+  EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kNoReachableSite);
+  cfg.site_routes = true;
+  // On the north slope of a hill (600 m, spread 1 km; the ground falls away
+  // three times faster than the glide), flying north towards the site.
+  auto hill = flat_world();
+  ASSERT_EQ(hill->add_peak({20000.0, 20000.0, 600.0, 1000.0}), planner::WorldStatus::kOk);
+  ASSERT_EQ(hill->add_site(site("ahead", 20000.0, 23500.0, 0.0, 0.0)), planner::WorldStatus::kOk);
+  const double ground = 600.0 * std::exp(-0.09);
+  // 100 + 5 + 5 + 2 m above the ground: kept 107 m >= 105 m, a site route.
+  st.position_m = planner::Vec3(20000.0, 20300.0, ground + 112.0);
+  EXPECT_EQ(glide::plan_glide(*hill, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  EXPECT_NEAR(p->clearance_kept_m, 107.0, 1e-6);
+  // 2 m lower than 100 + 5 + 5: kept 103 m < 105 m, no site route.
+  st.position_m = planner::Vec3(20000.0, 20300.0, ground + 108.0);
+  EXPECT_EQ(glide::plan_glide(*hill, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kNoReachableSite);
+  EXPECT_NEAR(p->clearance_kept_m, 103.0, 1e-6);
+}
+
+// On the final but beside its centreline: the route joins the course line
+// before the gate, so its last leg is the landing course (a straight line to
+// the gate from the side would arrive skewed).
+TEST(GlidePlan, OnTheFinalFromTheSideArrivesAligned) {
+  auto w = flat_world();
+  ASSERT_EQ(w->add_site(site("ahead", 20000.0, 23000.0, 0.0, 0.0)), planner::WorldStatus::kOk);
+  const glide::GlideModel m = seed_model();
+  glide::GlideConfig cfg;
+  glide::GlideState st;
+  st.track_rad = 0.0;
+  // 80 m right of the centreline, 1.5 km before the gate, at about what the straight-in needs.
+  st.position_m = planner::Vec3(20080.0, 20500.0, 320.0);
+  auto ws = std::make_unique<glide::GlideWorkspace>();
+  auto p = std::make_unique<glide::GlidePlan>();
+  ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  ASSERT_GE(p->route.count, 3U);
+  const planner::Vec3& g = p->route.points[p->route.count - 1U];
+  const planner::Vec3& f = p->route.points[p->route.count - 2U];
+  EXPECT_NEAR(g.x(), 20000.0, 1e-6);
+  EXPECT_NEAR(g.y(), 22000.0, 1e-6);
+  EXPECT_NEAR(f.x(), 20000.0, 1e-6) << "the last leg starts on the centreline";
+  EXPECT_LT(f.y(), g.y() - 100.0);
+  expect_route_keeps_clearance(*w, m, st, cfg, *p);
+}
+
 TEST(GlidePlan, NamedStatusesForBadInput) {
   auto w = seed_world();
   glide::GlideConfig cfg;

@@ -10,7 +10,9 @@ per radian of turn):
    in 0.25 deg steps with the ground speed of each step's track, then the ray
    marched in 2 m steps (no table, no bisection), and compares the reach with
    the onboard footprint (within 2 % required);
-2. says whether a landing site is reachable with margin: one of the shortest
+2. says whether a landing site is reachable with margin: the aircraft is high
+   enough above the terrain for a site route at all (the clearance it keeps at
+   least the world's + site_min_margin_m), and one of the shortest
    aligned paths (Dubins turn-straight-turn on the ground turn radius, from the
    track to the approach gate on the landing course) keeps the clearance all the
    way and arrives at the gate at least --margin-m above the height it requires;
@@ -259,6 +261,13 @@ def straight_ok(world, gl, ax, ay, z, bx, by, req, step=20.0):
     return z - d * h
 
 
+def site_allowed(world, det, cfg):
+    """A site route needs the clearance kept (required()) to be at least the world's clearance +
+    site_min_margin_m (the tracking's room; glide_planner.hpp): an aircraft lower than that at the
+    detection has no reachable site, whatever the paths."""
+    return required(world, det, cfg) >= world.clearance + cfg["site_min_margin_m"]
+
+
 def site_margin(world, gl, det, cfg, site):
     """Best height margin at the approach gate over the shortest aligned paths to the site (the four
     turn-straight-turn paths on the ground turn radius, each checked against the terrain every
@@ -269,6 +278,8 @@ def site_margin(world, gl, det, cfg, site):
     x0, y0, z0 = det["position_m"]
     track = det["track_rad"]
     req = required(world, det, cfg)
+    if not site_allowed(world, det, cfg):
+        return None
     if "heading_deg" in site:
         courses = [math.radians(site["heading_deg"]), math.radians(site["heading_deg"]) + math.pi]
     else:

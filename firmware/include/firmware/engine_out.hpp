@@ -104,6 +104,11 @@ class EngineOut {
   bool has_plan_ = false;
   std::uint64_t last_plan_ns_ = 0;
   bool holding_ = false;
+  // The glide has been below the world's clearance (navigation, every
+  // step): no site route from then on, since no gate reached after that
+  // kept the clearance before it (issue 11: "never below the required
+  // clearance before the gate"); the off-field choice is reported.
+  bool below_clearance_ = false;
   std::size_t leg_ = 0;       // of plan_.route
   double off_leg_m = 0.0;     // the aircraft's distance from that leg
   engine_monitor::GlidePerformance perf_{};

@@ -36,8 +36,8 @@ inline constexpr std::size_t kArcTableSteps = 24;
 // kRouteVariants times; at most kMaxRouteChecks routes are checked per plan.
 inline constexpr std::size_t kRouteVariants = 5;
 inline constexpr std::size_t kMaxRouteChecks = 24;
-// On the final with height to spare: at most this many full loops, tried on either side.
-inline constexpr std::size_t kMaxFinalLoops = 4;
+// Height to spare at the gate: at most this many full loops before it, tried on either side.
+inline constexpr std::size_t kMaxFinalLoops = 5;
 // An aircraft lower than clearance + margin above the terrain keeps the
 // height it has less this (glide_planner.hpp).
 inline constexpr double kLowStartSlackM = 5.0;

@@ -19,7 +19,8 @@
 //    aircraft already lower than that (an engine failure low over rising
 //    ground) keeps the height it has above the terrain less kLowStartSlackM (5 m)
 //    (GlidePlan::clearance_kept_m), so the footprint and the routes are
-//    those that do not take it lower still.
+//    those that do not take it lower still; a site route needs at least
+//    world.clearance_m() + site_min_margin_m of it (else kNoReachableSite).
 //
 // The footprint: along every one of kFootprintDirections ground tracks from
 // the aircraft (after the turn onto it), how far the glide keeps the
@@ -44,9 +45,12 @@
 // shortest distance; a target given in `prefer` is kept while it still has a
 // margin >= 0 (no flip-flop between replans). The chosen route's legs are
 // checked against the terrain; the first candidate that passes wins.
-// On the final with more than final_excess_m to spare (a replan late in
-// the approach): up to kMaxFinalLoops full loops tangent to the final line,
-// as many as keep the gate at its height.
+// With more than final_excess_m to spare at the gate (the orbit or pattern
+// could not burn it, or a replan late in the approach): up to
+// kMaxFinalLoops full loops tangent to the final course line before the
+// gate, as many as keep the gate at its height. On the final the route
+// joins the course line at a point on it (not where the aircraft's track
+// meets it), so the last leg is the landing course.
 // Nothing reachable: status kNoReachableSite and the off-field choice: the
 // lowest, flattest point (terrain height + offfield_slope_weight_m x slope)
 // at 40 / 70 / 95 % of the reach along the footprint's directions, flown
@@ -84,6 +88,12 @@ struct GlideState {
 
 struct GlideConfig {
   double clearance_margin_m = 20.0;   // kept above world.clearance_m() until the gate
+  // A site route keeps at least world.clearance_m() + this (planned) until
+  // the gate: an aircraft so low that it cannot (a low start, see above)
+  // has no site route, since the tracking of the glide (roll-in, the turn
+  // flown at the bank limit, drift) could take it below the clearance.
+  double site_min_margin_m = 5.0;
+  bool site_routes = true;            // false: no site route (the engine-out unit: the glide has been below the clearance)
   double final_length_m = 1000.0;     // gate to touchdown, on the landing course
   double gate_margin_m = 30.0;        // gate height above what the final glide needs
   double height_loss_factor = 1.05;   // every predicted height loss x this

@@ -162,6 +162,7 @@ void write_engine_out_study_json(const EngineOutStudy& s, std::ostream& os) {
   j.key("clearance_m").number(s.clearance_m, 3);
   j.key("glide_config").begin_object();
   j.key("clearance_margin_m").number(s.glide.clearance_margin_m, 6);
+  j.key("site_min_margin_m").number(s.glide.site_min_margin_m, 6);
   j.key("final_length_m").number(s.glide.final_length_m, 6);
   j.key("gate_margin_m").number(s.glide.gate_margin_m, 6);
   j.key("height_loss_factor").number(s.glide.height_loss_factor, 9);
