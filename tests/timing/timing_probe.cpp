@@ -123,6 +123,19 @@ bool run(const char* name) {
                 static_cast<unsigned>(p.terrain_evals), static_cast<unsigned>(p.candidates_checked));
     return p.status == glide::GlideStatus::kSiteRoute;
   }
+  if (std::strcmp(name, "firmware_step_engine_out") == 0) {
+    if (uavw_engine_out_prepare() != 0) {
+      return false;
+    }
+    uavw_firmware_step_engine_out();
+    uavw_engine_out_finish();
+    const uavw::StepRecord& s = uavw::engine_out_step();
+    std::printf("probe: engine-out step, %llu glide plan(s), %llu terrain evaluations\n",
+                static_cast<unsigned long long>(s.after.glide_plans - s.before.glide_plans),
+                static_cast<unsigned long long>(s.after.glide_terrain_evals - s.before.glide_terrain_evals));
+    return s.done && s.after.engine_out_detections == s.before.engine_out_detections + 1U &&
+           s.after.glide_plans == s.before.glide_plans + 1U;
+  }
   std::fprintf(stderr, "uav_timing_probe: unknown workload '%s'\n", name);
   return false;
 }
@@ -135,7 +148,7 @@ int main(int argc, char** argv) {
                  "usage: uav_timing_probe plan_full|replan_limits|plan_family_worst|compute_limits|encode_frame|decode_frame|\n"
                  "                        firmware_step|firmware_step_plan|telemetry_frame|\n"
                  "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst|\n"
-                 "                        glide_plan\n"
+                 "                        glide_plan|firmware_step_engine_out\n"
                  "       uav_timing_probe check_step_at=K   (the adversarial check's step K: to find the costliest)\n");
     return argc == 2 ? 0 : 2;
   }

@@ -232,6 +232,41 @@ void section_worst(Text& t, Checks& c) noexcept {
         "adversarial check: one full step of the default budget");
 }
 
+// Engine out (issue 11): one glide plan alone, then the application step
+// that confirms the failure, plans the glide and activates the emergency route.
+void section_engine_out(Text& t, Checks& c) noexcept {
+  check(t, c, uavw_glide_prepare() == 0, "glide plan staged (seed world, its landing sites, the UAV1 glide model)");
+  measure(t, "glide_plan", [] { uavw_glide_plan(); });
+  const glide::GlidePlan& g = uavw::glide_plan_result();
+  t.str("glide_plan: status=").str(glide::to_string(g.status));
+  kv(t, "terrain_evals", static_cast<std::uint64_t>(g.terrain_evals));
+  kv(t, "candidates", static_cast<std::uint64_t>(g.candidates));
+  kv(t, "checked", static_cast<std::uint64_t>(g.candidates_checked));
+  kv(t, "waypoints", static_cast<std::uint64_t>(g.route.count)).nl();
+  check(t, c, g.status == glide::GlideStatus::kSiteRoute && g.terrain_evals <= glide::kMaxTerrainEvalsPerPlan,
+        "glide plan: a site route within the terrain-evaluation bound");
+
+  check(t, c, uavw_engine_out_prepare() == 0, "engine out: the failure staged at the step that confirms it");
+  measure(t, "firmware_step_engine_out", [] { uavw_firmware_step_engine_out(); });
+  uavw_engine_out_finish();
+  const uavw::StepRecord& s = uavw::engine_out_step();
+  put_step(t, "engine_out_step:", s);
+  const firmware::AppCounters& b = s.before;
+  const firmware::AppCounters& a = s.after;
+  const firmware::App& app = uavw::app();
+  t.str("engine_out_step: status=").str(glide::to_string(app.engine_out().last_plan().status));
+  kv(t, "detections", a.engine_out_detections - b.engine_out_detections);
+  kv(t, "glide_plans", a.glide_plans - b.glide_plans);
+  kv(t, "terrain_evals", a.glide_terrain_evals - b.glide_terrain_evals);
+  kv(t, "waypoints", static_cast<std::uint64_t>(app.active_route().route.count));
+  kb(t, "emergency", app.active_route().emergency).nl();
+  check(t, c, s.done && s.result == firmware::StepResult::kOk, "engine out: step ran");
+  check(t, c, a.engine_out_detections - b.engine_out_detections == 1U && a.glide_plans - b.glide_plans == 1U,
+        "engine out: confirmed and the glide planned in the same step");
+  check(t, c, app.active_route().valid && app.active_route().emergency,
+        "engine out: the glide route is the route in force, marked emergency");
+}
+
 }  // namespace
 
 int run_app_harness(Sink& sink) noexcept {
@@ -240,6 +275,7 @@ int run_app_harness(Sink& sink) noexcept {
   section_steps(t, c);
   section_telemetry(t, c);
   section_worst(t, c);
+  section_engine_out(t, c);
   t.str("harness: ").str(c.failed == 0U ? "ok" : "FAILED");
   kv(t, "checks", static_cast<std::uint64_t>(c.run));
   kv(t, "failed", static_cast<std::uint64_t>(c.failed)).nl();

@@ -60,7 +60,10 @@ void uavw_glide_plan(void);
 }
 namespace uavw {
 [[nodiscard]] const glide::GlidePlan& glide_plan_result() noexcept;
+// Adds scenarios/paper-uav1.toml's three landing sites; false when the world refuses one.
+[[nodiscard]] bool add_seed_sites(glide::World& w) noexcept;
 }  // namespace uavw
+
 
 extern "C" {
 // Sets up the application workloads and the telemetry frame; 0 when every
@@ -183,4 +186,23 @@ struct CheckStepRecord {
 };
 [[nodiscard]] const CheckStepRecord& check_step() noexcept;
 
+}  // namespace uavw
+
+// The step that confirms an engine failure (engine_out_step.cpp): the seed
+// application with the seed's landing sites flies its route; the engine
+// fails (ENG_FAST FAULT at 0 rpm, no power available); the step in which the
+// 500 ms debounce confirms it also plans the glide and activates the
+// emergency route: the "glide route ready within one cycle".
+//   uavw_engine_out_prepare()        init, run to the route in force, fail the
+//                                    engine, run to the confirming step, stage it
+//   uavw_firmware_step_engine_out()  (measured) that step
+//   uavw_engine_out_finish()         finish that cycle
+extern "C" {
+int uavw_engine_out_prepare(void);
+void uavw_firmware_step_engine_out(void);
+void uavw_engine_out_finish(void);
+}
+namespace uavw {
+[[nodiscard]] const firmware::AppConfig& engine_out_config() noexcept;
+[[nodiscard]] const StepRecord& engine_out_step() noexcept;
 }  // namespace uavw

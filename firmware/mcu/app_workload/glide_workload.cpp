@@ -32,13 +32,11 @@ planner::LandingSite site(const char* name, double x, double y, double elev, boo
   return s;
 }
 
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
 bool prepare() noexcept {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   g_world = uavw::seed_world();
-  // scenarios/paper-uav1.toml's landing sites.
-  if (g_world.add_site(site("start strip", 1600.0, 800.0, 15.0, true, 70.0 * kDeg, 700.0)) != planner::WorldStatus::kOk ||
-      g_world.add_site(site("east strip", 7000.0, 1800.0, 3.0, true, 20.0 * kDeg, 800.0)) != planner::WorldStatus::kOk ||
-      g_world.add_site(site("goal field", 6800.0, 7000.0, 6.0, false, 0.0, 400.0)) != planner::WorldStatus::kOk) {
+  if (!uavw::add_seed_sites(g_world)) {
     return false;
   }
   engine_monitor::GlidePerformance perf{};
@@ -71,4 +69,11 @@ __attribute__((noinline)) void uavw_glide_plan(void) {
 
 namespace uavw {
 const glide::GlidePlan& glide_plan_result() noexcept { return g_plan; }
+
+bool add_seed_sites(glide::World& w) noexcept {
+  // scenarios/paper-uav1.toml's landing sites.
+  return w.add_site(site("start strip", 1600.0, 800.0, 15.0, true, 70.0 * kDeg, 700.0)) == planner::WorldStatus::kOk &&
+         w.add_site(site("east strip", 7000.0, 1800.0, 3.0, true, 20.0 * kDeg, 800.0)) == planner::WorldStatus::kOk &&
+         w.add_site(site("goal field", 6800.0, 7000.0, 6.0, false, 0.0, 400.0)) == planner::WorldStatus::kOk;
+}
 }  // namespace uavw

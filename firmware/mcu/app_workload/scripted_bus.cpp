@@ -85,7 +85,7 @@ void ScriptedPeer::publish() noexcept {
   ef.engine_speed_rpm = t.engine_speed_rpm;
   ef.shaft_power_w = t.throttle_pct / 100.0 * full_w;
   ef.throttle_pct = t.throttle_pct;
-  ef.engine_state = EngineState::kRunning;
+  ef.engine_state = t.engine_state;
   ef.power_source = PowerSource::kMeasured;
   queue(codec_.encode(ef, tx_counters_.next(MsgId::kEngFast), f), f);
 

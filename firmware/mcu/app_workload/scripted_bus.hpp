@@ -69,6 +69,8 @@ struct PeerTruth {
   double vel_east_mps = 35.35533905932738;
   double vel_north_mps = 35.35533905932738;
   double engine_speed_rpm = 5200.0;
+  // ENG_FAST.EngineState (an engine failure: kFault with no speed and no power).
+  hal::native::EngineState engine_state = hal::native::EngineState::kRunning;
   double throttle_pct = 70.0;
   double power_sl_w = 22000.0;  // P0 of the profile (profiles/uav1.toml)
   double health = 1.0;  // available power = health * the corrected lapse (8)
