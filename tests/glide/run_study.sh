@@ -23,9 +23,7 @@ for a in 1 2; do
     --study-times "$times" --study-aircraft "UAV$a" --json "$out/study-uav$a.json" --markdown "$out/study-uav$a.md"
   cat "$out/study-uav$a.md"
 done
-# Each study names its scenario (the world the check rebuilds).
-# The clearance before the gate and the no-site report are known misses of
-# the glide (docs/engine-out.md, "Result"): printed, not failed on; the
-# footprint and the 98 % gate rate decide.
-python3 "$src/tests/glide/offline_check.py" --known-miss clearance --known-miss reporting \
+# Each study names its scenario (the world the check rebuilds); every
+# criterion decides (footprint, 98 % gate rate, clearance, no-site report).
+python3 "$src/tests/glide/offline_check.py" \
   --json "$out/offline-check.json" "$out/study-uav1.json" "$out/study-uav2.json"
