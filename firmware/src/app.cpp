@@ -50,6 +50,7 @@ const char* to_string(InitStatus s) noexcept {
     case InitStatus::kBadOrigin: return "route origin latitude/longitude out of range";
     case InitStatus::kBadRouteTx: return "route transmitter configuration out of range";
     case InitStatus::kBadEngineOut: return "engine-out configuration out of range";
+    case InitStatus::kBadClimbTransition: return "climb transition configuration out of range";
   }
   return "unknown";
 }
@@ -110,6 +111,9 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   }
   if (!valid(cfg.engine_out)) {
     return InitStatus::kBadEngineOut;
+  }
+  if (!valid(cfg.climb_transition)) {
+    return InitStatus::kBadClimbTransition;
   }
   return InitStatus::kOk;
 }
@@ -319,6 +323,9 @@ void App::decide_and_plan(std::uint64_t now_ns) noexcept {
     p.position_m = mission_.position_m();
     p.heading_ccw_rad = mission_.heading_ccw_rad();
     p.goal_m = mission_.goal_m();
+    p.transition = make_climb_transition(cfg_.profile, limits_.flight_limits(), limits_.filtered_tas_mps(),
+                                         p.limits.min_segment_m, cfg_.planning_margin.theta_rad,
+                                         cfg_.climb_transition);
     session_.begin(reasons, p, now_ns);
   }
   if (session_.planning()) {

@@ -2,6 +2,8 @@
 // failed plan, swapping routes in.
 #include "firmware/route_session.hpp"
 
+#include "planner/det_math.hpp"
+
 namespace firmware {
 
 namespace {
@@ -43,6 +45,10 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   plan_mode_ = LimitsMode::kLive;
   plan_epoch_ = 0;
   plan_query_ = planner::Query{};
+  stage_ = PlanStage::kDirect;
+  transition_ = ClimbTransition{};
+  direct_query_ = planner::Query{};
+  transition_route_.count = 0;
   plan_begin_ns_ = 0;
   check_ = CheckKind::kNone;
   check_budget_ = 0;
@@ -82,6 +88,9 @@ void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint6
   plan_query_.goal_m = in.goal_m;
   plan_query_.has_start_heading = true;
   plan_query_.start_heading_rad = in.heading_ccw_rad;
+  direct_query_ = plan_query_;
+  stage_ = PlanStage::kDirect;
+  transition_ = in.transition;
   (void)planner_.begin(plan_query_, plan_limits_);  // a final status shows up in the first step()
   planning_ = true;
   if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
@@ -197,20 +206,97 @@ void RouteSession::finish(std::uint64_t now_ns) noexcept {
   counters_->plan_ops += res.work.ops;
   const bool have_route = res.status == planner::PlanStatus::kOk ||
                           (res.status == planner::PlanStatus::kWorkBudgetExhausted && res.route.count >= 2U);
-  if (!have_route) {
+  if (stage_ == PlanStage::kTransition) {
+    if (!have_route) {
+      plan_direct_again(planner::to_string(res.status), now_ns);
+      return;
+    }
+    if (res.route.count + 1U > AppRoute::kCapacity) {
+      plan_direct_again("route capacity", now_ns);
+      return;
+    }
+    // The route flown: the aircraft's own start, the lead-in, the planned route.
+    transition_route_.points[0] = direct_query_.start_m;
+    for (std::size_t i = 0; i < res.route.count; ++i) {
+      transition_route_.points[i + 1U] = res.route.points[i];
+    }
+    transition_route_.count = res.route.count + 1U;
+    transition_route_.cost_m = res.route.cost_m + (res.route.points[0] - direct_query_.start_m).norm();
+  } else if (!have_route) {
     plan_failed(planner::to_string(res.status), now_ns);
+    return;
+  } else if (stage_ == PlanStage::kDirect && begin_transition(res.route, now_ns)) {
     return;
   }
   planner::CheckOptions opt{};
-  opt.has_start_heading = plan_query_.has_start_heading;
-  opt.start_heading_rad = plan_query_.start_heading_rad;
+  opt.has_start_heading = direct_query_.has_start_heading;
+  opt.start_heading_rad = direct_query_.start_heading_rad;
   opt.check_endpoints = true;
-  opt.start_m = plan_query_.start_m;
-  opt.goal_m = plan_query_.goal_m;
+  opt.start_m = direct_query_.start_m;
+  opt.goal_m = direct_query_.goal_m;
   // The planner's result stays unchanged until its next begin(), which only
-  // follows this check.
+  // follows this check. The transition's route is checked whole, lead-in
+  // included, from the aircraft's start.
   check_ = CheckKind::kNewRoute;
-  (void)checker_.begin(cfg_->world, res.route, plan_limits_, opt, check_result_);
+  (void)checker_.begin(cfg_->world, stage_ == PlanStage::kTransition ? transition_route_ : res.route, plan_limits_,
+                       opt, check_result_);
+}
+
+bool RouteSession::begin_transition(const AppRoute& direct, std::uint64_t now_ns) noexcept {
+  const AppConfig& cfg = *cfg_;
+  const ClimbTransition& t = transition_;
+  if (t.status != TransitionStatus::kOk ||
+      !(rise_above_envelope_m(direct, t.tan_lead_climb, t.length_m) > cfg.climb_transition.tolerance_m)) {
+    return false;
+  }
+  // The lead-in's end: along the start heading, at the climb the aircraft
+  // holds at its present speed.
+  const planner::Vec3& p0 = direct_query_.start_m;
+  const double h = direct_query_.start_heading_rad;
+  const planner::Vec3 p1(p0.x() + t.length_m * planner::det::cos(h), p0.y() + t.length_m * planner::det::sin(h),
+                         p0.z() + t.length_m * t.tan_lead_climb);
+  const planner::Box& box = cfg.world.box();
+  const double floor_m = cfg.world.terrain_m(p1.x(), p1.y()) + cfg.world.clearance_m() + cfg.planner.clearance_margin_m;
+  if (!(p1.x() >= box.x_min_m && p1.x() <= box.x_max_m && p1.y() >= box.y_min_m && p1.y() <= box.y_max_m &&
+        p1.z() >= box.z_min_m && p1.z() <= box.z_max_m && p1.z() >= floor_m)) {
+    return false;  // the lead-in would end outside the box or too low: the direct route
+  }
+  ++counters_->climb_transitions;
+  stage_ = PlanStage::kTransition;
+  plan_query_ = direct_query_;
+  plan_query_.start_m = p1;
+  (void)planner_.begin(plan_query_, plan_limits_);
+  planning_ = true;
+  if (log_->begin(LogLevel::kInfo, LogEvent::kPlan, now_ns)) {
+    log_->text()
+        .str("climb transition: ")
+        .fixed(t.speed_mps, 1)
+        .str(" m/s to ")
+        .fixed(t.climb_speed_mps, 1)
+        .str(" m/s over a ")
+        .fixed(t.length_m, 0)
+        .str(" m lead-in; plan from [")
+        .fixed(p1.x(), 0)
+        .str(", ")
+        .fixed(p1.y(), 0)
+        .str(", ")
+        .fixed(p1.z(), 0)
+        .str("]");
+    log_->commit();
+  }
+  return true;
+}
+
+void RouteSession::plan_direct_again(const char* why, std::uint64_t now_ns) noexcept {
+  ++counters_->transition_fallbacks;
+  stage_ = PlanStage::kDirectAgain;
+  plan_query_ = direct_query_;
+  (void)planner_.begin(plan_query_, plan_limits_);
+  planning_ = true;
+  if (log_->begin(LogLevel::kWarning, LogEvent::kPlan, now_ns)) {
+    log_->text().str("climb transition failed (").str(why).str("): the direct route again");
+    log_->commit();
+  }
 }
 
 void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
@@ -224,6 +310,10 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
     return;
   }
   const AppPlanner::ResultType& res = planner_.result();
+  if (!check_result_.ok && stage_ == PlanStage::kTransition) {
+    plan_direct_again("route check", now_ns);
+    return;
+  }
   if (!check_result_.ok) {
     ++counters_->route_check_failures;
     if (log_->begin(LogLevel::kError, LogEvent::kRouteCheck, now_ns)) {
@@ -239,7 +329,7 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
   if (res.status == planner::PlanStatus::kWorkBudgetExhausted) {
     ++counters_->partial_routes;
   }
-  activate(res.route, now_ns);
+  activate(stage_ == PlanStage::kTransition ? transition_route_ : res.route, now_ns);
 }
 
 void RouteSession::plan_failed(const char* why, std::uint64_t now_ns) noexcept {

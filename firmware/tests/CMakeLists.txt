@@ -15,6 +15,8 @@ uav_add_gtest(NAME firmware_lockstep_test SOURCES lockstep_test.cpp LIBS firmwar
 uav_add_gtest(NAME firmware_fault_test SOURCES fault_test.cpp LIBS firmware_test_support LABELS sim)
 uav_add_gtest(NAME firmware_decision_test SOURCES decision_test.cpp LIBS firmware_test_support LABELS sim)
 uav_add_gtest(NAME firmware_transfer_test SOURCES transfer_test.cpp LIBS firmware_test_support LABELS sim)
+# The climb transition (lead-in to the climb speed) against the engine model's theta_max and hand-made routes.
+uav_add_gtest(NAME firmware_climb_transition_test SOURCES climb_transition_test.cpp LIBS firmware_test_support LABELS unit)
 # The App's limits adapter against the tests' own copy of its mapping (support/expect.hpp).
 uav_add_gtest(NAME firmware_limits_adapter_test SOURCES limits_adapter_test.cpp LIBS firmware_test_support LABELS unit)
 uav_add_gtest(NAME firmware_alloc_test SOURCES alloc_test.cpp LIBS firmware_test_support uav_alloc_probe LABELS sim)

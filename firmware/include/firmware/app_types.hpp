@@ -8,6 +8,7 @@
 
 #include "engine_monitor/profile.hpp"
 #include "engine_monitor/telemetry_config.hpp"
+#include "firmware/climb_transition.hpp"
 #include "firmware/config.hpp"
 #include "firmware/replan_policy.hpp"
 #include "glide/glide_planner.hpp"
@@ -97,6 +98,9 @@ struct AppConfig {
   hal::native::PlnRouteOrigin origin{};  // sent iff coord_frame == kEnuFromOrigin
   std::uint64_t log_min_interval_ns = 1 * kS;  // per log event kind
   EngineOutConfig engine_out{};
+  // A climbing route begins with a lead-in while the aircraft slows to its
+  // climb speed (climb_transition.hpp).
+  ClimbTransitionConfig climb_transition{};
 };
 
 enum class InitStatus : std::uint8_t {
@@ -118,6 +122,7 @@ enum class InitStatus : std::uint8_t {
   kBadOrigin,
   kBadRouteTx,         // frames_per_pump 0 or backoff 0
   kBadEngineOut,       // engine_out configuration out of range
+  kBadClimbTransition, // climb_transition configuration out of range
 };
 [[nodiscard]] const char* to_string(InitStatus s) noexcept;
 
@@ -191,6 +196,8 @@ struct AppCounters {
   std::uint64_t plan_steps = 0;
   std::uint64_t plan_ops = 0;
   std::uint64_t start_lifts = 0;           // start raised to the clearance
+  std::uint64_t climb_transitions = 0;     // plans from a climb transition's lead-in (climb_transition.hpp)
+  std::uint64_t transition_fallbacks = 0;  // ... whose plan or check failed: the direct route planned again
   std::uint64_t violation_checks = 0;
   std::uint64_t check_steps = 0;       // steps that ran a slice of a route check
   std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)

@@ -39,6 +39,9 @@ struct PlanInputs {
   planner::Vec3 position_m{};
   double heading_ccw_rad = 0.0;
   planner::Vec3 goal_m{};
+  // The lead-in a climbing route starts with while the aircraft slows to its
+  // climb speed (climb_transition.hpp); status kOk when one is defined.
+  ClimbTransition transition{};
 };
 
 class RouteSession {
@@ -84,7 +87,18 @@ class RouteSession {
   enum class CheckKind : std::uint8_t { kNone, kNewRoute, kKept, kRemaining };
   using Checker = planner::RouteCheckSession<AppWorld, kMaxRouteWaypoints>;
 
+  // Plan stages: the direct route from the aircraft; the route from the end
+  // of a climb transition's lead-in when the direct one climbs more than the
+  // aircraft holds before it has slowed to its climb speed; the direct route
+  // again when the transition's plan or check fails.
+  enum class PlanStage : std::uint8_t { kDirect, kTransition, kDirectAgain };
+
   void finish(std::uint64_t now_ns) noexcept;
+  // Starts the transition's plan when `direct` needs one and the lead-in's
+  // end is a usable start; false otherwise (the direct route goes on).
+  [[nodiscard]] bool begin_transition(const AppRoute& direct, std::uint64_t now_ns) noexcept;
+  // The transition failed: plan the direct route again.
+  void plan_direct_again(const char* why, std::uint64_t now_ns) noexcept;
   // A plan produced no usable route: check whether the route in force still
   // fits (kept), else NO_SOLUTION.
   void plan_failed(const char* why, std::uint64_t now_ns) noexcept;
@@ -111,6 +125,10 @@ class RouteSession {
   LimitsMode plan_mode_ = LimitsMode::kLive;
   std::uint8_t plan_epoch_ = 0;
   planner::Query plan_query_{};
+  PlanStage stage_ = PlanStage::kDirect;
+  ClimbTransition transition_{};
+  planner::Query direct_query_{};  // the query from the aircraft itself
+  AppRoute transition_route_{};    // lead-in start + the transition's planned route
   std::uint64_t plan_begin_ns_ = 0;
   planner::RouteCheck<kMaxRouteWaypoints> check_result_{};
   AppRoute scratch_route_{};  // the remaining route being checked
