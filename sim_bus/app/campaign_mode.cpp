@@ -136,6 +136,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   setup.options.missions = o.missions;
   setup.options.duration_s = o.campaign_duration_s;
   setup.options.engine_failure_share = o.engine_failure_share;
+  setup.options.engine_aware_climb_transition = o.climb_transition;
   if (o.climb_margin_deg) {
     setup.options.engine_aware_climb_margin_deg = *o.climb_margin_deg;
   }
@@ -225,8 +226,14 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   // the engine-aware policy in any mission where it flew a route.
   std::size_t unsafe = 0;
   std::size_t witnessed = 0;
+  std::size_t missed_landings = 0;
   for (const sim_runner::MissionResult& r : results) {
     const sim_runner::PolicyOutcome& e = r.outcome[static_cast<std::size_t>(sim_runner::Policy::kEngineAware)];
+    if (r.mission.faults.engine_failure) {
+      // Engine out: where a site was reachable (the campaign's oracle), it lands.
+      missed_landings += e.engine_failed && e.site_reachable && !e.landed_at_site ? 1U : 0U;
+      continue;
+    }
     const bool bad = e.route && (e.ground_contact || e.clearance_violation);
     unsafe += bad ? 1U : 0U;
     witnessed += bad && sim_runner::feasible_witness(r) != nullptr ? 1U : 0U;
@@ -244,13 +251,21 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
       }
       text << "\n";
     }
-    text << "  engine-aware with a route and a clearance violation or ground contact: " << unsafe << " (" << witnessed
-         << " where another policy flew the mission safely to the goal)\n";
+    text << "  engine-aware, powered missions with a route and a clearance violation or ground contact: " << unsafe
+         << " (" << witnessed << " where another policy flew the mission safely to the goal)\n";
+    for (sim_runner::Policy p : sim_runner::kPolicies) {
+      const sim_runner::EngineFailureCounts c = sim_runner::count_engine_failures(results, p);
+      text << "  " << sim_runner::title(p) << ", engine failures: " << c.missions << " missions, "
+           << c.failed_in_flight << " failed in flight, site reachable " << c.reachable << ", landed at a site "
+           << c.landed << " (" << c.landed_reachable << " where reachable), ground contacts " << c.ground_contacts
+           << "\n";
+    }
+    text << "  engine-aware, engine failures with a site reachable and no landing: " << missed_landings << "\n";
   }
   if (status != 0) {
     return status;
   }
-  return unsafe == 0 ? 0 : 1;
+  return unsafe == 0 && missed_landings == 0 ? 0 : 1;
 }
 
 }  // namespace uav_sim

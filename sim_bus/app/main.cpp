@@ -116,8 +116,10 @@ constexpr const char* kUsage =
     "  --duration-s S       time limit of every flight (default 900)\n"
     "  --mission K          fly only mission K (of --missions) and print it (with --svg/--png: its\n"
     "                       picture, with --json: its row)\n"
-    "  --engine-failure-share P  share of missions with an engine failure, 0..1 (default 0: engine\n"
-    "                       out is not in this build, see docs/campaign.md)\n"
+    "  --engine-failure-share P  share of missions with an engine failure at a random time, 0..1\n"
+    "                       (default 0.15; the engine-aware policy glides to a landing site)\n"
+    "  --no-climb-transition the engine-aware policy plans climbing routes from where the aircraft\n"
+    "                       is, without the lead-in to its climb speed (before/after comparison)\n"
     "  --climb-margin-deg M the engine-aware policy plans climbs M deg inside the live limit,\n"
     "                       0..20 (default: the product's 0.5); a sensitivity study\n"
     "  --json FILE|-        counts per policy with their intervals, and one row per mission\n"
@@ -189,6 +191,7 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
     }
     o.engine_failure_share = *p;
   }
+  o.climb_transition = !a.flag("no-climb-transition");
   for (const auto& [name, out] : {std::pair<const char*, std::optional<std::string>*>{"json", &o.json},
                                   {"markdown", &o.markdown}, {"svg", &o.svg}, {"png", &o.png}}) {
     if (auto v = a.value(name)) {
@@ -247,7 +250,7 @@ Options parse(int argc, char** argv) {
                   "png", "markdown", "seed", "rate-hz", "time-scale", "replay-tolerance-m",
                   "replay-start-tolerance-m", "sched-fifo", "study-times", "study-aircraft", "missions", "jobs", "mission",
                   "engine-failure-share", "climb-margin-deg"},
-                 {"lockstep", "flyability", "engine-out-study", "campaign", "quiet"});
+                 {"lockstep", "flyability", "engine-out-study", "campaign", "quiet", "no-climb-transition"});
   Options o;
   if (a.help_requested()) {
     o.help = true;
@@ -299,6 +302,9 @@ Options parse(int argc, char** argv) {
     if (a.value(c)) {
       throw uavcli::UsageError(std::string("--") + c + " is for --campaign");
     }
+  }
+  if (a.flag("no-climb-transition")) {
+    throw uavcli::UsageError("--no-climb-transition is for --campaign");
   }
   const auto need = [&a](const char* name) {
     auto v = a.value(name);

@@ -46,7 +46,8 @@ struct Options {
   std::size_t jobs = 1;
   std::optional<std::size_t> only_mission;  // --mission K: fly only mission K
   double campaign_duration_s = 900.0;
-  double engine_failure_share = 0.0;
+  double engine_failure_share = 0.15;
+  bool climb_transition = true;  // --no-climb-transition clears it
   std::optional<double> climb_margin_deg;  // --climb-margin-deg
   std::string command_line;  // as typed, for the report
 };

@@ -34,6 +34,7 @@ sim_runner::CampaignSetup setup(std::uint64_t seed, std::size_t missions) {
   sim_runner::CampaignSetup s;
   s.options.seed = seed;
   s.options.missions = missions;
+  s.options.engine_failure_share = 0.0;  // the powered missions; the engine-failure tests set their own share
   s.aircraft.push_back({"uav1", uavcfg::load_profile("profiles/uav1.toml")});
   s.aircraft.push_back({"uav2", uavcfg::load_profile("profiles/uav2.toml")});
   return s;
@@ -339,4 +340,134 @@ TEST(Campaign, TheClimbMarginReachesTheApplicationOnly) {
   EXPECT_EQ(sim_runner::draw_mission(s, 2).mission.start_m, d.mission.start_m);  // the same mission
   s.options.engine_aware_climb_margin_deg = 25.0;
   EXPECT_THROW(sim_runner::validate(s.options), std::invalid_argument);
+}
+
+// The climb transition (firmware/climb_transition.hpp) against the
+// simulator's truth: mission 0 of seed 1, whose first route climbed from
+// the start at cruise speed and whose flight went into the terrain 13 s
+// later without the transition (docs/campaign.md, 6.1). Checked on the
+// flown tracks against our own terrain evaluation.
+TEST(Campaign, ClimbTransitionKeepsTheClearanceWhereTheDirectClimbFellBehind) {
+  sim_runner::CampaignSetup s = setup(1, 1000);
+  const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 0);
+  const auto lowest = [&](const sim_runner::MissionTraces& tr) {
+    double low = 1e9;
+    for (const sim_runner::TrackSample& t : tr.policy[0].track) {
+      low = std::min(low, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
+    }
+    return low;
+  };
+  const auto closest_to_goal = [&](const sim_runner::MissionTraces& tr) {
+    double c = 1e9;
+    for (const sim_runner::TrackSample& t : tr.policy[0].track) {
+      c = std::min(c, std::hypot(t.e_m - d.mission.goal_m[0], t.n_m - d.mission.goal_m[1]));
+    }
+    return c;
+  };
+  sim_runner::MissionTraces with;
+  (void)sim_runner::run_campaign_mission(s, 0, &with);
+  s.options.engine_aware_climb_transition = false;
+  sim_runner::MissionTraces without;
+  (void)sim_runner::run_campaign_mission(s, 0, &without);
+  EXPECT_LT(lowest(without), 100.0);  // below the required clearance (into the terrain)
+  EXPECT_GE(lowest(with), 100.0);     // the scenario's required clearance kept
+  EXPECT_LE(closest_to_goal(with), 150.0);
+  // The first route of the fix starts with a straight lead-in along the start
+  // heading, at most as steep as the route's later climb.
+  ASSERT_FALSE(with.policy[0].routes.empty());
+  const auto& r0 = with.policy[0].routes.front();
+  ASSERT_GE(r0.size(), 3U);
+  const double h = d.mission.start_heading_deg * std::numbers::pi / 180.0;
+  const double de = r0[1].east_m - r0[0].east_m;
+  const double dn = r0[1].north_m - r0[0].north_m;
+  EXPECT_NEAR(std::atan2(dn, de), std::remainder(h, 2.0 * std::numbers::pi), 0.01);
+  const double lead = std::atan2(r0[1].up_m - r0[0].up_m, std::hypot(de, dn));
+  const double next = std::atan2(r0[2].up_m - r0[1].up_m, std::hypot(r0[2].east_m - r0[1].east_m, r0[2].north_m - r0[1].north_m));
+  EXPECT_LE(lead, next);
+}
+
+// Landing sites of the engine-failure missions: 1-3 per mission, on low
+// flat ground inside the box, apart (our own terrain evaluation); the rest of
+// the mission is the one drawn without engine failures.
+TEST(Campaign, EngineFailureMissionsGetSitesOnLowFlatGround) {
+  sim_runner::CampaignSetup s = setup(3, 60);
+  s.options.engine_failure_share = 1.0;
+  sim_runner::CampaignSetup none = setup(3, 60);
+  for (std::size_t i = 0; i < 60; ++i) {
+    const sim_runner::DrawnMission d = sim_runner::draw_mission(s, i);
+    const sim_runner::DrawnMission p = sim_runner::draw_mission(none, i);
+    EXPECT_EQ(d.mission.start_m, p.mission.start_m) << i;
+    EXPECT_EQ(d.mission.faults.power_loss_at_s, p.mission.faults.power_loss_at_s) << i;
+    EXPECT_EQ(p.mission.site_count, 0U) << i;
+    ASSERT_TRUE(d.mission.faults.engine_failure) << i;
+    const planner::Box& b = d.scenario.world.box();
+    double relief = 0.0;
+    for (int a = 0; a <= 24; ++a) {
+      for (int k = 0; k <= 24; ++k) {
+        relief = std::max(relief, terrain(d.scenario, b.x_min_m + (b.x_max_m - b.x_min_m) * a / 24.0,
+                                          b.y_min_m + (b.y_max_m - b.y_min_m) * k / 24.0));
+      }
+    }
+    EXPECT_LE(d.mission.site_count, 3U) << i;
+    EXPECT_EQ(d.scenario.world.sites().size(), d.mission.site_count) << i;
+    for (std::size_t k = 0; k < d.mission.site_count; ++k) {
+      const sim_runner::CampaignSite& st = d.mission.sites[k];
+      const double t = terrain(d.scenario, st.x_m, st.y_m);
+      EXPECT_NEAR(st.elevation_m, t + 1.5, 0.06) << i;
+      EXPECT_LE(t, 0.2 * relief + 1.0) << i;
+      for (double dx : {-400.0, 400.0}) {
+        EXPECT_LE(std::fabs(terrain(d.scenario, st.x_m + dx, st.y_m) - t), 10.5) << i;
+        EXPECT_LE(std::fabs(terrain(d.scenario, st.x_m, st.y_m + dx) - t), 10.5) << i;
+      }
+      EXPECT_GE(st.x_m, b.x_min_m + 1199.0);
+      EXPECT_LE(st.x_m, b.x_max_m - 1199.0);
+      for (std::size_t j = 0; j < k; ++j) {
+        EXPECT_GE(std::hypot(st.x_m - d.mission.sites[j].x_m, st.y_m - d.mission.sites[j].y_m), 2499.0) << i;
+      }
+    }
+  }
+}
+
+// landed_at_site against the track: in engine-failure missions the
+// engine-aware flights that landed ended (before the time limit, above the
+// terrain by our own evaluation) within 3.5 km of a site and less than 400 m
+// above it; the offline policies, which have no glide route, never land.
+TEST(Campaign, LandedAtSiteAgreesWithTheTrack) {
+  sim_runner::CampaignSetup s = setup(1, 40);
+  s.options.engine_failure_share = 1.0;
+  std::size_t landed = 0;
+  for (std::size_t i = 0; i < 12; ++i) {
+    const sim_runner::DrawnMission d = sim_runner::draw_mission(s, i);
+    sim_runner::MissionTraces tr;
+    const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, i, &tr);
+    for (Policy p : sim_runner::kPolicies) {
+      const sim_runner::PolicyOutcome& o = r.outcome[static_cast<std::size_t>(p)];
+      const auto& track = tr.policy[static_cast<std::size_t>(p)].track;
+      ASSERT_FALSE(track.empty());
+      if (p != Policy::kEngineAware) {
+        EXPECT_FALSE(o.landed_at_site) << i;
+        continue;
+      }
+      if (!o.landed_at_site) {
+        continue;
+      }
+      ++landed;
+      const sim_runner::TrackSample& last = track.back();
+      double near = 1e9;
+      double above = 1e9;
+      for (std::size_t k = 0; k < d.mission.site_count; ++k) {
+        const double dist = std::hypot(last.e_m - d.mission.sites[k].x_m, last.n_m - d.mission.sites[k].y_m);
+        if (dist < near) {
+          near = dist;
+          above = last.u_m - d.mission.sites[k].elevation_m;
+        }
+      }
+      EXPECT_TRUE(o.engine_failed) << i;
+      EXPECT_LE(near, 3500.0) << i;
+      EXPECT_LT(above, 400.0) << i;
+      EXPECT_GT(last.u_m - terrain(d.scenario, last.e_m, last.n_m), 0.0) << i;
+      EXPECT_LT(o.mission_time_s, s.options.duration_s) << i;
+    }
+  }
+  EXPECT_GE(landed, 1U);
 }

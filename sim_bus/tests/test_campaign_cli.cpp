@@ -66,7 +66,7 @@ bool contains(const std::string& s, const std::string& what) { return s.find(wha
 
 TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
   const std::string d = tmpdir();
-  const std::string common = uav_sim() + " --campaign --missions 50 --seed 11 --quiet";
+  const std::string common = uav_sim() + " --campaign --missions 50 --seed 11 --engine-failure-share 0.3 --quiet";
   const Result r = run(common + " --jobs 2 --json " + d + "/c2.json --markdown " + d + "/c.md --svg " + d + "/c.svg");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
   // The JSON, checked by an independent parser; prints the engine-aware
@@ -88,10 +88,35 @@ TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
       "    assert (not x['ground_contact']) or x['clearance_violation']\n"
       "    assert x['clearance_violation']==(x['time_below_clearance_s']>0)\n"
       "    assert (not x['clearance_violation']) or x['min_clearance_m']<100.0\n"
-      "  assert q['landed_at_site']==0\n"
+      // Engine failures: landed_at_site against the simulator's own record of the flight: a landed flight
+      // had its engine fail, did not touch the terrain, did not reach the goal, and ended before the time
+      // limit (the glide ends at the gate); a flight that ended early otherwise touched the ground or reached
+      // the goal. The offline policies have no glide route: they never land.
+      "  fail=[m['faults']['engine_failure'] for m in d['mission_list']]\n"
+      "  for x,f in zip(q['rows'],fail):\n"
+      "    if x['landed_at_site']:\n"
+      "      assert f and x['engine_failed'] and x['gate_crossed'] and not x['ground_contact'],x\n"
+      "      assert not x['goal_reached'] and x['mission_time_s']<d['campaign']['duration_s'],x\n"
+      "      assert -30.0<=x['gate_height_error_m']<=150.0,x\n"
+      "    elif x['mission_time_s']<d['campaign']['duration_s']-0.5:\n"
+      "      assert x['ground_contact'] or x['goal_reached'] or x['gate_crossed'],x\n"
+      "    assert f or not x['engine_failed']\n"
+      "  if p!='engine_aware': assert q['landed_at_site']==0,p\n"
+      "  e=q['engine_failure']; rs=[x for x,f in zip(q['rows'],fail) if f]\n"
+      "  assert e['missions']==len(rs)==sum(fail)\n"
+      "  ff=[x for x in rs if x['engine_failed']]\n"
+      "  assert e['failed_in_flight']==len(ff) and e['landed_at_site']==sum(x['landed_at_site'] for x in ff)\n"
+      "  assert e['site_reachable']==sum(x['site_reachable'] for x in ff)\n"
+      "  assert e['landed_where_reachable']==sum(x['landed_at_site'] and x['site_reachable'] for x in ff)\n"
       "for i,m in enumerate(d['mission_list']):\n"
       "  assert m['index']==i and -10<=m['isa_offset_k']<=30 and 300<=m['start_m'][2]<=3000\n"
-      "bad=sum(1 for x in d['engine_aware']['rows'] if x['route'] and x['clearance_violation'])\n"
+      "  assert (len(m['landing_sites'])>0)<=m['faults']['engine_failure'] and len(m['landing_sites'])<=3\n"
+      "ea=d['engine_aware']['engine_failure']\n"
+      "assert sum(m['faults']['engine_failure'] for m in d['mission_list'])>=5\n"
+      "assert d['engine_aware']['landed_at_site']>=1\n"
+      "bad=sum(1 for x,m in zip(d['engine_aware']['rows'],d['mission_list'])"
+      " if not m['faults']['engine_failure'] and x['route'] and x['clearance_violation'])\n"
+      "bad+=ea['site_reachable']-ea['landed_where_reachable']\n"
       "print('unsafe', bad)\n";
   {
     std::ofstream f(d + "/check.py");

@@ -19,6 +19,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "engine_monitor/performance_model.hpp"
 #include "firmware/limits_adapter.hpp"
@@ -46,6 +47,7 @@ enum Stream : std::uint64_t {
   kStreamDropouts = 4,
   kStreamBias = 5,
   kStreamEngineFailure = 6,
+  kStreamSites = 7,
 };
 
 constexpr double kStartAboveClearanceM = 150.0;  // as the family's own endpoints
@@ -143,6 +145,81 @@ void validate(const CampaignOptions& o) {
 }
 
 // ---- missions ---------------------------------------------------------------------------
+
+namespace {
+
+// Landing sites of an engine-failure mission: 1-3 runways on low flat
+// ground, drawn from the mission's own stream (so the rest of the mission is
+// the same with and without them). A candidate point (uniform in the box,
+// 1200 m inside its edges) is kept when the terrain there is in the lowest
+// fifth of the world's relief (a 24 x 24 grid's highest point), varies by at
+// most 10 m over 400 m in each direction (flat), and lies 2.5 km or more
+// from the sites already kept; at most 400 candidates. The runway: 800 m,
+// any direction, 1.5 m above the terrain (as the paper scenarios' strips).
+void draw_sites(DrawnMission& d) {
+  CampaignMission& m = d.mission;
+  sim_bus::Xoshiro256 r(sim_bus::derive_seed(m.seed, kStreamSites));
+  const auto& w = d.scenario.world;
+  const planner::Box& b = w.box();
+  double relief = 0.0;
+  for (int i = 0; i <= 24; ++i) {
+    for (int k = 0; k <= 24; ++k) {
+      const double x = b.x_min_m + (b.x_max_m - b.x_min_m) * i / 24.0;
+      const double y = b.y_min_m + (b.y_max_m - b.y_min_m) * k / 24.0;
+      relief = std::max(relief, w.terrain_m(x, y));
+    }
+  }
+  const auto want = static_cast<std::size_t>(1U + r.below(kMaxCampaignSites));
+  constexpr double kInsideM = 1200.0;
+  constexpr double kFlatM = 10.0;
+  constexpr double kFlatHalfM = 400.0;
+  constexpr double kSpacingM = 2500.0;
+  m.site_count = 0;
+  for (int c = 0; c < 400 && m.site_count < want; ++c) {
+    const double x = uniform(r, b.x_min_m + kInsideM, b.x_max_m - kInsideM);
+    const double y = uniform(r, b.y_min_m + kInsideM, b.y_max_m - kInsideM);
+    const double heading = round_to(uniform(r, 0.0, 180.0), 1.0);
+    const double t = w.terrain_m(x, y);
+    if (!(t <= 0.2 * relief)) {
+      continue;
+    }
+    bool flat = true;
+    for (const auto& [dx, dy] : {std::pair{kFlatHalfM, 0.0}, std::pair{-kFlatHalfM, 0.0}, std::pair{0.0, kFlatHalfM},
+                                 std::pair{0.0, -kFlatHalfM}}) {
+      flat = flat && std::fabs(w.terrain_m(x + dx, y + dy) - t) <= kFlatM;
+    }
+    bool apart = true;
+    for (std::size_t k = 0; k < m.site_count; ++k) {
+      apart = apart && std::hypot(x - m.sites[k].x_m, y - m.sites[k].y_m) >= kSpacingM;
+    }
+    if (!flat || !apart) {
+      continue;
+    }
+    planner::LandingSite site;
+    const std::string name = "site " + std::to_string(m.site_count + 1U);
+    for (std::size_t i = 0; i < name.size() && i + 1 < site.name.size(); ++i) {
+      site.name[i] = name[i];
+    }
+    site.x_m = round_to(x, 1.0);
+    site.y_m = round_to(y, 1.0);
+    site.elevation_m = round_to(w.terrain_m(site.x_m, site.y_m) + 1.5, 0.1);
+    site.has_heading = true;
+    site.heading_rad = heading * kDegToRad;
+    site.length_m = 800.0;
+    if (d.scenario.world.add_site(site) != planner::WorldStatus::kOk) {
+      continue;
+    }
+    CampaignSite& cs = m.sites[m.site_count];
+    cs.x_m = site.x_m;
+    cs.y_m = site.y_m;
+    cs.elevation_m = site.elevation_m;
+    cs.heading_deg = heading;
+    cs.length_m = site.length_m;
+    ++m.site_count;
+  }
+}
+
+}  // namespace
 
 DrawnMission draw_mission(const CampaignSetup& setup, std::size_t index) {
   const CampaignOptions& o = setup.options;
@@ -284,6 +361,9 @@ DrawnMission draw_mission(const CampaignSetup& setup, std::size_t index) {
   if (!f.engine_failure) {
     f.engine_failure_at_s = 0.0;
   }
+  if (f.engine_failure) {
+    draw_sites(d);
+  }
   return d;
 }
 
@@ -346,6 +426,7 @@ Mission make_campaign_mission(const CampaignSetup& setup, const DrawnMission& d)
   if (!std::isnan(setup.options.engine_aware_climb_margin_deg)) {
     m.app.planning_margin.theta_rad = setup.options.engine_aware_climb_margin_deg * kDegToRad;
   }
+  m.app.climb_transition.enabled = setup.options.engine_aware_climb_transition;
   // Every policy starts on the same explicit heading.
   m.sim.start.heading_rad = sim_heading(d.mission.start_heading_deg * kDegToRad);
   return m;
@@ -386,9 +467,43 @@ namespace {
 
 // Samples a flight after every simulator step: the stall test, the hold and
 // what the flight looked like at its lowest point above the terrain.
+// The campaign's reachability oracle for an engine failure, on the
+// simulator's truth at the moment the engine failed (independent of the
+// onboard glide planner; conservative): a site is reachable when a straight
+// glide from the aircraft towards it, at 75 % of the airframe's best
+// lift-to-drag ratio E_max = 1 / (2 sqrt(CD0 k)), over the straight distance
+// plus 1500 m for the turns and the final, arrives at least 50 m above the
+// site's elevation, and keeps the required clearance above the terrain along
+// the straight line (50 m steps) until 1500 m before the site. The margin is
+// the smaller of the two excesses; the best site's margin >= 0: reachable.
+// The speed above the best-glide speed at the failure (its kinetic energy)
+// is not counted.
+double reach_margin_m(const Mission& m, const sim_bus::Simulation& sim) {
+  const engine_monitor::AirframeData& af = m.app.profile.airframe;
+  const double e_glide = 0.75 / (2.0 * std::sqrt(af.cd0 * af.k_induced));
+  const sim_bus::AircraftState& a = sim.aircraft();
+  double best = kNaN;
+  for (const sim_bus::SiteTruth& site : m.sim.sites) {
+    const double de = site.e_m - a.e_m;
+    const double dn = site.n_m - a.n_m;
+    const double dist = std::hypot(de, dn);
+    double margin = (a.u_m - site.elevation_m) - (dist + 1500.0) / e_glide - 50.0;
+    const double line = dist - 1500.0;
+    for (int k = 1; k < 4000 && 50.0 * k < line; ++k) {
+      const double sk = 50.0 * k;
+      const double e = a.e_m + de * sk / dist;
+      const double n = a.n_m + dn * sk / dist;
+      const double z = a.u_m - sk / e_glide;
+      margin = std::min(margin, z - sim.world().terrain_height_m(e, n) - sim.world().required_clearance_m());
+    }
+    best = std::isnan(best) || margin > best ? margin : best;
+  }
+  return best;
+}
+
 class OutcomeMonitor final : public SimObserver {
  public:
-  OutcomeMonitor() = default;
+  explicit OutcomeMonitor(const Mission& m) : mission_(&m) {}
   OutcomeMonitor(const OutcomeMonitor&) = delete;
   OutcomeMonitor& operator=(const OutcomeMonitor&) = delete;
   ~OutcomeMonitor() = default;
@@ -424,6 +539,11 @@ class OutcomeMonitor final : public SimObserver {
     if (!onset_seen_ && clearance < sim.world().required_clearance_m()) {
       onset_seen_ = true;
       out_.onset = snapshot(sim, t);
+    }
+    if (!failure_seen_ && sim.summary().glide.engine_failed) {
+      failure_seen_ = true;
+      out_.reach_margin_m = reach_margin_m(*mission_, sim);
+      out_.site_reachable = out_.reach_margin_m >= 0.0;
     }
   }
 
@@ -464,10 +584,16 @@ class OutcomeMonitor final : public SimObserver {
     o.route = s.routes_activated > 0;
     o.max_vertical_m = s.tracking.max_vertical_m;
     o.max_cross_track_m = s.tracking.max_cross_track_m;
-    // Engine out (issue 11) is not on this branch: no flight can end at a
-    // landing site's gate yet. When it lands, this is the simulator's
-    // engine-out record ("reached_gate").
-    o.landed_at_site = false;
+    // Engine out: the simulator's engine-out record.
+    o.engine_failed = s.glide.engine_failed;
+    o.engine_failed_at_s = s.glide.engine_failed ? s.glide.failed_at_s : kNaN;
+    o.landed_at_site = s.glide.reached_gate;
+    o.gate_crossed = s.glide.gate_crossed;
+    o.gate_height_error_m = s.glide.gate_crossed ? s.glide.gate_height_error_m : kNaN;
+    if (!s.glide.engine_failed) {
+      o.reach_margin_m = kNaN;
+      o.site_reachable = false;
+    }
     return o;
   }
 
@@ -477,7 +603,9 @@ class OutcomeMonitor final : public SimObserver {
     o.min_speed_over_stall = std::numeric_limits<double>::infinity();
     return o;
   }
+  const Mission* mission_;
   PolicyOutcome out_ = fresh();
+  bool failure_seen_ = false;
   bool any_ = false;
   double last_t_ = 0.0;
   double low_ = std::numeric_limits<double>::infinity();
@@ -497,7 +625,7 @@ PolicyOutcome fly_engine_aware(const Mission& m, const CampaignOptions& o, Polic
   lo.duration_s = o.duration_s;
   lo.sample_period_s = 1.0;
   LockstepRunner run(m, lo);
-  OutcomeMonitor mon;
+  OutcomeMonitor mon(m);
   bool have_first = false;
   double theta = 0.0;
   double beta = 0.0;
@@ -516,6 +644,8 @@ PolicyOutcome fly_engine_aware(const Mission& m, const CampaignOptions& o, Polic
   out.plans_without_route = static_cast<std::uint32_t>(c.no_solution);
   out.routes_kept = static_cast<std::uint32_t>(c.routes_kept);
   out.fallback_entries = static_cast<std::uint32_t>(c.fallback_entries);
+  out.site_route = run.app().active_route().valid && run.app().active_route().emergency &&
+                   out.engine_failed && !run.sim().summary().glide.site.empty();
   out.planned_theta_deg = theta;
   out.planned_beta_deg = beta;
   const auto& routes = run.routes().routes();
@@ -584,7 +714,7 @@ GroundRoute ground_plan(const Mission& m, const planner::Limits& limits) {
 PolicyOutcome fly_offline(const Mission& m, const planner::Limits& limits, const CampaignOptions& o,
                           PolicyTrace* trace) {
   const GroundRoute route = ground_plan(m, limits);
-  OutcomeMonitor mon;
+  OutcomeMonitor mon(m);
   FlightRecorder rec(1.0);
   FixedRouteOptions fo;
   fo.duration_s = o.duration_s;

@@ -139,6 +139,37 @@ PolicyCounts count(const std::vector<MissionResult>& results, Policy p, const Mi
   return c;
 }
 
+EngineFailureCounts count_engine_failures(const std::vector<MissionResult>& results, Policy p) {
+  EngineFailureCounts c;
+  for (const MissionResult& r : results) {
+    if (!r.mission.faults.engine_failure) {
+      continue;
+    }
+    const PolicyOutcome& o = r.outcome[static_cast<std::size_t>(p)];
+    ++c.missions;
+    if (!o.engine_failed) {
+      c.goal_before_failure += o.goal_reached ? 1U : 0U;
+      continue;
+    }
+    ++c.failed_in_flight;
+    c.reachable += o.site_reachable ? 1U : 0U;
+    c.landed += o.landed_at_site ? 1U : 0U;
+    c.landed_reachable += o.landed_at_site && o.site_reachable ? 1U : 0U;
+    c.ground_contacts += o.ground_contact ? 1U : 0U;
+  }
+  return c;
+}
+
+std::vector<MissionResult> powered_missions(const std::vector<MissionResult>& results) {
+  std::vector<MissionResult> v;
+  for (const MissionResult& r : results) {
+    if (!r.mission.faults.engine_failure) {
+      v.push_back(r);
+    }
+  }
+  return v;
+}
+
 std::string describe_faults(const MissionFaults& f) {
   std::string s;
   const auto add = [&s](const std::string& t) { s += (s.empty() ? "" : ", ") + t; };
@@ -179,9 +210,16 @@ std::string describe_outcome(const PolicyOutcome& o) {
   } else {
     s = std::to_string(o.routes_flown) + (o.routes_flown == 1 ? " route" : " routes");
   }
+  if (o.engine_failed) {
+    s += ", engine failed at " + f0(o.engine_failed_at_s) + " s (site " +
+         (o.site_reachable ? std::string("reachable") : std::string("not reachable")) + " by the oracle), " +
+         (o.landed_at_site ? "LANDED AT A SITE"
+                           : (o.gate_crossed ? "gate crossed " + f0(o.gate_height_error_m) + " m off its height, no landing"
+                                             : std::string("no landing at a site")));
+  }
   if (o.goal_reached) {
     s += ", goal at " + f0(o.time_to_goal_s) + " s";
-  } else if (!o.ground_contact) {
+  } else if (!o.ground_contact && !o.landed_at_site) {
     s += ", goal not reached in " + f0(o.mission_time_s) + " s";
   }
   s += ", min clearance " + f1(o.min_clearance_m) + " m at " + f0(o.min_clearance_at_s) + " s";
@@ -211,7 +249,7 @@ std::vector<std::size_t> engine_aware_exceptions(const std::vector<MissionResult
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const PolicyOutcome& o = results[i].outcome[kEa];
-    if (o.clearance_violation || o.ground_contact || o.stall) {
+    if (!results[i].mission.faults.engine_failure && (o.clearance_violation || o.ground_contact || o.stall)) {
       out.push_back(i);
     }
   }
@@ -296,6 +334,13 @@ void outcome_json(uavexport::JsonWriter& j, const PolicyOutcome& o) {
   j.key("min_speed_over_stall").number(o.min_speed_over_stall, 3);
   j.key("time_below_stall_s").number(o.time_below_stall_s, 2);
   j.key("landed_at_site").boolean(o.landed_at_site);
+  j.key("engine_failed").boolean(o.engine_failed);
+  j.key("engine_failed_at_s").number(o.engine_failed_at_s, 2);
+  j.key("site_reachable").boolean(o.site_reachable);
+  j.key("reach_margin_m").number(o.reach_margin_m, 1);
+  j.key("site_route").boolean(o.site_route);
+  j.key("gate_crossed").boolean(o.gate_crossed);
+  j.key("gate_height_error_m").number(o.gate_height_error_m, 1);
   j.key("routes_flown").unsigned_integer(o.routes_flown);
   j.key("replans").unsigned_integer(o.replans);
   j.key("plans_without_route").unsigned_integer(o.plans_without_route);
@@ -366,10 +411,12 @@ void write_campaign_json(const CampaignSetup& setup, const std::vector<MissionRe
   j.key("sensor_bias").number(o.sensor_bias_share, 3);
   j.key("engine_failure").number(o.engine_failure_share, 3);
   j.end_object();
-  j.key("engine_out").boolean(false);
+  j.key("engine_out").boolean(true);
+  j.key("engine_aware_climb_transition").boolean(o.engine_aware_climb_transition);
   j.key("note").string(
-      "engine out (issue 11) is not in this build: no mission has an engine failure unless engine_failure > 0, and "
-      "landed_at_site is 0 for every policy");
+      "landed_at_site is the simulator's engine-out record (reached_gate); engine_failure per policy counts the "
+      "missions that drew an engine failure; site_reachable is the campaign's oracle at the failure "
+      "(docs/campaign.md, section 4)");
   j.end_object();
   for (Policy p : kPolicies) {
     const PolicyCounts c = count(results, p);
@@ -383,6 +430,16 @@ void write_campaign_json(const CampaignSetup& setup, const std::vector<MissionRe
       const Interval w = wilson_interval(c.count[k], c.missions);
       j.key(to_string(kOutcomes[k])).begin_array(true).number(w.lo, 5).number(w.hi, 5).end_array();
     }
+    j.end_object();
+    const EngineFailureCounts ef = count_engine_failures(results, p);
+    j.key("engine_failure").begin_object(true);
+    j.key("missions").unsigned_integer(ef.missions);
+    j.key("failed_in_flight").unsigned_integer(ef.failed_in_flight);
+    j.key("site_reachable").unsigned_integer(ef.reachable);
+    j.key("landed_at_site").unsigned_integer(ef.landed);
+    j.key("landed_where_reachable").unsigned_integer(ef.landed_reachable);
+    j.key("ground_contacts").unsigned_integer(ef.ground_contacts);
+    j.key("goal_before_failure").unsigned_integer(ef.goal_before_failure);
     j.end_object();
     j.key("rows").begin_array();
     for (const MissionResult& r : results) {
@@ -414,6 +471,15 @@ void write_campaign_json(const CampaignSetup& setup, const std::vector<MissionRe
     j.key("straight_m").number(m.straight_m, 1);
     j.key("faults");
     faults_json(j, m.faults);
+    j.key("landing_sites").begin_array();
+    for (std::size_t k = 0; k < m.site_count && k < kMaxCampaignSites; ++k) {
+      const CampaignSite& st = m.sites[k];
+      j.begin_object(true);
+      j.key("x_m").number(st.x_m, 1).key("y_m").number(st.y_m, 1).key("elevation_m").number(st.elevation_m, 1);
+      j.key("heading_deg").number(st.heading_deg, 1).key("length_m").number(st.length_m, 1);
+      j.end_object();
+    }
+    j.end_array();
     j.end_object();
   }
   j.end_array();
@@ -474,10 +540,13 @@ std::string moment_text(const FlightMoment& f) {
 
 }  // namespace
 
-void write_campaign_markdown(const CampaignSetup& setup, const std::vector<MissionResult>& results,
+void write_campaign_markdown(const CampaignSetup& setup, const std::vector<MissionResult>& all,
                              const CampaignRunInfo& run, const std::vector<std::size_t>& examples, std::ostream& os) {
   const CampaignOptions& o = setup.options;
-  const std::size_t n = results.size();
+  const std::size_t n = all.size();
+  // The powered missions (no engine failure drawn): every table but the
+  // engine-failure section below.
+  const std::vector<MissionResult> results = powered_missions(all);
   os << "Made by\n\n```sh\n" << run.command << "\n```\n\n";
   os << n << " missions, campaign seed " << o.seed << ", each flown under the three policies (" << 3 * n
      << " flights); " << run.jobs << (run.jobs == 1 ? " process" : " worker processes") << ", "
@@ -487,11 +556,16 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
     os << " Engine-aware climb planning margin " << fixed(o.engine_aware_climb_margin_deg, 1)
        << " deg (not the product's 0.5 deg).";
   }
+  if (!o.engine_aware_climb_transition) {
+    os << " Engine-aware climb transition off (not the product's).";
+  }
   os << "\n\n";
 
   os << "### Outcomes per policy\n\n";
-  os << "Counts of missions, the share and its 95 % Wilson score interval. A clearance violation is any time "
-        "below the required clearance (it includes the ground contacts).\n\n";
+  os << "Powered missions (" << results.size() << " of " << n << ": those without an engine failure; the "
+     << (n - results.size()) << " with one are in the next table). Counts of missions, the share and its 95 % Wilson "
+        "score interval. A clearance violation is any time below the required clearance (it includes the ground "
+        "contacts).\n\n";
   os << "| policy | missions |";
   for (Outcome k : kOutcomes) {
     os << " " << title(k) << " |";
@@ -510,9 +584,38 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
     }
     os << "\n";
   }
-  if (o.engine_failure_share <= 0.0) {
-    os << "\nlanded at a site: engine out (issue 11) is not in this build, so no mission has an engine failure and "
-          "no flight can end at a landing site; the column is 0 by construction, not a measurement.\n";
+  // Engine failures: their own rows.
+  os << "\n### Engine-failure missions\n\n";
+  os << "Missions that drew an engine failure (" << (n - results.size())
+     << "; share " << fixed(o.engine_failure_share, 2)
+     << "). The goal is not expected. Failed in flight: the engine failed before the flight ended (else the goal "
+        "was reached first). Site reachable: the campaign's oracle at the moment of the failure, on the "
+        "simulator's truth (docs/campaign.md, section 4). Landed at a site: the simulator's engine-out record "
+        "(the gate reached). Ground contact: an off-field landing or a crash.\n\n";
+  os << "| policy | missions | goal before the failure | failed in flight | site reachable | landed at a site | "
+        "landed where reachable | reachable, not landed | ground contact |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (Policy p : kPolicies) {
+    const EngineFailureCounts c = count_engine_failures(all, p);
+    os << "| " << title(p) << " | " << c.missions << " | " << c.goal_before_failure << " | " << c.failed_in_flight
+       << " | " << c.reachable << " | " << c.landed << " (" << ci_text(c.landed, c.failed_in_flight) << ") | "
+       << c.landed_reachable << " of " << c.reachable << " (" << ci_text(c.landed_reachable, c.reachable) << ") | "
+       << (c.reachable - c.landed_reachable) << " | " << c.ground_contacts << " |\n";
+  }
+  {
+    std::size_t misses = 0;
+    for (const MissionResult& r : all) {
+      const PolicyOutcome& e = r.outcome[kEa];
+      if (r.mission.faults.engine_failure && e.engine_failed && e.site_reachable && !e.landed_at_site) {
+        if (misses == 0) {
+          os << "\nEngine-aware, a site reachable and not landed:\n\n";
+        }
+        ++misses;
+        os << "- mission " << r.mission.index << ": " << describe_mission(setup, r.mission) << "; "
+           << static_cast<unsigned>(r.mission.site_count) << " sites, oracle margin " << f0(e.reach_margin_m)
+           << " m; engine-aware: " << describe_outcome(e) << (e.site_route ? ", site route" : ", no site route")
+           << ".\n";
+      }
+    }
   }
 
   // How long and how deep below the required clearance.
@@ -726,7 +829,7 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
       os << "![Outcome rates per policy and example flights](" << run.picture << ")\n\n";
     }
     for (std::size_t i : examples) {
-      const MissionResult& r = results.at(i);
+      const MissionResult& r = all.at(i);
       os << "- mission " << r.mission.index << ": " << describe_mission(setup, r.mission) << ".\n";
       for (Policy p : kPolicies) {
         os << "  - " << title(p) << ": " << describe_outcome(r.outcome[static_cast<std::size_t>(p)]) << ".\n";

@@ -89,7 +89,16 @@ struct CampaignOptions {
   // ENGINE_OUT mode, the simulator flying the glide). Without it every
   // policy glides into the terrain and the campaign would only count that,
   // so the default is 0; see docs/campaign.md.
-  double engine_failure_share = 0.0;
+  // Share of missions with an engine failure at a random time (engine out,
+  // issue 11: the engine-aware policy glides to a landing site; 1-3 sites
+  // per such mission, drawn on low flat ground, draw_mission). 0.15: about
+  // 150 of 1000 missions, enough to bound the landing rate to a few per cent,
+  // while 850 powered missions still bound a rate of 0 to 0.45 %.
+  double engine_failure_share = 0.15;
+  // The engine-aware policy's climb transition (firmware::AppConfig::
+  // climb_transition.enabled; the product's: on). Off: the before/after
+  // comparison of docs/campaign.md, section 6.1.
+  bool engine_aware_climb_transition = true;
   // The engine-aware policy's climb planning margin (firmware::AppConfig::
   // planning_margin.theta_rad), degrees; NaN: the product's own (0.5 deg).
   // A sensitivity knob for docs/campaign.md, section 6; the offline policies
@@ -136,6 +145,17 @@ struct MissionFaults {
   double engine_failure_at_s = 0.0;
 };
 
+// A landing site of an engine-failure mission (drawn in draw_mission: on low
+// flat ground inside the box, from the mission's own stream).
+inline constexpr std::size_t kMaxCampaignSites = 3;
+struct CampaignSite {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double elevation_m = 0.0;
+  double heading_deg = 0.0;  // runway direction (either end)
+  double length_m = 0.0;
+};
+
 // What mission `index` is (a plain value: trivially copyable, so worker
 // processes can hand it over as bytes).
 struct CampaignMission {
@@ -156,6 +176,8 @@ struct CampaignMission {
   double start_terrain_m = 0.0;    // terrain height under the start
   double straight_m = 0.0;         // 3-D distance start-goal
   MissionFaults faults{};
+  std::uint8_t site_count = 0;  // landing sites (engine-failure missions only)
+  std::array<CampaignSite, kMaxCampaignSites> sites{};
 };
 
 struct DrawnMission {
@@ -218,7 +240,16 @@ struct PolicyOutcome {
   bool stall = false;                   // airspeed below the 1-g stall speed at some time
   double min_speed_over_stall = 0.0;    // min of TAS / v_stall(1 g, live density and mass)
   double time_below_stall_s = 0.0;
-  bool landed_at_site = false;          // engine out: reached a landing site's gate (issue 11)
+  bool landed_at_site = false;          // engine out: reached a landing site's gate (the simulator's reached_gate)
+  bool engine_failed = false;           // the engine failed in this flight (the simulator's engine-out record)
+  double engine_failed_at_s = 0.0;      // NaN without
+  // The campaign's reachability oracle at the failure (reach_margin_m): a
+  // site was reachable when the best site's margin is >= 0.
+  bool site_reachable = false;
+  double reach_margin_m = 0.0;          // NaN without a failure or a site
+  bool site_route = false;              // engine-aware: the last glide route ends at a site's gate
+  bool gate_crossed = false;            // engine out: the glide route's gate plane crossed (in or out of tolerance)
+  double gate_height_error_m = 0.0;     // ... above the gate's height (NaN: not crossed)
   std::uint32_t routes_flown = 0;       // distinct routes activated by the autopilot
   std::uint32_t replans = 0;            // routes flown after the first
   std::uint32_t plans_without_route = 0;  // engine-aware: NO_SOLUTION outcomes of the App

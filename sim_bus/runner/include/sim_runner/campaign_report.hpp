@@ -47,6 +47,23 @@ struct PolicyCounts {
   std::array<std::size_t, kOutcomeCount> count{};
 };
 using MissionFilter = std::function<bool(const MissionResult&)>;
+
+// The missions that drew an engine failure, per policy: the flights whose
+// engine failed before they ended, those with a site reachable by the
+// campaign's oracle, those that landed at a site (the simulator's gate), and
+// the ground contacts among the failed flights.
+struct EngineFailureCounts {
+  std::size_t missions = 0;
+  std::size_t goal_before_failure = 0;
+  std::size_t failed_in_flight = 0;
+  std::size_t reachable = 0;
+  std::size_t landed = 0;
+  std::size_t landed_reachable = 0;
+  std::size_t ground_contacts = 0;
+};
+[[nodiscard]] EngineFailureCounts count_engine_failures(const std::vector<MissionResult>& results, Policy p);
+// The missions without an engine failure (the powered safety claim's).
+[[nodiscard]] std::vector<MissionResult> powered_missions(const std::vector<MissionResult>& results);
 [[nodiscard]] PolicyCounts count(const std::vector<MissionResult>& results, Policy p,
                                  const MissionFilter& filter = nullptr);
 
