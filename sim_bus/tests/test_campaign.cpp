@@ -466,7 +466,7 @@ TEST(Campaign, LandedAtSiteAgreesWithTheTrack) {
       EXPECT_LE(near, 3500.0) << i;
       EXPECT_LT(above, 400.0) << i;
       EXPECT_GT(last.u_m - terrain(d.scenario, last.e_m, last.n_m), 0.0) << i;
-      EXPECT_LT(o.mission_time_s, s.options.duration_s) << i;
+      EXPECT_LT(o.mission_time_s, d.mission.faults.engine_failure_at_s + 2400.0) << i;  // the glide ended
     }
   }
   EXPECT_GE(landed, 1U);

@@ -93,12 +93,14 @@ TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
       // limit (the glide ends at the gate); a flight that ended early otherwise touched the ground or reached
       // the goal. The offline policies have no glide route: they never land.
       "  fail=[m['faults']['engine_failure'] for m in d['mission_list']]\n"
-      "  for x,f in zip(q['rows'],fail):\n"
+      "  lim=[max(d['campaign']['duration_s'],m['faults']['engine_failure_at_s']+2400.0) if m['faults']['engine_failure']"
+      " else d['campaign']['duration_s'] for m in d['mission_list']]\n"
+      "  for x,f,t in zip(q['rows'],fail,lim):\n"
       "    if x['landed_at_site']:\n"
       "      assert f and x['engine_failed'] and x['gate_crossed'] and not x['ground_contact'],x\n"
-      "      assert not x['goal_reached'] and x['mission_time_s']<d['campaign']['duration_s'],x\n"
+      "      assert not x['goal_reached'] and x['mission_time_s']<t,x\n"
       "      assert -30.0<=x['gate_height_error_m']<=150.0,x\n"
-      "    elif x['mission_time_s']<d['campaign']['duration_s']-0.5:\n"
+      "    elif x['mission_time_s']<t-0.5:\n"
       "      assert x['ground_contact'] or x['goal_reached'] or x['gate_crossed'],x\n"
       "    assert f or not x['engine_failed']\n"
       "  if p!='engine_aware': assert q['landed_at_site']==0,p\n"

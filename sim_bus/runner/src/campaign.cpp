@@ -63,6 +63,8 @@ constexpr std::array<hal::native::MsgId, 6> kDropoutMessages{
     hal::native::MsgId::kEngFast, hal::native::MsgId::kEngTemp, hal::native::MsgId::kEngAux,
     hal::native::MsgId::kFuelState, hal::native::MsgId::kAirData, hal::native::MsgId::kAirSpeed};
 
+constexpr double kGlideTimeLimitS = 2400.0;  // an engine-failure flight's time after the failure
+
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
 std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
@@ -614,6 +616,20 @@ class OutcomeMonitor final : public SimObserver {
   double route_since_s_ = 0.0;
 };
 
+// The time limit of a flight: the campaign's, and for an engine failure at
+// least until the glide can have ended (from the box top at a sink of
+// 1.5 m/s: 2400 s after the failure), so that a glide is judged at its end
+// (the gate or the ground), not cut off in the air.
+double flight_duration_s(const Mission& m, const CampaignOptions& o) {
+  double fail_s = -1.0;
+  for (const sim_bus::FaultSpec& f : m.faults.faults) {
+    if (f.type == sim_bus::FaultType::kEngineFailure) {
+      fail_s = static_cast<double>(f.start_ns) * 1e-9;
+    }
+  }
+  return fail_s >= 0.0 ? std::max(o.duration_s, fail_s + kGlideTimeLimitS) : o.duration_s;
+}
+
 void keep_trace(PolicyTrace* trace, const FlightRecorder& rec) {
   if (trace != nullptr) {
     trace->track = rec.track();
@@ -622,7 +638,7 @@ void keep_trace(PolicyTrace* trace, const FlightRecorder& rec) {
 
 PolicyOutcome fly_engine_aware(const Mission& m, const CampaignOptions& o, PolicyTrace* trace) {
   LockstepOptions lo;
-  lo.duration_s = o.duration_s;
+  lo.duration_s = flight_duration_s(m, o);
   lo.sample_period_s = 1.0;
   LockstepRunner run(m, lo);
   OutcomeMonitor mon(m);
@@ -717,7 +733,7 @@ PolicyOutcome fly_offline(const Mission& m, const planner::Limits& limits, const
   OutcomeMonitor mon(m);
   FlightRecorder rec(1.0);
   FixedRouteOptions fo;
-  fo.duration_s = o.duration_s;
+  fo.duration_s = flight_duration_s(m, o);
   fo.id_base = m.app.telemetry.native.base_id;
   fo.faults = &m.faults;
   fo.observer = &mon;

@@ -39,8 +39,10 @@
 //   - faults, each drawn independently: a power loss of 10-60 % at a random
 //     time, a CHT-overheat derate (cooling loss 50-90 %), 1-3 telemetry
 //     dropouts (engine or air-data messages, 0.5-20 s), an air-data sensor
-//     bias (static pressure, OAT, TAS), and - once engine-out exists (issue
-//     11) - an engine failure (engine_failure_share, 0 by default).
+//     bias (static pressure, OAT, TAS), and an engine failure at a random
+//     time (engine_failure_share, 0.15 by default) with 1-3 landing sites on
+//     low flat ground (draw_mission); the engine-aware policy glides to one
+//     (issue 11), the offline policies fly on without a glide route.
 //
 // Cost: one mission is three flights of up to duration_s; on this project's
 // 2-core machine ~0.1-0.3 s of CPU per mission (docs/campaign.md).
