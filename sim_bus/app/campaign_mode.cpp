@@ -231,7 +231,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
     const sim_runner::PolicyOutcome& e = r.outcome[static_cast<std::size_t>(sim_runner::Policy::kEngineAware)];
     if (r.mission.faults.engine_failure) {
       // Engine out: where a site was reachable (the campaign's oracle), it lands.
-      missed_landings += e.engine_failed && e.site_reachable && !e.landed_at_site ? 1U : 0U;
+      missed_landings += e.engine_failed && !e.goal_reached && e.site_reachable && !e.landed_at_site ? 1U : 0U;
       continue;
     }
     const bool bad = e.route && (e.ground_contact || e.clearance_violation);

@@ -106,7 +106,7 @@ TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
       "  if p!='engine_aware': assert q['landed_at_site']==0,p\n"
       "  e=q['engine_failure']; rs=[x for x,f in zip(q['rows'],fail) if f]\n"
       "  assert e['missions']==len(rs)==sum(fail)\n"
-      "  ff=[x for x in rs if x['engine_failed']]\n"
+      "  ff=[x for x in rs if x['engine_failed'] and not x['goal_reached']]\n"
       "  assert e['failed_in_flight']==len(ff) and e['landed_at_site']==sum(x['landed_at_site'] for x in ff)\n"
       "  assert e['site_reachable']==sum(x['site_reachable'] for x in ff)\n"
       "  assert e['landed_where_reachable']==sum(x['landed_at_site'] and x['site_reachable'] for x in ff)\n"

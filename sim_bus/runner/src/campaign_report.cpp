@@ -147,7 +147,9 @@ EngineFailureCounts count_engine_failures(const std::vector<MissionResult>& resu
     }
     const PolicyOutcome& o = r.outcome[static_cast<std::size_t>(p)];
     ++c.missions;
-    if (!o.engine_failed) {
+    if (!o.engine_failed || o.goal_reached) {
+      // The goal first (the run ends 2 s after it: a failure in those 2 s
+      // is no glide to judge).
       c.goal_before_failure += o.goal_reached ? 1U : 0U;
       continue;
     }
@@ -605,7 +607,8 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
     std::size_t misses = 0;
     for (const MissionResult& r : all) {
       const PolicyOutcome& e = r.outcome[kEa];
-      if (r.mission.faults.engine_failure && e.engine_failed && e.site_reachable && !e.landed_at_site) {
+      if (r.mission.faults.engine_failure && e.engine_failed && !e.goal_reached && e.site_reachable &&
+          !e.landed_at_site) {
         if (misses == 0) {
           os << "\nEngine-aware, a site reachable and not landed:\n\n";
         }
