@@ -29,10 +29,10 @@ if ! command -v cppcheck >/dev/null 2>&1; then
 fi
 
 cd "$root"
-sources=(hal/src/core hal/src/linux engine_monitor/src planner/src firmware/src
+sources=(detmath/src hal/src/core hal/src/linux engine_monitor/src planner/src firmware/src
          firmware/linux/flight_loop.cpp firmware/linux/main.cpp firmware/linux/setup.cpp
          firmware/linux/stderr_log.cpp)
-includes=(-I hal/include -I engine_monitor/include -I engine_monitor/src -I planner/include
+includes=(-I detmath/include -I base/include -I hal/include -I engine_monitor/include -I engine_monitor/src -I planner/include
           -I firmware/include -I firmware/linux/include -I tools/config/include -I tools/cli/include
           -I tools/export/include)
 
