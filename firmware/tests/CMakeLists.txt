@@ -9,6 +9,9 @@ uav_host_target(firmware_test_support)
 uav_add_gtest(NAME firmware_unit_test SOURCES unit_test.cpp LIBS firmware_core LABELS unit)
 # Engine-out detection: debounce, one indication, spurious episodes, partial loss, stale inputs, restart.
 uav_add_gtest(NAME firmware_engine_out_test SOURCES engine_out_test.cpp LIBS firmware_core LABELS unit)
+# Both build an AppConfig from the seed's UAV1 profile (support/seed_profile.hpp).
+target_include_directories(firmware_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(firmware_engine_out_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # The Linux process's log sink (firmware/linux/stderr_log.cpp) on a pipe.
 uav_add_gtest(NAME firmware_stderr_log_test SOURCES stderr_log_test.cpp LIBS firmware_setup LABELS unit)
 uav_add_gtest(NAME firmware_lockstep_test SOURCES lockstep_test.cpp LIBS firmware_test_support LABELS sim)

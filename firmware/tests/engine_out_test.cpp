@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "firmware/engine_out.hpp"
+#include "seed_profile.hpp"
 
 namespace {
 
@@ -16,8 +17,6 @@ using engine_monitor::Quantity;
 using engine_monitor::QuantityValidity;
 using firmware::kMs;
 using firmware::kS;
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Fixture {
   std::unique_ptr<firmware::AppConfig> cfg = std::make_unique<firmware::AppConfig>();
@@ -28,17 +27,7 @@ struct Fixture {
 
   Fixture() {
     firmware::AppConfig& c = *cfg;
-    c.profile.airframe = {86.0, 5.75, 0.033, 0.075, 1.4, 3.8};
-    c.profile.engine = {22000.0, 25.5, 0.394 / 3.6e6};
-    c.profile.propeller = {0.746971};
-    c.profile.fuel = {0.039926};
-    c.profile.cruise = {50.865853, engine_monitor::CruiseSpeedPolicy::kFractionOfVmax};
-    c.profile.climb = {engine_monitor::ClimbSpeedPolicy::kMinDrag, 0.0};
-    c.profile.design = {1000.0, 0.0};
-    c.profile.limits = {1200.0, 90.0 * kDeg};
-    c.profile.bands = {0.0, 250.0, 17};
-    c.profile.fallback = {5.0 * kDeg, 29.0 * kDeg, 2.5, 140000.0, 5400.0};
-    c.profile.model = {engine_monitor::LapseLaw::kCorrected, engine_monitor::LapseLaw::kCorrected};
+    firmware_test::fill_seed_uav1_profile(c.profile);
     EXPECT_TRUE(firmware::valid(c.engine_out));
     eo->reset(c, counters, log);
     // Sea level ISA: the model's available power is the rated 22 kW.

@@ -10,6 +10,7 @@
 #include "firmware/app.hpp"
 #include "firmware/log.hpp"
 #include "firmware/replan_policy.hpp"
+#include "seed_profile.hpp"
 
 namespace {
 
@@ -275,17 +276,7 @@ class NullPort final : public hal::CanPort {
 
 firmware::AppConfig valid_config() {
   firmware::AppConfig c;
-  c.profile.airframe = {86.0, 5.75, 0.033, 0.075, 1.4, 3.8};
-  c.profile.engine = {22000.0, 25.5, 0.394 / 3.6e6};
-  c.profile.propeller = {0.746971};
-  c.profile.fuel = {0.039926};
-  c.profile.cruise = {50.865853, engine_monitor::CruiseSpeedPolicy::kFractionOfVmax};
-  c.profile.climb = {engine_monitor::ClimbSpeedPolicy::kMinDrag, 0.0};
-  c.profile.design = {1000.0, 0.0};
-  c.profile.limits = {1200.0, 90.0 * kDeg};
-  c.profile.bands = {0.0, 250.0, 17};
-  c.profile.fallback = {5.0 * kDeg, 29.0 * kDeg, 2.5, 140000.0, 5400.0};
-  c.profile.model = {engine_monitor::LapseLaw::kCorrected, engine_monitor::LapseLaw::kCorrected};
+  firmware_test::fill_seed_uav1_profile(c.profile);
   (void)c.world.set_box({0, 8000, 0, 8000, 0, 3000});
   (void)c.world.set_clearance(100.0);
   (void)c.world.add_peak({3000, 4000, 3000, 1500});

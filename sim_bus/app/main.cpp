@@ -539,17 +539,13 @@ int run_replay(const Options& o, uavcli::OutputFiles& files) {
   return (cmp.same && !res.recorded_routes.empty()) ? 0 : 1;
 }
 
-int run_flyability(const Options& o, uavcli::OutputFiles& files) {
-  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
-  const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
-  sim_runner::FlyabilityOptions fo;
-  if (o.seed) {
-    fo.seed = *o.seed;
-  }
-  sim_runner::FlyabilityStudy st = sim_runner::run_flyability(profile, scenario, fo);
-  st.profile_path = o.profile;
+// A study's report: the Markdown to --markdown (else to stdout, unless quiet
+// or the JSON goes there), the JSON to --json. 2 when a file cannot be written.
+template <typename Study, typename WriteMarkdown, typename WriteJson>
+int write_study_report(const Options& o, uavcli::OutputFiles& files, const Study& st, WriteMarkdown write_markdown,
+                       WriteJson write_json) {
   std::ostringstream md;
-  sim_runner::write_flyability_markdown(st, md);
+  write_markdown(st, md);
   if (o.markdown) {
     if (!write_text_file(files, *o.markdown, md.str())) {
       return 2;
@@ -559,12 +555,26 @@ int run_flyability(const Options& o, uavcli::OutputFiles& files) {
   }
   if (o.json) {
     std::ostringstream js;
-    sim_runner::write_flyability_json(st, js);
+    write_json(st, js);
     if (!write_text_file(files, *o.json, js.str())) {
       return 2;
     }
   }
   return 0;
+}
+
+int run_flyability(const Options& o, uavcli::OutputFiles& files) {
+  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
+  const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
+  sim_runner::FlyabilityOptions fo;
+  if (o.seed) {
+    fo.seed = *o.seed;
+  }
+  sim_runner::FlyabilityStudy st = sim_runner::run_flyability(profile, scenario, fo);
+  st.profile_path = o.profile;
+  return write_study_report(
+      o, files, st, [](const auto& x, std::ostream& os) { sim_runner::write_flyability_markdown(x, os); },
+      [](const auto& x, std::ostream& os) { sim_runner::write_flyability_json(x, os); });
 }
 
 int run_engine_out_study(const Options& o, uavcli::OutputFiles& files) {
@@ -579,23 +589,9 @@ int run_engine_out_study(const Options& o, uavcli::OutputFiles& files) {
   }
   sim_runner::EngineOutStudy st = sim_runner::run_engine_out_study(profile, scenario, label, so);
   st.profile_path = o.profile;
-  std::ostringstream md;
-  sim_runner::write_engine_out_study_markdown(st, md);
-  if (o.markdown) {
-    if (!write_text_file(files, *o.markdown, md.str())) {
-      return 2;
-    }
-  } else if (!o.quiet && !(o.json && *o.json == "-")) {
-    std::cout << md.str();
-  }
-  if (o.json) {
-    std::ostringstream js;
-    sim_runner::write_engine_out_study_json(st, js);
-    if (!write_text_file(files, *o.json, js.str())) {
-      return 2;
-    }
-  }
-  return 0;
+  return write_study_report(
+      o, files, st, [](const auto& x, std::ostream& os) { sim_runner::write_engine_out_study_markdown(x, os); },
+      [](const auto& x, std::ostream& os) { sim_runner::write_engine_out_study_json(x, os); });
 }
 
 }  // namespace
