@@ -93,6 +93,7 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   }
   if (cfg.route_rebroadcast_ns == 0U || cfg.violation_check_period_ns == 0U || !finite(cfg.min_clearance_margin_m) ||
       cfg.min_clearance_margin_m < 0.0 || !finite(cfg.start_lift_m) || cfg.start_lift_m < 0.0 ||
+      !finite(cfg.rejoin_below_m) || !(cfg.rejoin_below_m > 0.0) ||
       !finite(cfg.z_minus_pressure_altitude_m)) {
     return InitStatus::kBadTiming;
   }

@@ -39,8 +39,12 @@ std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& ses
   const planner::Limits& limits = *in.limits;
   const bool settled = now_ns - in.inputs_since_ns >= cfg.inputs_settle_ns;
   // Within one minimum segment of the goal no route can start here: the
-  // flight is over unless someone asks (new goal, REPLAN_NOW).
-  const bool at_goal = (in.position_m - in.goal_m).norm() < limits.min_segment_m;
+  // flight is over unless someone asks (new goal, REPLAN_NOW). Near the goal
+  // but with more than that still to fly on the route in force (a route that
+  // climbs around the goal to its height) is not the end of the flight.
+  const bool at_goal = (in.position_m - in.goal_m).norm() < limits.min_segment_m &&
+                       (!session.active().valid || session.active().emergency ||
+                        session.remaining_route_m(in.position_m) < limits.min_segment_m);
   if (at_goal != near_goal_) {
     near_goal_ = at_goal;
     if (at_goal && log_->begin(LogLevel::kInfo, LogEvent::kGoal, now_ns)) {

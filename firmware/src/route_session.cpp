@@ -2,6 +2,8 @@
 // failed plan, swapping routes in.
 #include "firmware/route_session.hpp"
 
+#include <cmath>
+
 #include "planner/det_math.hpp"
 
 namespace firmware {
@@ -200,6 +202,82 @@ void RouteSession::step(std::uint64_t now_ns) noexcept {
   }
 }
 
+void RouteSession::make_flown(const planner::Limits& limits) noexcept {
+  const planner::Vec3& a = scratch_route_.points[0];
+  const planner::Vec3& b = scratch_route_.points[1];
+  const double dx = b.x() - a.x();
+  const double dy = b.y() - a.y();
+  const double h2 = dx * dx + dy * dy;
+  double t = h2 > 0.0 ? ((position_m_.x() - a.x()) * dx + (position_m_.y() - a.y()) * dy) / h2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  const double below_m = a.z() + (b.z() - a.z()) * t - position_m_.z();
+  if (!(below_m > cfg_->rejoin_below_m)) {
+    return;
+  }
+  // The first waypoint at least l_min ahead of the aircraft: a nearer one is
+  // passed, not flown to (the autopilot joins the next leg).
+  std::size_t next = 1;
+  for (; next + 1 < scratch_route_.count; ++next) {
+    const double nx = scratch_route_.points[next].x() - position_m_.x();
+    const double ny = scratch_route_.points[next].y() - position_m_.y();
+    if (nx * nx + ny * ny >= limits.min_segment_m * limits.min_segment_m) {
+      break;
+    }
+  }
+  // From where a plan made now would start: below the clearance floor, the
+  // lifted start (begin()), so that a start the aircraft is climbing to is
+  // not a violation again on every check.
+  planner::Vec3 from = position_m_;
+  const double floor_m =
+      cfg_->world.terrain_m(from.x(), from.y()) + cfg_->world.clearance_m() + cfg_->planner.clearance_margin_m;
+  if (from.z() < floor_m) {
+    from.z() = floor_m + cfg_->start_lift_m;
+  }
+  scratch_route_.points[0] = from;
+  std::size_t out = 1;
+  for (std::size_t i = next; i < scratch_route_.count; ++i) {
+    scratch_route_.points[out++] = scratch_route_.points[i];
+  }
+  scratch_route_.count = out;
+  check_flown_ = true;
+  ++counters_->flown_checks;
+}
+
+double RouteSession::remaining_route_m(const planner::Vec3& position_m) const noexcept {
+  const ActiveRoute& r = routes_[active_];
+  if (!r.valid || r.route.count < 2U) {
+    return 0.0;
+  }
+  const AppRoute& route = r.route;
+  std::size_t k = 0;
+  double best = segment_distance(position_m, route.points[0], route.points[1]);
+  for (std::size_t i = 1; i + 1 < route.count; ++i) {
+    const double d = segment_distance(position_m, route.points[i], route.points[i + 1]);
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  const planner::Vec3 ab = route.points[k + 1] - route.points[k];
+  const double l2 = ab.squaredNorm();
+  double t = l2 > 0.0 ? (position_m - route.points[k]).dot(ab) / l2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  double left_m = std::sqrt(l2) * (1.0 - t);
+  for (std::size_t i = k + 1; i + 1 < route.count; ++i) {
+    left_m += (route.points[i + 1] - route.points[i]).norm();
+  }
+  return left_m;
+}
+
+bool RouteSession::remaining_fits() const noexcept {
+  if (!check_flown_) {
+    return check_result_.ok;
+  }
+  constexpr std::uint32_t kNotAtTheAircraft =
+      planner::kViolationTurn | planner::kViolationStartTurn | planner::kViolationSegmentShort;
+  return (check_result_.violations & ~kNotAtTheAircraft) == 0U;
+}
+
 bool RouteSession::run_check() noexcept {
   if (check_budget_ == 0U) {
     return false;
@@ -316,7 +394,7 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
   const CheckKind kind = check_;
   check_ = CheckKind::kNone;
   if (kind == CheckKind::kKept) {
-    after_kept_check(check_result_.ok, now_ns);
+    after_kept_check(remaining_fits(), now_ns);
     return;
   }
   if (kind != CheckKind::kNewRoute) {
@@ -462,6 +540,10 @@ void RouteSession::begin_remaining_check(CheckKind kind, const planner::Limits& 
   for (std::size_t i = 0; i < scratch_route_.count; ++i) {
     scratch_route_.points[i] = route.points[k + i];
   }
+  check_flown_ = false;
+  if (!routes_[active_].emergency && route.count >= 2U) {
+    make_flown(limits);
+  }
   check_ = kind;
   (void)checker_.begin(cfg_->world, scratch_route_, limits, planner::CheckOptions{}, check_result_);
   if (route.count < 2U) {
@@ -486,7 +568,7 @@ bool RouteSession::service_violation_check(std::uint64_t now_ns) noexcept {
     return false;
   }
   check_ = CheckKind::kNone;
-  if (check_result_.ok) {
+  if (remaining_fits()) {
     return false;
   }
   ++counters_->violations_found;
@@ -496,6 +578,7 @@ bool RouteSession::service_violation_check(std::uint64_t now_ns) noexcept {
         .u64(routes_[active_].route_id)
         .str(" from segment ")
         .u64(check_from_segment_)
+        .str(check_flown_ ? " flown from the aircraft" : "")
         .str(" breaks the current limits (")
         .str(planner::violation_name(check_result_.violations & (~check_result_.violations + 1U)))
         .str(")");

@@ -194,6 +194,111 @@ TEST(Decision, RouteViolationStartsAReplanEvenBelowTheHysteresis) {
   EXPECT_EQ(g_app.counters().replans_started, attempts);
 }
 
+// Off the route: an aircraft far below its climbing route cannot make the
+// climb to the next waypoint from where it is. The App checks the route as it
+// must now be flown and replans from the aircraft; a few metres below (within
+// AppConfig::rejoin_below_m) it keeps the route.
+TEST(Decision, FarBelowAClimbingRouteReplansFromTheAircraft) {
+  firmware::AppConfig cfg = fwtest::paper_config();
+  // No limits change replans by itself (the engine is made weaker below).
+  cfg.hysteresis.theta_rad = 40.0 / kRadToDeg;
+  cfg.hysteresis.beta_rad = 40.0 / kRadToDeg;
+  cfg.hysteresis.range_fraction = 0.9;
+  fwtest::Rig rig(cfg, g_app);
+  ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
+  ASSERT_TRUE(rig.fly_to_first_route());
+  rig.run_s(1.0);
+  const firmware::ActiveRoute before = g_app.active_route();
+  const planner::DefaultWorld& w = rig.cfg.world;
+  const double l_min = fwtest::truth_limits(rig.cfg, rig.peer.truth).min_segment_m;
+  // A climbing segment long enough that a point on it still has its end
+  // waypoint more than l_min ahead.
+  std::size_t seg = before.route.count;
+  for (std::size_t i = 0; i + 1 < before.route.count; ++i) {
+    const planner::Vec3 d = before.route.points[i + 1] - before.route.points[i];
+    if (d.z() > 1.0 && std::hypot(d.x(), d.y()) > 1.1 * l_min) {
+      seg = i;
+      break;
+    }
+  }
+  ASSERT_LT(seg, before.route.count) << "the seed route has no long climbing segment";
+  planner::DefaultRoute rest{};
+  for (std::size_t i = seg; i < before.route.count; ++i) {
+    rest.points[rest.count++] = before.route.points[i];
+  }
+  // The weakest engine under which the route from that segment still fits:
+  // the route keeps the limits, only the aircraft's place will not.
+  double health = 1.0;
+  for (double h = 1.0; h >= 0.3; h -= 0.005) {
+    fwtest::Truth t = rig.peer.truth;
+    t.health = h;
+    if (!fwtest::route_ok(w, rest, fwtest::truth_limits(rig.cfg, t), planner::CheckOptions{}, nullptr)) {
+      break;
+    }
+    health = h;
+  }
+  rig.peer.truth.health = health;
+  const planner::Limits limits = fwtest::truth_limits(rig.cfg, rig.peer.truth);
+  const planner::Vec3 a = before.route.points[seg];
+  const planner::Vec3 b = before.route.points[seg + 1];
+  const double seg_h_m = std::hypot(b.x() - a.x(), b.y() - a.y());
+  const planner::Vec3 on_route = a + (b - a) * (1.0 - 1.02 * l_min / seg_h_m);
+  const double h_m = std::hypot(b.x() - on_route.x(), b.y() - on_route.y());
+  // Deep enough below that the straight climb to b is 2 deg steeper than the
+  // climb limit of every band it can cross (400 m below the route up to b).
+  double theta_max = limits.band_count == 0U ? limits.theta_max_rad : 0.0;
+  for (std::size_t k = 0; k < limits.band_count; ++k) {
+    const double lo_m = limits.band_base_m + static_cast<double>(k) * limits.band_step_m;
+    if (lo_m + limits.band_step_m >= on_route.z() - 400.0 && lo_m <= b.z()) {
+      theta_max = std::max(theta_max, limits.bands[k].theta_max_rad);
+    }
+  }
+  const double deficit_m = h_m * std::tan(theta_max + 2.0 / kRadToDeg) - (b.z() - on_route.z());
+  ASSERT_GT(deficit_m, rig.cfg.rejoin_below_m);
+  const planner::Vec3 low(on_route.x(), on_route.y(), on_route.z() - deficit_m);
+  ASSERT_GT(low.z(), w.terrain_m(low.x(), low.y()) + w.clearance_m())
+      << "the test point must be flyable (health " << health << ", deficit " << deficit_m << " m)";
+  // Independent oracle: the route from that point on, checked by the planner's
+  // route checker, breaks the climb limit.
+  planner::DefaultRoute flown{};
+  flown.points[flown.count++] = low;
+  for (std::size_t i = seg + 1; i < before.route.count; ++i) {
+    flown.points[flown.count++] = before.route.points[i];
+  }
+  std::uint32_t violations = 0;
+  ASSERT_FALSE(fwtest::route_ok(w, flown, limits, planner::CheckOptions{}, &violations));
+  ASSERT_NE(violations & planner::kViolationClimb, 0U);
+
+  // A few metres below the same point: the route is kept.
+  rig.peer.truth.east_m = on_route.x();
+  rig.peer.truth.north_m = on_route.y();
+  rig.peer.truth.up_m = on_route.z() - 0.5 * rig.cfg.rejoin_below_m;
+  const double heading_deg = std::atan2(b.x() - a.x(), b.y() - a.y()) * kRadToDeg;
+  rig.peer.truth.heading_deg = heading_deg;
+  rig.run_s(3.0);
+  EXPECT_EQ(g_app.counters().replans_started, 1U) << rig.log.dump();
+  EXPECT_EQ(g_app.counters().flown_checks, 0U);
+  EXPECT_EQ(g_app.active_route().route_id, before.route_id);
+
+  // Far below: a replan from where the aircraft is.
+  rig.peer.truth.up_m = low.z();
+  ASSERT_TRUE(rig.run_until([&] { return g_app.counters().replans_started == 2U && !g_app.planning(); },
+                            1.0 + static_cast<double>(rig.cfg.violation_check_period_ns) * 1e-9))
+      << rig.log.dump();
+  EXPECT_GE(g_app.counters().flown_checks, 1U);
+  EXPECT_GE(g_app.counters().violations_found, 1U);
+  EXPECT_EQ(reason_count(g_app, rr::kRouteViolates), 1U);
+  const firmware::ActiveRoute& now = g_app.active_route();
+  if (now.route_id != before.route_id) {
+    EXPECT_EQ(now.bus_reason, ReplanReason::kRouteViolatesLimits);
+    EXPECT_NEAR((now.route.points[0] - low).norm(), 0.0, 0.5);  // nav quantisation
+    EXPECT_TRUE(fwtest::route_ok(w, now.route, limits, fwtest::start_options(now), &violations))
+        << std::hex << violations;
+  } else {
+    EXPECT_TRUE(g_app.holding_last_route());
+  }
+}
+
 TEST(Decision, FallbackWithoutARouteHoldsTheLiveRouteUntilTelemetryReturns) {
   firmware::AppConfig cfg = fwtest::paper_config();
   // A fallback table whose range is shorter than the way left to the goal:
@@ -459,6 +564,39 @@ TEST(Decision, AtTheGoalOnlyANewGoalOrARequestPlans) {
   ASSERT_TRUE(rig.run_until([&] { return g_app.counters().routes_activated == routes + 1U; }, 3.0)) << rig.log.dump();
   EXPECT_FALSE(g_app.near_goal());
   EXPECT_EQ(g_app.active_route().bus_reason, ReplanReason::kNewGoal);
+}
+
+// Near the goal in a straight line but not along the route: a goal 500 m
+// above the aircraft, 300 m away, is reached by a route that climbs around
+// to it, much longer than l_min. That is not the end of the flight: a limits
+// change still replans (the end is the route's last l_min, not a distance).
+TEST(Decision, NearTheGoalWithTheRouteStillToFlyLimitsChangesReplan) {
+  fwtest::Rig rig(fwtest::paper_config(), g_app);
+  ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
+  ASSERT_TRUE(rig.fly_to_first_route());
+  const auto routes = g_app.counters().routes_activated;
+  rig.peer.truth.goal_east_m = rig.peer.truth.east_m + 300.0;
+  rig.peer.truth.goal_north_m = rig.peer.truth.north_m;
+  rig.peer.truth.goal_up_m = rig.peer.truth.up_m + 500.0;
+  rig.peer.truth.goal_id = 5;
+  ASSERT_TRUE(rig.run_until([&] { return g_app.counters().routes_activated == routes + 1U; }, 5.0)) << rig.log.dump();
+  const firmware::ActiveRoute& r = g_app.active_route();
+  const planner::Vec3 here(rig.peer.truth.east_m, rig.peer.truth.north_m, rig.peer.truth.up_m);
+  const planner::Vec3 goal(rig.peer.truth.goal_east_m, rig.peer.truth.goal_north_m, rig.peer.truth.goal_up_m);
+  const double l_min = fwtest::truth_limits(rig.cfg, rig.peer.truth).min_segment_m;
+  ASSERT_LT((goal - here).norm(), l_min);
+  double route_m = 0.0;
+  for (std::size_t i = 0; i + 1 < r.route.count; ++i) {
+    route_m += (r.route.points[i + 1] - r.route.points[i]).norm();
+  }
+  ASSERT_GT(route_m, 2.0 * l_min);
+  rig.run_s(2.0);
+  EXPECT_FALSE(g_app.near_goal());
+  const auto attempts = g_app.counters().replans_started;
+  rig.peer.truth.health = 0.8;  // far beyond the hysteresis
+  ASSERT_TRUE(rig.run_until([&] { return g_app.counters().replans_started == attempts + 1U; }, 3.0))
+      << rig.log.dump();
+  EXPECT_EQ(reason_count(g_app, rr::kLimitsChanged), 1U);
 }
 
 TEST(Decision, UnusableLimitsStopReplanningAndAreReported) {

@@ -140,6 +140,9 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   if (o.climb_margin_deg) {
     setup.options.engine_aware_climb_margin_deg = *o.climb_margin_deg;
   }
+  if (o.clearance_margin_m) {
+    setup.options.clearance_margin_m = *o.clearance_margin_m;
+  }
   for (const std::string& p : o.profiles) {
     setup.aircraft.push_back({stem(p), uavcfg::load_profile(p)});
   }

@@ -123,6 +123,8 @@ constexpr const char* kUsage =
     "                       is, without the lead-in to its climb speed (before/after comparison)\n"
     "  --climb-margin-deg M the engine-aware policy plans climbs M deg inside the live limit,\n"
     "                       0..20 (default: the product's 0.5); a sensitivity study\n"
+    "  --clearance-margin-m M every policy plans with M m of clearance margin, 0..100\n"
+    "                       (default: the product's 30); a sensitivity study\n"
     "  --json FILE|-        counts per policy with their intervals, and one row per mission\n"
     "  --markdown FILE      the result section of docs/campaign.md\n"
     "  --svg FILE, --png FILE  outcome rates per policy and example flights where they differ\n"
@@ -170,6 +172,9 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
   }
   if (auto m = a.number_in("climb-margin-deg", 0.0, 20.0, "--climb-margin-deg must be 0..20")) {
     o.climb_margin_deg = *m;
+  }
+  if (auto m = a.number_in("clearance-margin-m", 0.0, 100.0, "--clearance-margin-m must be 0..100")) {
+    o.clearance_margin_m = *m;
   }
   if (auto p = a.number_in("engine-failure-share", 0.0, 1.0, "--engine-failure-share must be 0..1")) {
     o.engine_failure_share = *p;
@@ -232,7 +237,7 @@ Options parse(int argc, char** argv) {
                  {"can", "replay", "scenario", "profile", "faults", "log", "app-log", "duration-s", "after-goal-s", "json", "svg",
                   "png", "markdown", "seed", "rate-hz", "time-scale", "replay-tolerance-m",
                   "replay-start-tolerance-m", "sched-fifo", "study-times", "study-aircraft", "missions", "jobs", "mission",
-                  "engine-failure-share", "climb-margin-deg"},
+                  "engine-failure-share", "climb-margin-deg", "clearance-margin-m"},
                  {"lockstep", "flyability", "engine-out-study", "campaign", "quiet", "no-climb-transition"});
   Options o;
   if (a.help_requested()) {
@@ -281,7 +286,7 @@ Options parse(int argc, char** argv) {
     parse_campaign(a, o);
     return o;
   }
-  for (const char* c : {"missions", "jobs", "mission", "engine-failure-share", "climb-margin-deg"}) {
+  for (const char* c : {"missions", "jobs", "mission", "engine-failure-share", "climb-margin-deg", "clearance-margin-m"}) {
     if (a.value(c)) {
       throw uavcli::UsageError(std::string("--") + c + " is for --campaign");
     }

@@ -49,6 +49,7 @@ struct Options {
   double engine_failure_share = 0.15;
   bool climb_transition = true;  // --no-climb-transition clears it
   std::optional<double> climb_margin_deg;  // --climb-margin-deg
+  std::optional<double> clearance_margin_m;  // --clearance-margin-m
   std::string command_line;  // as typed, for the report
 };
 

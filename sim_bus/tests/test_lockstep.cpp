@@ -261,8 +261,32 @@ TEST(Lockstep, ThirtyPercentPowerLossOnAHotDayDropsTheLimitsReplansAndReachesThe
   EXPECT_TRUE(ev.replanned);
   EXPECT_DOUBLE_EQ(ev.before.theta_max_deg, before->a.theta_max_deg);
   EXPECT_NEAR(ev.after.power_available_w / ev.before.power_available_w, 0.7, 0.01);
-  ASSERT_EQ(rep.routes.size(), 2U);
+  ASSERT_EQ(rep.routes.size(), 3U);
   EXPECT_EQ(rep.routes[1].reason, "LIMITS_CHANGED");
+  // The third route: the weakened aircraft, still at cruise speed, fell more
+  // than rejoin_below_m below the new route's first climb, and the App
+  // planned again from where it was (the simulator's own vertical error, on
+  // its side of the bus, says so at the last sample before the replan).
+  EXPECT_EQ(rep.routes[2].reason, "ROUTE_VIOLATES_LIMITS");
+  const sim_bus::RouteRecord* third = nullptr;
+  for (const sim_bus::RouteRecord& rec : s.routes) {
+    if (rec.activated && rec.t_ns > replan->t_ns) {
+      third = &rec;
+      break;
+    }
+  }
+  ASSERT_NE(third, nullptr);
+  // Within the second before the replan (the App decides on its nav frames
+  // and projects onto the nearest segment, the simulator measures against
+  // the leg it flies: 2 m allowed for the difference; measured -16.3 m).
+  double lowest_m = 0.0;
+  for (const sim_runner::TrackSample& t : r.recorder().track()) {
+    const double third_s = static_cast<double>(third->t_ns) * 1e-9;
+    if (t.t_s >= third_s - 1.0 && t.t_s <= third_s) {
+      lowest_m = std::min(lowest_m, t.vertical_m);
+    }
+  }
+  EXPECT_LT(lowest_m, -m.app.rejoin_below_m + 2.0);
 }
 
 TEST(Lockstep, APowerLossOnTheSecondPeaksShoulderIsReplannedUnderTheWeakenedEngine) {

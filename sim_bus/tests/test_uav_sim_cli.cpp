@@ -157,7 +157,7 @@ TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
       "import json,sys; d=json.load(open(sys.argv[1])); "
       "assert d['result']['passed'] and d['result']['goal_reached'] and d['result']['clearance_kept']; "
       "assert d['clearance']['min_m'] >= d['clearance']['required_m'] == 100; "
-      "assert [r['reason'] for r in d['routes']] == ['START_OF_FLIGHT', 'LIMITS_CHANGED']; "
+      "assert [r['reason'] for r in d['routes']] == ['START_OF_FLIGHT', 'LIMITS_CHANGED', 'ROUTE_VIOLATES_LIMITS']; "
       "e = d['limits']['events'][1]; assert e['label'] == 'power loss 30 %' and e['replanned']; "
       "assert e['after']['theta_max_deg'] < e['before']['theta_max_deg'] - 5; "
       "assert abs(e['after']['power_available_w'] / e['before']['power_available_w'] - 0.7) < 0.01; "

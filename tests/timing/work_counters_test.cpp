@@ -47,9 +47,10 @@ constexpr std::uint32_t kLimitsRootIterations = 160;
 // 58 since the wind (AIR_SPEED.WindEast/North): one more offer and one more resolved quantity.
 constexpr std::uint64_t kStepTelemetryWork = 58;
 constexpr std::uint64_t kFrameTelemetryWork = 6;
-constexpr std::uint64_t kAppFirstPlanOps = 69106;
-constexpr std::uint64_t kAppFirstPlanSteps = 7;
-constexpr std::size_t kAppRouteWaypoints = 5;
+// 78524 / 8 / 6 since the application's clearance margin is 30 m (69106 / 7 / 5 with 20 m).
+constexpr std::uint64_t kAppFirstPlanOps = 78524;
+constexpr std::uint64_t kAppFirstPlanSteps = 8;
+constexpr std::size_t kAppRouteWaypoints = 6;
 
 // The counters in PlanPins order, to paste into a pin after an intended change.
 std::string as_pins(const planner::WorkCounters& w) {

@@ -63,11 +63,25 @@ struct AppConfig {
   // Simulated, the flown path came to 4.7 m (UAV1) and 14.7 m (UAV2) below
   // the certified margin with a 10 m margin; with 20 m every shipped fault
   // mission of both aircraft stays 111 m or more above the terrain (engine
-  // failure aside).
-  double min_clearance_margin_m = 20.0;
+  // failure aside). Over the campaign's random terrain the autopilot's
+  // cross-track error in turns over slopes reached 30-50 m and cost up to
+  // 43 m of height (docs/campaign.md, section 6.3): 30 m.
+  double min_clearance_margin_m = 30.0;
   // A start below terrain + clearance + margin (tracking error) is lifted to
   // that height plus this much; the autopilot climbs to it.
   double start_lift_m = 1.0;
+  // Below the route: when the aircraft is more than rejoin_below_m below the
+  // route in force (at its projection on the nearest segment), the periodic
+  // check checks the remaining route as it must now be flown: from the
+  // aircraft to the next waypoint at least l_min ahead, then on
+  // (route_session.cpp). A climb the aircraft can no longer make from where it
+  // is, or a clearance that path does not keep, is a violation and starts a
+  // replan from the aircraft. Without it a deficit kept on a climb planned
+  // near the limit (a power loss during the climb, a slow transition to the
+  // climb speed) was never given back (docs/campaign.md, section 6.3). Only
+  // below: beside the route the straight line to the next waypoint is not
+  // what the autopilot flies (it captures the leg), so it proves nothing.
+  double rejoin_below_m = 15.0;
 
   std::uint64_t plan_ops_per_step = 10000;  // planner work per step() (WorkCounters::ops)
   // Route-check work per step() (RouteCheckSession evaluations, shared by
@@ -202,6 +216,7 @@ struct AppCounters {
   std::uint64_t check_steps = 0;       // steps that ran a slice of a route check
   std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)
   std::uint64_t violations_found = 0;
+  std::uint64_t flown_checks = 0;  // remaining-route checks made from the aircraft (off the route)
   // engine out
   std::uint64_t engine_out_detections = 0;
   std::uint64_t engine_out_restarts = 0;

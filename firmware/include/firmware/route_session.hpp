@@ -78,6 +78,10 @@ class RouteSession {
   [[nodiscard]] bool service_violation_check(std::uint64_t now_ns) noexcept;
   [[nodiscard]] bool violation_check_running() const noexcept { return check_ == CheckKind::kRemaining; }
 
+  // Length of the route in force still to fly from `position_m` (from its
+  // projection on the nearest segment to the last waypoint); 0 without a
+  // valid route. O(waypoints).
+  [[nodiscard]] double remaining_route_m(const planner::Vec3& position_m) const noexcept;
   [[nodiscard]] bool planning() const noexcept { return planning_ || check_ == CheckKind::kNewRoute || check_ == CheckKind::kKept; }
   [[nodiscard]] bool no_solution() const noexcept { return no_solution_; }
   [[nodiscard]] const ActiveRoute& active() const noexcept { return routes_[active_]; }
@@ -112,6 +116,14 @@ class RouteSession {
   // Starts a check of the active route's remaining part (from the segment
   // nearest the aircraft) against `limits`; O(waypoints).
   void begin_remaining_check(CheckKind kind, const planner::Limits& limits) noexcept;
+  // The aircraft is below the route (AppConfig::rejoin_below_m):
+  // scratch_route_ becomes the remaining route as it must now be flown, from
+  // the aircraft. O(waypoints) plus one terrain evaluation (O(peaks)).
+  void make_flown(const planner::Limits& limits) noexcept;
+  // The verdict of the finished remaining-route check: from the aircraft, the
+  // turn and segment-length rules at its own first point do not count (it is
+  // not a waypoint the route turns at).
+  [[nodiscard]] bool remaining_fits() const noexcept;
   // Runs the check in progress within the step's budget; true when it finished.
   [[nodiscard]] bool run_check() noexcept;
   void on_check_done(std::uint64_t now_ns) noexcept;
@@ -142,6 +154,7 @@ class RouteSession {
   std::uint64_t check_budget_ = 0;  // evaluations left in this step
   planner::Vec3 position_m_{};      // the aircraft, this step
   std::size_t check_from_segment_ = 0;
+  bool check_flown_ = false;          // the remaining route is checked from the aircraft
   const char* failed_why_ = "";      // the failed plan waiting for the kept check
 
   // routes: double buffer, routes_[active_] is in force

@@ -138,6 +138,9 @@ void validate(const CampaignOptions& o) {
       !(o.engine_aware_climb_margin_deg >= 0.0 && o.engine_aware_climb_margin_deg <= 20.0)) {
     throw std::invalid_argument("campaign: engine_aware_climb_margin_deg must be 0..20");
   }
+  if (!std::isnan(o.clearance_margin_m) && !(o.clearance_margin_m >= 0.0 && o.clearance_margin_m <= 100.0)) {
+    throw std::invalid_argument("campaign: clearance_margin_m must be 0..100");
+  }
   if (!(o.isa_offset_min_k <= o.isa_offset_max_k && o.isa_offset_min_k >= -50.0 && o.isa_offset_max_k <= 50.0)) {
     throw std::invalid_argument("campaign: ISA offset range must be ordered and within +-50 K");
   }
@@ -429,6 +432,9 @@ Mission make_campaign_mission(const CampaignSetup& setup, const DrawnMission& d)
     m.app.planning_margin.theta_rad = setup.options.engine_aware_climb_margin_deg * kDegToRad;
   }
   m.app.climb_transition.enabled = setup.options.engine_aware_climb_transition;
+  if (!std::isnan(setup.options.clearance_margin_m)) {
+    m.app.min_clearance_margin_m = setup.options.clearance_margin_m;
+  }
   // Every policy starts on the same explicit heading.
   m.sim.start.heading_rad = sim_heading(d.mission.start_heading_deg * kDegToRad);
   return m;

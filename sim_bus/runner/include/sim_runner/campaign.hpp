@@ -106,6 +106,10 @@ struct CampaignOptions {
   // A sensitivity knob for docs/campaign.md, section 6; the offline policies
   // plan at their limits as given.
   double engine_aware_climb_margin_deg = std::numeric_limits<double>::quiet_NaN();
+  // The planners' clearance margin (firmware::AppConfig::min_clearance_margin_m,
+  // which the offline policies' ground plan uses too), metres; NaN: the
+  // product's own. A sensitivity knob for docs/campaign.md, section 6.
+  double clearance_margin_m = std::numeric_limits<double>::quiet_NaN();
   double isa_offset_min_k = -10.0;
   double isa_offset_max_k = 30.0;
   double start_altitude_min_m = 300.0;
