@@ -1,5 +1,5 @@
 # Onboard engine-aware 3-D route planner for fixed-wing piston-engine UAVs.
-# Flight code (hal core, engine_monitor, planner, glide, firmware loop) is built with
+# Flight code (hal core, perf_model, engine_monitor, planner, glide, firmware loop) is built with
 # -fno-exceptions -fno-rtti and never allocates after init; host tools and tests
 # may use exceptions and the heap.
 cmake_minimum_required(VERSION 3.20)
@@ -42,6 +42,7 @@ endif()
 add_subdirectory(base)
 add_subdirectory(detmath)
 add_subdirectory(hal)
+add_subdirectory(perf_model)
 add_subdirectory(engine_monitor)
 add_subdirectory(planner)
 add_subdirectory(glide)
@@ -70,3 +71,13 @@ uav_check_flight_layering(
   FLIGHT ${UAV_FLIGHT_TARGETS} firmware_setup firmware_loop uav-planner
   FORBIDDEN ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/sim_bus
   ALLOWED uav_config uav_cli)
+# The performance model is pure functions of a profile and a flight condition:
+# it links detmath and uav_base only, never hal (telemetry, in engine_monitor,
+# feeds it) nor a component above it.
+uav_check_flight_layering(
+  FLIGHT perf_model
+  FORBIDDEN ${CMAKE_SOURCE_DIR}/hal ${CMAKE_SOURCE_DIR}/engine_monitor ${CMAKE_SOURCE_DIR}/planner
+            ${CMAKE_SOURCE_DIR}/glide ${CMAKE_SOURCE_DIR}/firmware ${CMAKE_SOURCE_DIR}/tools
+            ${CMAKE_SOURCE_DIR}/sim_bus
+  RULE "perf_model links detmath and uav_base only (docs/ARCHITECTURE.md)"
+  WHAT "a component above the model")

@@ -1,4 +1,4 @@
-// Cost of engine_monitor::compute_limits (the firmware calls it every cycle,
+// Cost of perf_model::compute_limits (the firmware calls it every cycle,
 // 20-50 Hz). Run from the repository root (or set UAV_SOURCE_DIR):
 //   build/bin/bench_engine_limits
 // Figures go into docs/performance-model.md.
@@ -7,12 +7,12 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
 namespace {
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 Profile load(const char* name) {
   const char* src = std::getenv("UAV_SOURCE_DIR");

@@ -221,7 +221,7 @@ Result run_one(const Options& o, const Config& c, int load) {
   r.duration_s = o.duration_s;
 
   firmware::AppConfig cfg = firmware::setup::load_app_config(o.profile, o.scenario);
-  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
+  const perf_model::Profile profile = uavcfg::load_profile(o.profile);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
   sim_bus::SimConfig sc;
   sim_bus_config::apply_profile(profile, sc);

@@ -1,17 +1,22 @@
 # The layering rule of docs/ARCHITECTURE.md, checked at configure time:
 # no flight target reaches host-only code. A flight target is every target
-# built with uav_flight_target() (detmath, hal core and linux, engine_monitor,
-# planner, firmware_core, the MCU workloads, harnesses and images) plus what
+# built with uav_flight_target() (detmath, hal core and linux, perf_model,
+# engine_monitor, planner, glide, firmware_core, the MCU workloads, harnesses
+# and images) plus what
 # the caller names (the Linux flight process uav-planner and its init-time
 # libraries). Host-only code is every target whose SOURCE_DIR lies under one
 # of the FORBIDDEN directories (tools/, sim_bus/), except the ALLOWED ones
 # (the configuration loader and the command-line parser of tools/, which
 # depend on flight code only; their own links are walked and checked too).
 #
-# uav_check_flight_layering(FLIGHT t... FORBIDDEN dir... [ALLOWED t...])
+# uav_check_flight_layering(FLIGHT t... FORBIDDEN dir... [ALLOWED t...]
+#                           [RULE text] [WHAT text])
 #   Walks LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES of every flight target
 #   recursively and stops the configuration with FATAL_ERROR, naming the
 #   flight target, the offending target and the link chain between them.
+#   RULE and WHAT word the message for a rule other than flight -> host (the
+#   top level also keeps the performance model off hal and everything above
+#   it: FLIGHT perf_model, FORBIDDEN the other components' folders).
 #   Imported targets (Eigen, toml++, GTest) are external and not walked.
 #   Cost: one visit per target reached; a few milliseconds for this project.
 #
@@ -54,7 +59,13 @@ function(_uav_layering_item_target item out)
 endfunction()
 
 function(uav_check_flight_layering)
-  cmake_parse_arguments(A "" "" "FLIGHT;FORBIDDEN;ALLOWED" ${ARGN})
+  cmake_parse_arguments(A "" "RULE;WHAT" "FLIGHT;FORBIDDEN;ALLOWED" ${ARGN})
+  if(NOT A_RULE)
+    set(A_RULE "flight code must not link tools/ or sim_bus/ (only ${A_ALLOWED}; docs/ARCHITECTURE.md)")
+  endif()
+  if(NOT A_WHAT)
+    set(A_WHAT "host-only code")
+  endif()
   set(errors "")
   foreach(root IN LISTS A_FLIGHT)
     if(NOT TARGET "${root}")
@@ -96,7 +107,7 @@ function(uav_check_flight_layering)
             cmake_path(IS_PREFIX forbidden "${dir}" NORMALIZE under)
             if(under)
               string(APPEND errors
-                "\n  flight target '${root}' reaches '${dep}' (${dir}), host-only code under ${forbidden}:"
+                "\n  flight target '${root}' reaches '${dep}' (${dir}), ${A_WHAT} under ${forbidden}:"
                 "\n    ${chain_${dep}}")
               break()
             endif()
@@ -107,7 +118,6 @@ function(uav_check_flight_layering)
     endwhile()
   endforeach()
   if(errors)
-    message(FATAL_ERROR "Layering violation: flight code must not link tools/ or sim_bus/ "
-      "(only ${A_ALLOWED}; docs/ARCHITECTURE.md):${errors}")
+    message(FATAL_ERROR "Layering violation: ${A_RULE}:${errors}")
   endif()
 endfunction()

@@ -1,7 +1,7 @@
 # sim_bus: in-process virtual bus, truth models, aircraft and guidance, the
 # simulated autopilot, faults, candump logs (library sim_bus: hal
 # only), and the loaders that read the project's TOML files into it (library
-# sim_bus_config: + uavcfg from tools/, + engine_monitor's profile struct).
+# sim_bus_config: + uavcfg from tools/, + perf_model's profile struct).
 # Host-only: exceptions and heap at init; the per-step loop does not allocate.
 if(CMAKE_CROSSCOMPILING OR UAV_FUZZ)  # the fuzz build (fuzz/) needs no simulator
   return()
@@ -15,10 +15,10 @@ uav_host_target(sim_bus)
 # Separate library so that tools/ (uav_tools_common links sim_bus) and sim_bus
 # do not depend on each other in a cycle.
 file(GLOB SIM_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/src/*.cpp)
-if(SIM_CONFIG_SOURCES AND TARGET engine_monitor)
+if(SIM_CONFIG_SOURCES AND TARGET perf_model)
   add_library(sim_bus_config STATIC ${SIM_CONFIG_SOURCES})
   target_include_directories(sim_bus_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
-  target_link_libraries(sim_bus_config PUBLIC sim_bus uav_tools_common engine_monitor)
+  target_link_libraries(sim_bus_config PUBLIC sim_bus uav_tools_common perf_model)
   uav_host_target(sim_bus_config)
 endif()
 

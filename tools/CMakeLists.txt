@@ -29,7 +29,7 @@ list(APPEND UAV_CONFIG_SOURCES
 add_library(uav_config STATIC ${UAV_CONFIG_SOURCES})
 target_include_directories(uav_config PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/config/include ${CMAKE_CURRENT_SOURCE_DIR}/export/include)
-target_link_libraries(uav_config PUBLIC PkgConfig::TOMLPP engine_monitor planner hal_core firmware_core)
+target_link_libraries(uav_config PUBLIC PkgConfig::TOMLPP perf_model engine_monitor planner hal_core firmware_core)
 uav_host_target(uav_config)
 
 # Pictures and exports for the host tools (and everything uav-plan needs).
@@ -40,7 +40,7 @@ list(REMOVE_ITEM TOOLS_COMMON_SOURCES ${UAV_CONFIG_SOURCES})
 add_library(uav_tools_common STATIC ${TOOLS_COMMON_SOURCES})
 target_include_directories(uav_tools_common PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/render/include ${CMAKE_CURRENT_SOURCE_DIR}/export/include)
-target_link_libraries(uav_tools_common PUBLIC uav_cli uav_config PkgConfig::TOMLPP engine_monitor planner hal_core firmware_core)
+target_link_libraries(uav_tools_common PUBLIC uav_cli uav_config PkgConfig::TOMLPP perf_model engine_monitor planner hal_core firmware_core)
 if(TARGET sim_bus)
   target_link_libraries(uav_tools_common PUBLIC sim_bus)
 endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs clang-tidy 14 with the repository's .clang-tidy over the flight sources
-# (detmath, hal core, hal_linux, engine_monitor, planner, firmware_core, firmware/linux)
+# (detmath, hal core, hal_linux, perf_model, engine_monitor, planner, firmware_core, firmware/linux)
 # and the project headers they include. Needs a configured build directory for
 # its compile_commands.json (CMAKE_EXPORT_COMPILE_COMMANDS is on by default).
 #
@@ -15,7 +15,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build=""
 jobs=2
-filter='/(detmath/src|hal/src/(core|linux)|engine_monitor/src|planner/src|firmware/src|firmware/linux)/[^/]+\.cpp$'
+filter='/(detmath/src|hal/src/(core|linux)|perf_model/src|engine_monitor/src|planner/src|firmware/src|firmware/linux)/[^/]+\.cpp$'
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs cppcheck (Debian 12: 2.10) over the flight sources -- hal core, hal_linux,
-# engine_monitor, planner, firmware_core and firmware/linux -- and the project
+# perf_model, engine_monitor, planner, firmware_core and firmware/linux -- and the project
 # headers they include, with the suppressions in tools/cppcheck-suppressions.txt
 # and the inline ones (// cppcheck-suppress <id>, each with its reason).
 #
@@ -29,10 +29,11 @@ if ! command -v cppcheck >/dev/null 2>&1; then
 fi
 
 cd "$root"
-sources=(detmath/src hal/src/core hal/src/linux engine_monitor/src planner/src firmware/src
+sources=(detmath/src hal/src/core hal/src/linux perf_model/src engine_monitor/src planner/src firmware/src
          firmware/linux/flight_loop.cpp firmware/linux/main.cpp firmware/linux/setup.cpp
          firmware/linux/stderr_log.cpp)
-includes=(-I detmath/include -I base/include -I hal/include -I engine_monitor/include -I engine_monitor/src -I planner/include
+includes=(-I detmath/include -I base/include -I hal/include -I perf_model/include -I perf_model/src -I engine_monitor/include
+          -I planner/include
           -I firmware/include -I firmware/linux/include -I tools/config/include -I tools/cli/include
           -I tools/export/include)
 

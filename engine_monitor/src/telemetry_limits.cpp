@@ -3,8 +3,8 @@
 
 namespace engine_monitor {
 
-FlightCondition make_flight_condition(const TelemetryState& s, double full_throttle_fraction) noexcept {
-  FlightCondition c = FlightCondition::unknown();
+perf_model::FlightCondition make_flight_condition(const TelemetryState& s, double full_throttle_fraction) noexcept {
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   if (s.fresh(Quantity::kStaticPressure)) {
     c.static_pressure_pa = s.static_pressure_pa;
   }
@@ -28,16 +28,16 @@ FlightCondition make_flight_condition(const TelemetryState& s, double full_throt
   return c;
 }
 
-LimitsStatus limits_from_telemetry(const Profile& profile, const TelemetryMonitor& monitor, FlightLimits& out,
-                                   LimitsOrigin& origin) noexcept {
+perf_model::LimitsStatus limits_from_telemetry(const perf_model::Profile& profile, const TelemetryMonitor& monitor,
+                                               perf_model::FlightLimits& out, LimitsOrigin& origin) noexcept {
   if (monitor.degraded()) {
     origin = LimitsOrigin::kFallback;
-    make_fallback_limits(profile, out);
+    perf_model::make_fallback_limits(profile, out);
     return out.status;
   }
   origin = LimitsOrigin::kLive;
-  return compute_limits(profile, make_flight_condition(monitor.state(), monitor.config().full_throttle_fraction),
-                        out);
+  return perf_model::compute_limits(
+      profile, make_flight_condition(monitor.state(), monitor.config().full_throttle_fraction), out);
 }
 
 }  // namespace engine_monitor

@@ -14,6 +14,7 @@
 #include "uavcfg/profile_loader.hpp"
 
 using namespace engine_monitor;
+using namespace perf_model;  // the model this test feeds
 using hal::native::MsgId;
 using telemetry_test::air_data;
 using telemetry_test::eng_aux;

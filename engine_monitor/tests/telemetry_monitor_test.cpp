@@ -729,7 +729,7 @@ TEST_F(MonitorTest, FlightConditionTakesOnlyFullThrottlePowerAsMeasured) {
   as.ias_mps = 37.0;
   feed(make(as, MsgId::kAirSpeed));
   update();
-  FlightCondition fc = make_flight_condition(mon.state(), 0.95);
+  perf_model::FlightCondition fc = make_flight_condition(mon.state(), 0.95);
   EXPECT_DOUBLE_EQ(fc.static_pressure_pa, 89874.6);
   EXPECT_DOUBLE_EQ(fc.oat_k, 281.65);
   EXPECT_DOUBLE_EQ(fc.tas_mps, 41.0);

@@ -168,7 +168,7 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
     return;
   }
   const engine_monitor::TelemetryFaultSummary tf = g_app.telemetry().fault_summary();
-  const engine_monitor::FlightLimits& fl = g_app.flight_limits();
+  const perf_model::FlightLimits& fl = g_app.flight_limits();
   uavexport::JsonWriter j;
   j.begin_object();
   j.key("interface").string(o.iface);

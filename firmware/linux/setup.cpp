@@ -7,7 +7,7 @@
 
 namespace firmware::setup {
 
-AppConfig make_app_config(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario) {
+AppConfig make_app_config(const perf_model::Profile& profile, const uavcfg::Scenario& scenario) {
   AppConfig cfg;
   cfg.profile = profile;
   cfg.telemetry = engine_monitor::TelemetryConfig{};  // one port, native decoder, block 0x300
@@ -29,7 +29,7 @@ AppConfig make_app_config(const engine_monitor::Profile& profile, const uavcfg::
 }
 
 AppConfig load_app_config(const std::string& profile_path, const std::string& scenario_path) {
-  const engine_monitor::Profile profile = uavcfg::load_profile(profile_path);
+  const perf_model::Profile profile = uavcfg::load_profile(profile_path);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(scenario_path);
   return make_app_config(profile, scenario);
 }

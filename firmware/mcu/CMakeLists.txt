@@ -1,4 +1,4 @@
-# Cortex-M7 build of the flight core (hal_core, engine_monitor, planner,
+# Cortex-M7 build of the flight core (hal_core, perf_model, engine_monitor, planner,
 # firmware_core) and its QEMU mps2-an500 test images, plus the host side that
 # drives it.
 #
@@ -24,7 +24,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${UAV_MCU_DIR}/al
 file(GLOB UAV_WORKLOAD_SOURCES CONFIGURE_DEPENDS ${UAV_MCU_DIR}/workload/*.cpp)
 add_library(uav_workload STATIC ${UAV_WORKLOAD_SOURCES})
 target_include_directories(uav_workload PUBLIC ${UAV_MCU_DIR}/workload)
-target_link_libraries(uav_workload PUBLIC hal_core engine_monitor planner)
+target_link_libraries(uav_workload PUBLIC hal_core perf_model engine_monitor planner)
 uav_flight_target(uav_workload)
 
 # The application workloads (firmware::App on a scripted bus, the telemetry

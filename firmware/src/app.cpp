@@ -4,8 +4,8 @@
 // route_session, route_sender, route_commands, bus_monitor, publisher).
 #include "firmware/app.hpp"
 
-#include "engine_monitor/performance_model.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/performance_model.hpp"
+#include "perf_model/profile.hpp"
 #include "engine_monitor/telemetry_limits.hpp"
 
 namespace firmware {
@@ -76,7 +76,7 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   if (engine_monitor::validate(cfg.telemetry) != engine_monitor::ConfigStatus::kOk) {
     return InitStatus::kBadTelemetryConfig;
   }
-  if (engine_monitor::validate_profile(cfg.profile) != engine_monitor::ProfileStatus::kOk) {
+  if (perf_model::validate_profile(cfg.profile) != perf_model::ProfileStatus::kOk) {
     return InitStatus::kBadProfile;
   }
   if (cfg.world.validate() != planner::WorldStatus::kOk || !box_fits_route_transfer(cfg.world.box())) {
@@ -335,9 +335,9 @@ void App::decide_and_plan(std::uint64_t now_ns) noexcept {
 
 // ---------------------------------------------------------------- engine out
 
-engine_monitor::FlightCondition App::glide_condition() const noexcept {
+perf_model::FlightCondition App::glide_condition() const noexcept {
   const engine_monitor::TelemetryState& s = telemetry_.state();
-  engine_monitor::FlightCondition c =
+  perf_model::FlightCondition c =
       engine_monitor::make_flight_condition(s, telemetry_.config().full_throttle_fraction);
   c.measured_power_w = engine_monitor::TelemetryState::kNaN;  // the glide needs no engine
   c.tas_mps = engine_monitor::TelemetryState::kNaN;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "engine_monitor/atmosphere.hpp"
+#include "perf_model/atmosphere.hpp"
 #include "planner/det_math.hpp"
 
 namespace firmware {
@@ -31,8 +31,8 @@ const char* to_string(TransitionStatus s) noexcept {
   return "unknown";
 }
 
-ClimbTransition make_climb_transition(const engine_monitor::Profile& profile,
-                                      const engine_monitor::FlightLimits& limits, double tas_mps,
+ClimbTransition make_climb_transition(const perf_model::Profile& profile,
+                                      const perf_model::FlightLimits& limits, double tas_mps,
                                       double min_segment_m, double climb_margin_rad,
                                       const ClimbTransitionConfig& cfg) noexcept {
   ClimbTransition t;
@@ -60,8 +60,8 @@ ClimbTransition make_climb_transition(const engine_monitor::Profile& profile,
     return t;
   }
   // Steady climb gradient at the present speed, formula (10) with L = W.
-  const engine_monitor::AirframeData& af = profile.airframe;
-  const double w_n = mass_kg * engine_monitor::isa::kGravityMps2;
+  const perf_model::AirframeData& af = profile.airframe;
+  const double w_n = mass_kg * perf_model::isa::kGravityMps2;
   const double rho_s = rho * af.wing_area_m2;
   const double v = tas_mps;
   const double drag_n = 0.5 * rho_s * af.cd0 * v * v + 2.0 * af.k_induced * w_n * w_n / (rho_s * v * v);

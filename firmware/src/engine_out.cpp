@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "firmware/route_session.hpp"
 #include "planner/det_math.hpp"
 
@@ -40,12 +40,12 @@ void EngineOut::reset(const AppConfig& cfg, AppCounters& counters, Logger& log) 
   holding_ = false;
   below_clearance_ = false;
   has_detection_plan_ = false;
-  perf_ = engine_monitor::GlidePerformance{};
+  perf_ = perf_model::GlidePerformance{};
   plan_ = glide::GlidePlan{};
 }
 
 double EngineOut::glide_speed_mps() const noexcept {
-  return perf_.status == engine_monitor::GlideStatus::kOk ? perf_.best_glide_speed_mps
+  return perf_.status == perf_model::GlideStatus::kOk ? perf_.best_glide_speed_mps
                                                           : engine_monitor::TelemetryState::kNaN;
 }
 
@@ -65,7 +65,7 @@ void EngineOut::indications(const engine_monitor::TelemetryState& s, int& out, i
   }
   if (s.fresh(Quantity::kAvailablePower) && s.fresh(Quantity::kStaticPressure) && s.fresh(Quantity::kOat)) {
     const double model = cfg_->profile.engine.power_sl_w *
-                         engine_monitor::power_lapse_ratio(cfg_->profile.model.lapse, s.static_pressure_pa, s.oat_k);
+                         perf_model::power_lapse_ratio(cfg_->profile.model.lapse, s.static_pressure_pa, s.oat_k);
     if (model > 0.0) {
       out += s.available_power_w < c.out_power_fraction * model ? 1 : 0;
       running += s.available_power_w >= c.restart_power_fraction * model ? 1 : 0;
@@ -206,7 +206,7 @@ void EngineOut::track(const engine_monitor::TelemetryState& s) noexcept {
   off_leg_m = std::sqrt(dx * dx + dy * dy);
 }
 
-void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monitor::FlightCondition& condition,
+void EngineOut::plan(const engine_monitor::TelemetryState& s, const perf_model::FlightCondition& condition,
                      RouteSession& session, std::uint8_t epoch, bool force, std::uint64_t now_ns) noexcept {
   using engine_monitor::Quantity;
   const EngineOutConfig& c = cfg_->engine_out;
@@ -222,13 +222,13 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const engine_monit
   }
   last_plan_ns_ = now_ns;
   const bool nav = s.fresh(Quantity::kPosition) && s.fresh(Quantity::kHeading);
-  if (!nav || engine_monitor::glide_performance(cfg_->profile, condition, c.bank_limit_rad, perf_) !=
-                  engine_monitor::GlideStatus::kOk) {
+  if (!nav || perf_model::glide_performance(cfg_->profile, condition, c.bank_limit_rad, perf_) !=
+                  perf_model::GlideStatus::kOk) {
     ++counters_->glide_plan_failures;
     if (log_->begin(LogLevel::kError, LogEvent::kEngineOut, now_ns)) {
       log_->text()
           .str("no glide plan: ")
-          .str(!nav ? "no navigation" : engine_monitor::to_string(perf_.status))
+          .str(!nav ? "no navigation" : perf_model::to_string(perf_.status))
           .str(has_plan_ ? "; the last glide route stays" : "; no glide route");
       log_->commit();
     }

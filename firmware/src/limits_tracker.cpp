@@ -3,7 +3,7 @@
 #include "firmware/limits_tracker.hpp"
 
 #include "detmath/detmath.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "engine_monitor/telemetry_limits.hpp"
 #include "firmware/limits_adapter.hpp"
 
@@ -27,7 +27,7 @@ void LimitsTracker::reset(const AppConfig& cfg, AppCounters& counters, Logger& l
   fuel_kg_ = 0.0;
   have_health_ = false;
   held_health_ = 1.0;
-  engine_monitor::make_fallback_limits(cfg.profile, limits_);
+  perf_model::make_fallback_limits(cfg.profile, limits_);
   plimits_ = planner::Limits{};
   limits_usable_ = false;
   mode_ = LimitsMode::kFallback;
@@ -69,9 +69,9 @@ void LimitsTracker::update(const engine_monitor::TelemetryMonitor& telemetry, st
   degraded_ = telemetry.degraded();
   std::uint8_t inputs = 0;
   if (degraded_) {
-    engine_monitor::make_fallback_limits(cfg.profile, limits_);
+    perf_model::make_fallback_limits(cfg.profile, limits_);
   } else {
-    engine_monitor::FlightCondition c =
+    perf_model::FlightCondition c =
         engine_monitor::make_flight_condition(s, telemetry.config().full_throttle_fraction);
     c.tas_mps = filtered_tas_mps();
     if (is_nan(c.fuel_kg) && have_fuel_) {
@@ -83,7 +83,7 @@ void LimitsTracker::update(const engine_monitor::TelemetryMonitor& telemetry, st
     // optimistic model power. It is replaced by the next measurement.
     bool health_held = false;
     if (is_nan(c.measured_power_w) && have_health_ && !is_nan(c.static_pressure_pa) && !is_nan(c.oat_k)) {
-      const double ratio = engine_monitor::power_lapse_ratio(cfg.profile.model.lapse, c.static_pressure_pa, c.oat_k);
+      const double ratio = perf_model::power_lapse_ratio(cfg.profile.model.lapse, c.static_pressure_pa, c.oat_k);
       const double held = held_health_ < 1.0 ? held_health_ : 1.0;
       if (ratio > 0.0) {
         c.measured_power_w = held * cfg.profile.engine.power_sl_w * ratio;
@@ -95,15 +95,15 @@ void LimitsTracker::update(const engine_monitor::TelemetryMonitor& telemetry, st
     // which the planner does not use when there is a band table).
     inputs = static_cast<std::uint8_t>((is_nan(c.static_pressure_pa) ? 0U : 1U) | (is_nan(c.oat_k) ? 0U : 2U) |
                                        (is_nan(c.fuel_kg) ? 0U : 4U) | (is_nan(c.measured_power_w) ? 0U : 8U));
-    (void)engine_monitor::compute_limits(cfg.profile, c, limits_);
-    if (!health_held && !is_nan(c.measured_power_w) && limits_.status != engine_monitor::LimitsStatus::kInvalidInput &&
+    (void)perf_model::compute_limits(cfg.profile, c, limits_);
+    if (!health_held && !is_nan(c.measured_power_w) && limits_.status != perf_model::LimitsStatus::kInvalidInput &&
         !limits_.is_fallback) {
       have_health_ = true;
       held_health_ = limits_.health_factor;
     }
   }
-  const bool fallback = degraded_ || limits_.is_fallback || limits_.status == engine_monitor::LimitsStatus::kFallback ||
-                        limits_.status == engine_monitor::LimitsStatus::kInvalidInput;
+  const bool fallback = degraded_ || limits_.is_fallback || limits_.status == perf_model::LimitsStatus::kFallback ||
+                        limits_.status == perf_model::LimitsStatus::kInvalidInput;
   const LimitsMode m = fallback ? LimitsMode::kFallback : LimitsMode::kLive;
   if (m == LimitsMode::kFallback) {
     ++counters.fallback_cycles;
@@ -140,7 +140,7 @@ void LimitsTracker::update(const engine_monitor::TelemetryMonitor& telemetry, st
     if (log.begin(LogLevel::kError, LogEvent::kLimitsUnusable, now_ns)) {
       log.text()
           .str("limits not usable by the planner (model status ")
-          .str(engine_monitor::to_string(limits_.status))
+          .str(perf_model::to_string(limits_.status))
           .str(", range ")
           .fixed(limits_.range_m, 0)
           .str(" m): no replanning");

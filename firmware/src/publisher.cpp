@@ -82,7 +82,7 @@ hal::TxStatus Publisher::send_periodic(const hal::CanFrame& f, hal::native::Enco
 }
 
 void Publisher::send_limits_a(const LimitsTracker& limits, std::uint64_t now_ns) noexcept {
-  const engine_monitor::FlightLimits& l = limits.flight_limits();
+  const perf_model::FlightLimits& l = limits.flight_limits();
   hal::native::PlnLimitsA a;
   a.theta_max_deg = l.theta_max_rad * kRadToDeg;
   a.beta_max_deg = l.sustained_turn ? l.beta_max_rad * kRadToDeg : 0.0;
@@ -101,7 +101,7 @@ void Publisher::send_limits_a(const LimitsTracker& limits, std::uint64_t now_ns)
 }
 
 void Publisher::send_limits_b(const LimitsTracker& limits, double airspeed_override_mps, std::uint64_t now_ns) noexcept {
-  const engine_monitor::FlightLimits& l = limits.flight_limits();
+  const perf_model::FlightLimits& l = limits.flight_limits();
   hal::native::PlnLimitsB b;
   b.range_m = l.range_m;
   b.endurance_s = l.endurance_s;

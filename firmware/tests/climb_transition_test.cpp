@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "firmware/climb_transition.hpp"
 #include "uavcfg/profile_loader.hpp"
 
@@ -19,12 +19,12 @@ std::string profile_path(const std::string& name) {
   return std::string(src != nullptr ? src : ".") + "/profiles/" + name;
 }
 
-engine_monitor::FlightLimits limits_at(const engine_monitor::Profile& p, double altitude_m, double isa_k) {
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+perf_model::FlightLimits limits_at(const perf_model::Profile& p, double altitude_m, double isa_k) {
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.altitude_m = altitude_m;
   c.isa_offset_k = isa_k;
-  engine_monitor::FlightLimits fl{};
-  (void)engine_monitor::compute_limits(p, c, fl);
+  perf_model::FlightLimits fl{};
+  (void)perf_model::compute_limits(p, c, fl);
   return fl;
 }
 
@@ -34,9 +34,9 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 TEST(ClimbTransition, AtTheClimbSpeedTheLeadInClimbsAtTheModelsThetaMaxLessTheMargin) {
   for (const char* name : {"uav1.toml", "uav2.toml"}) {
-    const engine_monitor::Profile p = uavcfg::load_profile(profile_path(name));
+    const perf_model::Profile p = uavcfg::load_profile(profile_path(name));
     for (double alt : {500.0, 1500.0, 3000.0}) {
-      const engine_monitor::FlightLimits fl = limits_at(p, alt, 10.0);
+      const perf_model::FlightLimits fl = limits_at(p, alt, 10.0);
       ASSERT_TRUE(fl.climb_possible) << name << " " << alt;
       firmware::ClimbTransitionConfig cfg;
       cfg.min_speed_excess_mps = 0.0;
@@ -51,8 +51,8 @@ TEST(ClimbTransition, AtTheClimbSpeedTheLeadInClimbsAtTheModelsThetaMaxLessTheMa
 }
 
 TEST(ClimbTransition, FasterMeansAShallowerLongerLeadIn) {
-  const engine_monitor::Profile p = uavcfg::load_profile(profile_path("uav1.toml"));
-  const engine_monitor::FlightLimits fl = limits_at(p, 1000.0, 0.0);
+  const perf_model::Profile p = uavcfg::load_profile(profile_path("uav1.toml"));
+  const perf_model::FlightLimits fl = limits_at(p, 1000.0, 0.0);
   firmware::ClimbTransitionConfig cfg;
   const double v0 = fl.climb_speed_mps;
   const firmware::ClimbTransition slow = firmware::make_climb_transition(p, fl, v0 + 5.0, 1200.0, 0.0, cfg);
@@ -66,8 +66,8 @@ TEST(ClimbTransition, FasterMeansAShallowerLongerLeadIn) {
   // Below climb speed + the excess, no transition; fallback limits, none either.
   EXPECT_EQ(firmware::make_climb_transition(p, fl, v0 + 0.5, 1200.0, 0.0, cfg).status,
             firmware::TransitionStatus::kAtClimbSpeed);
-  engine_monitor::FlightLimits fb{};
-  engine_monitor::make_fallback_limits(p, fb);
+  perf_model::FlightLimits fb{};
+  perf_model::make_fallback_limits(p, fb);
   EXPECT_EQ(firmware::make_climb_transition(p, fb, v0 + 20.0, 1200.0, 0.0, cfg).status,
             firmware::TransitionStatus::kNoModel);
   EXPECT_EQ(firmware::make_climb_transition(p, fl, std::nan(""), 1200.0, 0.0, cfg).status,

@@ -508,7 +508,7 @@ TEST(Decision, TurnAirspeedIsTheFilteredTasAndMassFollowsTheFuel) {
   EXPECT_NEAR(g_app.filtered_tas_mps(), expected, 0.01);  // 0.01 m/s: the signal's resolution
   EXPECT_NEAR(g_app.flight_limits().turn_airspeed_mps, g_app.filtered_tas_mps(), 1e-9);
   // Mass = dry mass + fuel on board (= take-off mass minus the fuel burnt).
-  const double dry = engine_monitor::dry_mass_kg(rig.cfg.profile);
+  const double dry = perf_model::dry_mass_kg(rig.cfg.profile);
   EXPECT_NEAR(g_app.flight_limits().mass_kg, dry + rig.peer.truth.fuel_kg, 0.01);
   rig.peer.truth.fuel_kg = 3.0;
   rig.run_s(2.0);

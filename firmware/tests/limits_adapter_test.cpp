@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "expect.hpp"
 #include "firmware/limits_adapter.hpp"
 #include "uavcfg/profile_loader.hpp"
@@ -34,7 +34,7 @@ void expect_same(const planner::Limits& a, const planner::Limits& b, const std::
   }
 }
 
-planner::Limits app_adapter(const engine_monitor::FlightLimits& fl, double shift_m) {
+planner::Limits app_adapter(const perf_model::FlightLimits& fl, double shift_m) {
   planner::Limits l{};
   (void)firmware::to_planner_limits(fl, l, shift_m);
   return l;
@@ -46,18 +46,18 @@ TEST(LimitsAdapter, AppAdapterMatchesTheDocumentedMappingOnModelResults) {
   int compared = 0;
   int without_turn_band = 0;
   for (const char* name : {"uav1.toml", "uav2.toml", "uav1-fitc.toml"}) {
-    const engine_monitor::Profile p = uavcfg::load_profile(profile_path(name));
+    const perf_model::Profile p = uavcfg::load_profile(profile_path(name));
     for (double h : {0.0, 1000.0, 3000.0}) {
       for (double dt : {0.0, 20.0}) {
         for (double health : {1.0, 0.7, 0.35, 0.08}) {
-          engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+          perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
           c.altitude_m = h;
           c.isa_offset_k = dt;
-          engine_monitor::FlightLimits nominal{};
-          (void)engine_monitor::compute_limits(p, c, nominal);
+          perf_model::FlightLimits nominal{};
+          (void)perf_model::compute_limits(p, c, nominal);
           c.measured_power_w = health * nominal.model_power_w;
-          engine_monitor::FlightLimits fl{};
-          (void)engine_monitor::compute_limits(p, c, fl);
+          perf_model::FlightLimits fl{};
+          (void)perf_model::compute_limits(p, c, fl);
           for (std::uint8_t i = 0; i < fl.band_count; ++i) {
             without_turn_band += fl.bands[i].sustained_turn ? 0 : 1;
           }
@@ -70,8 +70,8 @@ TEST(LimitsAdapter, AppAdapterMatchesTheDocumentedMappingOnModelResults) {
         }
       }
     }
-    engine_monitor::FlightLimits fb{};
-    engine_monitor::make_fallback_limits(p, fb);
+    perf_model::FlightLimits fb{};
+    perf_model::make_fallback_limits(p, fb);
     expect_same(app_adapter(fb, 0.0), fwtest::expected_planner_limits(fb, 0.0), std::string(name) + " fallback");
   }
   EXPECT_EQ(compared, 3 * 3 * 2 * 4 * 2);
@@ -79,11 +79,11 @@ TEST(LimitsAdapter, AppAdapterMatchesTheDocumentedMappingOnModelResults) {
 }
 
 TEST(LimitsAdapter, NoSustainedTurnMeansStraightFlightAndUnusableLeavesNothing) {
-  const engine_monitor::Profile p = uavcfg::load_profile(profile_path("uav1.toml"));
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+  const perf_model::Profile p = uavcfg::load_profile(profile_path("uav1.toml"));
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.altitude_m = 1000.0;
-  engine_monitor::FlightLimits fl{};
-  ASSERT_EQ(engine_monitor::compute_limits(p, c, fl), engine_monitor::LimitsStatus::kOk);
+  perf_model::FlightLimits fl{};
+  ASSERT_EQ(perf_model::compute_limits(p, c, fl), perf_model::LimitsStatus::kOk);
   ASSERT_GE(fl.band_count, 2U);
   fl.sustained_turn = false;
   fl.bands[1].sustained_turn = false;
@@ -93,7 +93,7 @@ TEST(LimitsAdapter, NoSustainedTurnMeansStraightFlightAndUnusableLeavesNothing) 
   EXPECT_GT(want.bands[0].beta_max_rad, 0.0);
   expect_same(app_adapter(fl, 0.0), want, "no sustained turn");
 
-  fl.status = engine_monitor::LimitsStatus::kImplausible;
+  fl.status = perf_model::LimitsStatus::kImplausible;
   expect_same(app_adapter(fl, 0.0), planner::Limits{}, "implausible, App");
   expect_same(fwtest::expected_planner_limits(fl, 0.0), planner::Limits{}, "implausible, expectation");
 }

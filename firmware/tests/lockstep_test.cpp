@@ -27,7 +27,7 @@ TEST(Lockstep, ThirtyPercentPowerLossAtAltitudeDropsLimitsAndReplans) {
   // Cruising at 1000 m, full tank (the model's design condition), flying
   // whatever route the planner sends at the planning airspeed.
   rig.peer.truth.up_m = 1000.0;
-  rig.peer.truth.fuel_kg = engine_monitor::fuel_capacity_kg(rig.cfg.profile);
+  rig.peer.truth.fuel_kg = perf_model::fuel_capacity_kg(rig.cfg.profile);
   rig.peer.follow_route = true;
   rig.peer.fly_planning_airspeed = false;  // hold altitude-independent TAS: the turn limit is not under test
   rig.peer.truth.tas_mps = 50.0;
@@ -36,7 +36,7 @@ TEST(Lockstep, ThirtyPercentPowerLossAtAltitudeDropsLimitsAndReplans) {
   rig.peer.follow_route = false;
   rig.run_s(2.0);
 
-  const engine_monitor::FlightLimits before = g_app.flight_limits();
+  const perf_model::FlightLimits before = g_app.flight_limits();
   ASSERT_EQ(g_app.limits_mode(), firmware::LimitsMode::kLive);
   EXPECT_NEAR(before.health_factor, 1.0, 1e-3);  // the peer's lapse = the model's corrected (8)
   EXPECT_NEAR(before.theta_max_rad * kRadToDeg, 26.87, 0.05);
@@ -58,7 +58,7 @@ TEST(Lockstep, ThirtyPercentPowerLossAtAltitudeDropsLimitsAndReplans) {
   }
   ASSERT_GT(rig.peer.sent(MsgId::kEngAux), aux_before);
   // The cycle that received the frame has already recomputed and published.
-  const engine_monitor::FlightLimits& after = g_app.flight_limits();
+  const perf_model::FlightLimits& after = g_app.flight_limits();
   EXPECT_NEAR(after.health_factor, 0.7, 2e-3);
   EXPECT_NEAR(after.theta_max_rad * kRadToDeg, 16.65, 0.05);
   EXPECT_LT(after.climb_rate_max_mps, before.climb_rate_max_mps);
@@ -112,7 +112,7 @@ TEST(Lockstep, HealthCalibrationIsHeldWhileUnmeasured) {
   fwtest::Rig rig(fwtest::paper_config(), g_app);
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   rig.peer.truth.up_m = 1000.0;
-  rig.peer.truth.fuel_kg = engine_monitor::fuel_capacity_kg(rig.cfg.profile);
+  rig.peer.truth.fuel_kg = perf_model::fuel_capacity_kg(rig.cfg.profile);
   rig.peer.truth.throttle_pct = 70.0;  // part throttle: shaft power does not calibrate
   rig.peer.fly_planning_airspeed = false;
   ASSERT_TRUE(rig.fly_to_first_route()) << rig.log.dump();

@@ -256,7 +256,7 @@ TEST_F(Transfer, PublicationRatesFollowTheTable) {
 TEST_F(Transfer, LimitsFramesCarryTheLiveLimits) {
   fly();
   rig->run_s(1.0);
-  const engine_monitor::FlightLimits truth = fwtest::truth_flight_limits(rig->cfg, rig->peer.truth);
+  const perf_model::FlightLimits truth = fwtest::truth_flight_limits(rig->cfg, rig->peer.truth);
   const hal::native::PlnLimitsA& a = rig->peer.limits_a().back();
   const hal::native::PlnLimitsB& b = rig->peer.limits_b().back();
   // The planner computed from the frames' quantised values (power in 10 W

@@ -18,7 +18,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 glide::GlideModel seed_model() {
-  // About what engine_monitor gives UAV1 near sea level: E ~ 10.
+  // About what perf_model gives UAV1 near sea level: E ~ 10.
   glide::GlideModel m;
   m.horizontal_speed_mps = 22.0;
   m.sink_rate_mps = 2.2;

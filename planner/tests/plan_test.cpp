@@ -460,14 +460,14 @@ TEST(Plan, ImpossibleLimitsGiveNoRouteNotABadRoute) {
   l.beta_max_rad = 1.0 * ptest::kDeg;
   ASSERT_EQ(p->reset(w, config(1)), PlanStatus::kNotStarted);
   EXPECT_EQ(p->plan(seed_query(), l).status, PlanStatus::kNoRoute);
-  // Straight-line flight only (beta = 0, as engine_monitor reports without a
+  // Straight-line flight only (beta = 0, as perf_model reports without a
   // sustained turn): no route either.
   l.beta_max_rad = 0.0;
   EXPECT_EQ(p->plan(seed_query(), l).status, PlanStatus::kNoRoute);
 }
 
 TEST(Plan, AltitudeBandLimits) {
-  // Climb and turn limits that shrink with altitude (as engine_monitor's
+  // Climb and turn limits that shrink with altitude (as perf_model's
   // band table does): every segment and waypoint is checked in its band.
   const auto w = seed_world();
   Limits l = uav1_limits();

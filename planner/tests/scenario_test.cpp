@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "firmware/limits_adapter.hpp"
 #include "test_support.hpp"
 #include "uavcfg/profile_loader.hpp"
@@ -300,11 +300,11 @@ TEST(Scenario, ProfileLimitsReproduceTable2AtTheDesignPoint) {
 }
 
 TEST(LimitsAdapter, CopiesBandsAndHandlesDegradedAndInvalidLimits) {
-  const engine_monitor::Profile prof = uavcfg::load_profile(ptest::source_dir() + "/profiles/uav1.toml");
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+  const perf_model::Profile prof = uavcfg::load_profile(ptest::source_dir() + "/profiles/uav1.toml");
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.altitude_m = 800.0;
-  engine_monitor::FlightLimits fl{};
-  ASSERT_EQ(engine_monitor::compute_limits(prof, c, fl), engine_monitor::LimitsStatus::kOk);
+  perf_model::FlightLimits fl{};
+  ASSERT_EQ(perf_model::compute_limits(prof, c, fl), perf_model::LimitsStatus::kOk);
   planner::Limits out;
   ASSERT_EQ(firmware::to_planner_limits(fl, out, 25.0), firmware::LimitsAdaptStatus::kOk);
   EXPECT_EQ(out.theta_max_rad, fl.theta_max_rad);
@@ -315,18 +315,18 @@ TEST(LimitsAdapter, CopiesBandsAndHandlesDegradedAndInvalidLimits) {
   EXPECT_EQ(out.band_base_m, fl.band_base_m + 25.0);
   EXPECT_EQ(out.band_step_m, fl.band_step_m);
   // A band without a sustained turn allows no turn there.
-  engine_monitor::FlightLimits no_turn = fl;
+  perf_model::FlightLimits no_turn = fl;
   no_turn.bands[3].sustained_turn = false;
   ASSERT_EQ(firmware::to_planner_limits(no_turn, out), firmware::LimitsAdaptStatus::kDegraded);
   EXPECT_EQ(out.bands[3].beta_max_rad, 0.0);
   // Fallback limits are usable and flagged.
-  engine_monitor::FlightLimits fb{};
-  engine_monitor::make_fallback_limits(prof, fb);
+  perf_model::FlightLimits fb{};
+  perf_model::make_fallback_limits(prof, fb);
   EXPECT_EQ(firmware::to_planner_limits(fb, out), firmware::LimitsAdaptStatus::kFallback);
   // Invalid profile or garbage values: unusable, the last good limits stay.
   const planner::Limits before = out;
-  engine_monitor::FlightLimits bad = fl;
-  bad.status = engine_monitor::LimitsStatus::kInvalidProfile;
+  perf_model::FlightLimits bad = fl;
+  bad.status = perf_model::LimitsStatus::kInvalidProfile;
   EXPECT_EQ(firmware::to_planner_limits(bad, out), firmware::LimitsAdaptStatus::kUnusable);
   bad = fl;
   bad.min_segment_m = std::nan("");

@@ -564,7 +564,7 @@ int write_study_report(const Options& o, uavcli::OutputFiles& files, const Study
 }
 
 int run_flyability(const Options& o, uavcli::OutputFiles& files) {
-  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
+  const perf_model::Profile profile = uavcfg::load_profile(o.profile);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
   sim_runner::FlyabilityOptions fo;
   if (o.seed) {
@@ -578,7 +578,7 @@ int run_flyability(const Options& o, uavcli::OutputFiles& files) {
 }
 
 int run_engine_out_study(const Options& o, uavcli::OutputFiles& files) {
-  const engine_monitor::Profile profile = uavcfg::load_profile(o.profile);
+  const perf_model::Profile profile = uavcfg::load_profile(o.profile);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(o.scenario);
   sim_runner::EngineOutStudyOptions so;
   so.times = o.study_times;

@@ -21,7 +21,7 @@
 #include <string>
 #include <tuple>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "planner/config.hpp"
 #include "planner/supported_ranges.hpp"
 #include "uavcfg/profile_loader.hpp"
@@ -78,7 +78,7 @@ std::string num(double v) {
   return s;
 }
 
-// A profile inside the validated field ranges (engine_monitor/src/profile.cpp).
+// A profile inside the validated field ranges (perf_model/src/profile.cpp).
 // Scaled around UAV1 so that a useful share passes the design-point checks;
 // the fields themselves span their whole ranges.
 std::string random_profile(Rng& r) {
@@ -357,7 +357,7 @@ TEST_F(PropertyTest, AcceptedProfilesGivePlausibleOrNamedResults) {
   std::map<std::string, int> statuses;
   for (int i = 0; i < 600; ++i) {
     const std::string path = write("q.toml", random_profile(rng));
-    engine_monitor::Profile prof{};
+    perf_model::Profile prof{};
     try {
       prof = uavcfg::load_profile(path);
     } catch (const uavcfg::ConfigError&) {
@@ -365,19 +365,19 @@ TEST_F(PropertyTest, AcceptedProfilesGivePlausibleOrNamedResults) {
     }
     ++accepted;
     for (int k = 0; k < 5; ++k) {
-      engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+      perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
       c.altitude_m = rng.edge_uniform(-1000.0, 20000.0);
       c.isa_offset_k = rng.edge_uniform(-60.0, 60.0);
       if (rng.chance(0.3)) {
         c.measured_power_w = rng.edge_uniform(0.0, 1.25 * prof.engine.power_sl_w);
       }
-      engine_monitor::FlightLimits L{};
-      const engine_monitor::LimitsStatus st = engine_monitor::compute_limits(prof, c, L);
-      ASSERT_TRUE(named(engine_monitor::to_string(st))) << static_cast<int>(st);
-      ++statuses[engine_monitor::to_string(st)];
+      perf_model::FlightLimits L{};
+      const perf_model::LimitsStatus st = perf_model::compute_limits(prof, c, L);
+      ASSERT_TRUE(named(perf_model::to_string(st))) << static_cast<int>(st);
+      ++statuses[perf_model::to_string(st)];
       EXPECT_TRUE(std::isfinite(L.theta_max_rad) && std::isfinite(L.beta_max_rad) && std::isfinite(L.range_m) &&
                   std::isfinite(L.min_segment_m));
-      if (st == engine_monitor::LimitsStatus::kOk) {
+      if (st == perf_model::LimitsStatus::kOk) {
         const double a = std::sqrt(1.4 * 287.05287 * L.oat_k);
         EXPECT_LT(L.v_max_mps, 0.5 * a) << "ok result above Mach 0.5";
         EXPECT_GE(L.min_segment_m, sr::kMinSegmentM);

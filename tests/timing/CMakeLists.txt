@@ -81,7 +81,7 @@ function(uav_budget_clone original)
   uav_flight_target(${clone})
   target_compile_options(${clone} PRIVATE ${UAV_BUDGET_FLAGS})
 endfunction()
-foreach(lib detmath hal_core engine_monitor planner glide uav_workload firmware_core uav_app_workload)
+foreach(lib detmath hal_core perf_model engine_monitor planner glide uav_workload firmware_core uav_app_workload)
   uav_budget_clone(${lib})
 endforeach()
 

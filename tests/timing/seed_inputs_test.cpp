@@ -66,8 +66,8 @@ void expect_same_limits(const planner::Limits& l, const uavcfg::Scenario& f) {
 }
 
 TEST(SeedInputs, Uav1ProfileEqualsProfileFile) {
-  const engine_monitor::Profile f = uavcfg::load_profile(source_dir() + "/profiles/uav1.toml");
-  const engine_monitor::Profile& b = uavw::uav1_profile();
+  const perf_model::Profile f = uavcfg::load_profile(source_dir() + "/profiles/uav1.toml");
+  const perf_model::Profile& b = uavw::uav1_profile();
   EXPECT_SAME_BITS(b.airframe.mass_kg, f.airframe.mass_kg);
   EXPECT_SAME_BITS(b.airframe.wing_area_m2, f.airframe.wing_area_m2);
   EXPECT_SAME_BITS(b.airframe.cd0, f.airframe.cd0);
@@ -82,7 +82,7 @@ TEST(SeedInputs, Uav1ProfileEqualsProfileFile) {
   EXPECT_SAME_BITS(b.cruise.speed_mps, f.cruise.speed_mps);
   EXPECT_EQ(b.cruise.policy, f.cruise.policy);
   EXPECT_EQ(b.climb.policy, f.climb.policy);
-  if (f.climb.policy == engine_monitor::ClimbSpeedPolicy::kFixed) {
+  if (f.climb.policy == perf_model::ClimbSpeedPolicy::kFixed) {
     EXPECT_SAME_BITS(b.climb.speed_mps, f.climb.speed_mps);
   }
   EXPECT_SAME_BITS(b.design.altitude_m, f.design.altitude_m);
@@ -192,7 +192,7 @@ TEST(SeedInputs, AppConfigEqualsUavPlannersConfig) {
 
 // The design point of the profile is the condition compute_limits is timed at.
 TEST(SeedInputs, DesignConditionIsTheProfilesDesignPoint) {
-  const engine_monitor::FlightCondition& c = uavw::design_condition();
+  const perf_model::FlightCondition& c = uavw::design_condition();
   EXPECT_EQ(c.altitude_m, uavw::uav1_profile().design.altitude_m);
   EXPECT_EQ(c.isa_offset_k, uavw::uav1_profile().design.isa_offset_k);
   EXPECT_NE(c.static_pressure_pa, c.static_pressure_pa);  // NaN: altitude decides

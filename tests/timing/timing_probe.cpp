@@ -31,7 +31,7 @@ bool run(const char* name) {
   }
   if (std::strcmp(name, "compute_limits") == 0) {
     uavw_compute_limits();
-    return uavw::limits().status == engine_monitor::LimitsStatus::kOk;
+    return uavw::limits().status == perf_model::LimitsStatus::kOk;
   }
   if (std::strcmp(name, "encode_frame") == 0) {
     uavw_compute_limits();

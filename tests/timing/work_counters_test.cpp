@@ -130,15 +130,15 @@ TEST_F(WorkCounters, ReplanAfterLimitsChangeIsPinned) {
 
 TEST_F(WorkCounters, ComputeLimitsIsPinned) {
   uavw_compute_limits();
-  const engine_monitor::FlightLimits& l = uavw::limits();
-  ASSERT_EQ(l.status, engine_monitor::LimitsStatus::kOk);
-  EXPECT_LE(l.work.point_evaluations, engine_monitor::kMaxPointEvaluations);
-  EXPECT_LE(l.work.root_iterations, engine_monitor::kMaxRootIterations);
+  const perf_model::FlightLimits& l = uavw::limits();
+  ASSERT_EQ(l.status, perf_model::LimitsStatus::kOk);
+  EXPECT_LE(l.work.point_evaluations, perf_model::kMaxPointEvaluations);
+  EXPECT_LE(l.work.root_iterations, perf_model::kMaxRootIterations);
   // Whole solves only: one fixed Newton run for v_max per point evaluation
   // (the kFractionOfVmax policy), plus at most one theta_best bisection.
-  ASSERT_GE(l.work.root_iterations, l.work.point_evaluations * engine_monitor::kVmaxNewtonIterations);
-  const std::uint32_t rest = l.work.root_iterations - l.work.point_evaluations * engine_monitor::kVmaxNewtonIterations;
-  EXPECT_TRUE(rest == 0U || rest == engine_monitor::kRootBisectionIterations) << rest;
+  ASSERT_GE(l.work.root_iterations, l.work.point_evaluations * perf_model::kVmaxNewtonIterations);
+  const std::uint32_t rest = l.work.root_iterations - l.work.point_evaluations * perf_model::kVmaxNewtonIterations;
+  EXPECT_TRUE(rest == 0U || rest == perf_model::kRootBisectionIterations) << rest;
   EXPECT_GE(l.work.point_evaluations, 2U + l.band_count);  // design point, condition, one per band
   EXPECT_EQ(l.work.point_evaluations, kLimitsPointEvaluations);
   EXPECT_EQ(l.work.root_iterations, kLimitsRootIterations);

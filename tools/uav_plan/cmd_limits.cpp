@@ -8,19 +8,19 @@
 #include <string>
 
 #include "detmath/detmath.hpp"
-#include "engine_monitor/config.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/config.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 #include "uavcli/args.hpp"
 #include "uavcli/outputs.hpp"
 
 namespace {
 
-using engine_monitor::FlightCondition;
-using engine_monitor::FlightLimits;
-using engine_monitor::InputFault;
-using engine_monitor::LimitsStatus;
-using engine_monitor::Profile;
+using perf_model::FlightCondition;
+using perf_model::FlightLimits;
+using perf_model::InputFault;
+using perf_model::LimitsStatus;
+using perf_model::Profile;
 
 using detmath::kRadToDeg;
 
@@ -69,7 +69,7 @@ std::string fault_option(InputFault f) {
 }
 
 std::string fault_reason(InputFault f) {
-  using namespace engine_monitor;
+  using namespace perf_model;
   std::ostringstream os;
   switch (f) {
     case InputFault::kStaticPressure:
@@ -203,7 +203,7 @@ std::string fx(double v, int prec) {
 }
 
 std::string radius(double r_m) {
-  return r_m >= engine_monitor::kNoTurnRadiusM ? std::string("none") : fx(r_m, 1) + " m";
+  return r_m >= perf_model::kNoTurnRadiusM ? std::string("none") : fx(r_m, 1) + " m";
 }
 
 void write_text(std::ostream& os, const std::string& path, const Profile& p, const FlightLimits& L) {
@@ -215,7 +215,7 @@ void write_text(std::ostream& os, const std::string& path, const Profile& p, con
   }
   if (L.status == LimitsStatus::kImplausible) {
     os << "  (the model's top speed " << fx(L.v_max_mps, 1) << " m/s is at or above Mach "
-       << fx(engine_monitor::kMaxPlausibleMach, 1) << ": every limit is the most restrictive value)";
+       << fx(perf_model::kMaxPlausibleMach, 1) << ": every limit is the most restrictive value)";
   }
   os << "\n\n";
   os << "condition  pressure altitude " << fx(L.pressure_altitude_m, 1) << " m, static pressure "
@@ -274,15 +274,15 @@ int cmd_limits(int argc, char** argv, uavcli::OutputFiles& /*files: writes only 
     } catch (const uavcfg::ConfigError& e) {
       throw uavcli::UsageError(e.what());
     }
-    if (const auto s = engine_monitor::validate_profile(profile); s != engine_monitor::ProfileStatus::kOk) {
+    if (const auto s = perf_model::validate_profile(profile); s != perf_model::ProfileStatus::kOk) {
       throw uavcli::UsageError(std::string("--lapse ") + *law + ": the profile is invalid with this law: " +
-                               engine_monitor::to_string(s));
+                               perf_model::to_string(s));
     }
   }
 
   FlightLimits limits{};
   if (args.flag("fallback")) {
-    engine_monitor::make_fallback_limits(profile, limits);
+    perf_model::make_fallback_limits(profile, limits);
   } else {
     FlightCondition c = FlightCondition::unknown();
     c.static_pressure_pa = args.number("pressure-pa").value_or(c.static_pressure_pa);
@@ -301,7 +301,7 @@ int cmd_limits(int argc, char** argv, uavcli::OutputFiles& /*files: writes only 
         c.isa_offset_k = profile.design.isa_offset_k;
       }
     }
-    engine_monitor::compute_limits(profile, c, limits);
+    perf_model::compute_limits(profile, c, limits);
     if (limits.status == LimitsStatus::kInvalidInput) {
       throw uavcli::UsageError(fault_option(limits.input_fault) + ": " + fault_reason(limits.input_fault));
     }

@@ -47,7 +47,7 @@ inline constexpr double kDegToRad = kPi / 180.0;
 [[nodiscard]] double atan2(double y, double x) noexcept;
 
 // Capacity of every altitude-band table of the flight code: the performance
-// model's FlightLimits::bands (engine_monitor::kMaxAltitudeBands) and the
+// model's FlightLimits::bands (perf_model::kMaxAltitudeBands) and the
 // planner's Limits::bands (planner::kMaxLimitBands) are this one number, so a
 // table computed by one always fits the other. band_count fields are uint8_t.
 inline constexpr std::size_t kMaxAltitudeBands = 32;

@@ -1,11 +1,11 @@
 #pragma once
-// From telemetry to the performance model: the FlightCondition built from
-// fresh quantities only, and the per-cycle choice between live limits
-// (compute_limits) and the profile's conservative fallback
+// From telemetry to the performance model (perf_model): the FlightCondition
+// built from fresh quantities only, and the per-cycle choice between live
+// limits (compute_limits) and the profile's conservative fallback
 // (make_fallback_limits) when the monitor is degraded.
-#include "engine_monitor/flight_limits.hpp"
-#include "engine_monitor/performance_model.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/flight_limits.hpp"
+#include "perf_model/performance_model.hpp"
+#include "perf_model/profile.hpp"
 #include "engine_monitor/telemetry.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 
@@ -24,7 +24,8 @@ namespace engine_monitor {
 //                        PowerSource ECU_MODEL/ESTIMATED) never calibrate the model.
 //  altitude_m, isa_offset_k: NaN (no pressure-altitude source on the bus; the
 //                        model uses static pressure and OAT).
-[[nodiscard]] FlightCondition make_flight_condition(const TelemetryState& s, double full_throttle_fraction) noexcept;
+[[nodiscard]] perf_model::FlightCondition make_flight_condition(const TelemetryState& s,
+                                                                double full_throttle_fraction) noexcept;
 
 enum class LimitsOrigin : std::uint8_t { kLive, kFallback };
 
@@ -32,7 +33,7 @@ enum class LimitsOrigin : std::uint8_t { kLive, kFallback };
 // compute_limits() on make_flight_condition(). `origin` says which was used
 // (compute_limits may itself fall back on invalid input: see out.status).
 // Cost: that of compute_limits / make_fallback_limits; no heap.
-LimitsStatus limits_from_telemetry(const Profile& profile, const TelemetryMonitor& monitor, FlightLimits& out,
-                                   LimitsOrigin& origin) noexcept;
+perf_model::LimitsStatus limits_from_telemetry(const perf_model::Profile& profile, const TelemetryMonitor& monitor,
+                                               perf_model::FlightLimits& out, LimitsOrigin& origin) noexcept;
 
 }  // namespace engine_monitor

@@ -49,7 +49,7 @@
 #include <cstdint>
 #include <span>
 
-#include "engine_monitor/flight_limits.hpp"
+#include "perf_model/flight_limits.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "firmware/app_types.hpp"
 #include "firmware/bus_monitor.hpp"
@@ -112,7 +112,7 @@ class App {
   [[nodiscard]] bool configured() const noexcept { return configured_; }
   [[nodiscard]] hal::native::PlannerState state() const noexcept { return state_; }
   [[nodiscard]] hal::native::NodeHealth health() const noexcept { return health_; }
-  [[nodiscard]] const engine_monitor::FlightLimits& flight_limits() const noexcept { return limits_.flight_limits(); }
+  [[nodiscard]] const perf_model::FlightLimits& flight_limits() const noexcept { return limits_.flight_limits(); }
   [[nodiscard]] const planner::Limits& planner_limits() const noexcept { return limits_.planner_limits(); }
   [[nodiscard]] bool limits_usable() const noexcept { return limits_.usable(); }
   [[nodiscard]] LimitsMode limits_mode() const noexcept { return limits_.mode(); }
@@ -152,7 +152,7 @@ class App {
 
  private:
   void engine_out_step(std::uint64_t now_ns) noexcept;
-  [[nodiscard]] engine_monitor::FlightCondition glide_condition() const noexcept;
+  [[nodiscard]] perf_model::FlightCondition glide_condition() const noexcept;
   void drain(std::uint64_t now_ns) noexcept;
   void on_command(const RouteCommand& cmd, std::uint64_t now_ns) noexcept;
   void decide_and_plan(std::uint64_t now_ns) noexcept;

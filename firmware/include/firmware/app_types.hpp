@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "engine_monitor/telemetry_config.hpp"
 #include "firmware/climb_transition.hpp"
 #include "firmware/config.hpp"
@@ -41,7 +41,7 @@ struct EngineOutConfig {
 [[nodiscard]] bool valid(const EngineOutConfig& c) noexcept;
 
 struct AppConfig {
-  engine_monitor::Profile profile{};
+  perf_model::Profile profile{};
   engine_monitor::TelemetryConfig telemetry{};  // ports and decoders; native.base_id is the bus block
   AppWorld world{};
   planner::PlannerConfig planner{};
@@ -110,7 +110,7 @@ enum class InitStatus : std::uint8_t {
   kNullPort,
   kPortCountMismatch,  // ports.size() != telemetry.port_count
   kBadTxPort,          // out of range, or no native decoder on it
-  kBadProfile,         // engine_monitor::validate_profile failed
+  kBadProfile,         // perf_model::validate_profile failed
   kBadTelemetryConfig, // TelemetryMonitor::init refused it
   kBadWorld,
   kBadPlannerConfig,

@@ -30,8 +30,8 @@
 // Flight code: no heap, no exceptions, no libm beyond sqrt (det:: tangent).
 #include <cstdint>
 
-#include "engine_monitor/flight_limits.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/flight_limits.hpp"
+#include "perf_model/profile.hpp"
 #include "firmware/config.hpp"
 
 namespace firmware {
@@ -72,8 +72,8 @@ struct ClimbTransition {
 // The lead-in for an aircraft at `tas_mps` under `limits` (the live model
 // limits: power, density, mass, climb speed). climb_margin_rad is the
 // planning margin on climbs. Cost: a few flops, one det::tan.
-[[nodiscard]] ClimbTransition make_climb_transition(const engine_monitor::Profile& profile,
-                                                    const engine_monitor::FlightLimits& limits, double tas_mps,
+[[nodiscard]] ClimbTransition make_climb_transition(const perf_model::Profile& profile,
+                                                    const perf_model::FlightLimits& limits, double tas_mps,
                                                     double min_segment_m, double climb_margin_rad,
                                                     const ClimbTransitionConfig& cfg) noexcept;
 

@@ -19,7 +19,7 @@
 // replan, reason kEngineRestored).
 //
 // The mode. In the step that confirms the failure the glide performance
-// (engine_monitor::glide_performance: live pressure, temperature and mass)
+// (perf_model::glide_performance: live pressure, temperature and mass)
 // and the glide route (glide::plan_glide: from the nav position and track,
 // with the wind estimate, zero when there is none) are computed and handed
 // to the route session as an emergency route, so the route transfer starts
@@ -40,7 +40,7 @@
 // (glide_planner.hpp: bounded, counted). No heap.
 #include <cstdint>
 
-#include "engine_monitor/glide_performance.hpp"
+#include "perf_model/glide_performance.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "firmware/app_types.hpp"
 #include "firmware/logger.hpp"
@@ -63,7 +63,7 @@ class EngineOut {
 
   // Plans the glide now (if due, or `force`) and hands the route to the
   // session. `condition` carries the live pressure, temperature and mass.
-  void plan(const engine_monitor::TelemetryState& s, const engine_monitor::FlightCondition& condition,
+  void plan(const engine_monitor::TelemetryState& s, const perf_model::FlightCondition& condition,
             RouteSession& session, std::uint8_t epoch, bool force, std::uint64_t now_ns) noexcept;
 
   [[nodiscard]] bool active() const noexcept { return active_; }
@@ -76,7 +76,7 @@ class EngineOut {
   // What that plan was made from (for an offline check of it).
   [[nodiscard]] const glide::GlideModel& detection_model() const noexcept { return detection_model_; }
   [[nodiscard]] const glide::GlideState& detection_state() const noexcept { return detection_state_; }
-  [[nodiscard]] const engine_monitor::GlidePerformance& performance() const noexcept { return perf_; }
+  [[nodiscard]] const perf_model::GlidePerformance& performance() const noexcept { return perf_; }
   // The best-glide speed to publish as the planning airspeed (NaN before a plan).
   [[nodiscard]] double glide_speed_mps() const noexcept;
   // The approach of the route in force: a site (false: off-field or none).
@@ -111,7 +111,7 @@ class EngineOut {
   bool below_clearance_ = false;
   std::size_t leg_ = 0;       // of plan_.route
   double off_leg_m = 0.0;     // the aircraft's distance from that leg
-  engine_monitor::GlidePerformance perf_{};
+  perf_model::GlidePerformance perf_{};
   glide::GlidePlan plan_{};
   glide::GlidePlan scratch_{};
   glide::GlideWorkspace ws_{};

@@ -1,5 +1,5 @@
 #pragma once
-// engine_monitor::FlightLimits -> planner::Limits (header-only, flight code).
+// perf_model::FlightLimits -> planner::Limits (header-only, flight code).
 //
 // The planner takes limits as a plain value and knows nothing of engines;
 // this is the one place where the two meet. Copied: theta_max, beta_max,
@@ -13,17 +13,17 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "engine_monitor/config.hpp"
-#include "engine_monitor/flight_limits.hpp"
+#include "perf_model/config.hpp"
+#include "perf_model/flight_limits.hpp"
 #include "planner/limits.hpp"
 #include "planner/supported_ranges.hpp"
 
 namespace firmware {
 
-static_assert(planner::kMaxLimitBands >= engine_monitor::kMaxAltitudeBands,
+static_assert(planner::kMaxLimitBands >= perf_model::kMaxAltitudeBands,
               "the planner must hold every band engine_monitor can produce");
-static_assert(planner::supported::kMinSegmentM == engine_monitor::kMinSegmentM &&
-                  planner::supported::kMaxSegmentM == engine_monitor::kMaxSegmentM,
+static_assert(planner::supported::kMinSegmentM == perf_model::kMinSegmentM &&
+                  planner::supported::kMaxSegmentM == perf_model::kMaxSegmentM,
               "a profile's l_min range must be the planner's supported range");
 
 enum class LimitsAdaptStatus : std::uint8_t {
@@ -45,12 +45,12 @@ enum class LimitsAdaptStatus : std::uint8_t {
 
 // Converts `in` into `out`. On kUnusable `out` is not touched, so the caller
 // keeps planning with the last good limits.
-[[nodiscard]] inline LimitsAdaptStatus to_planner_limits(const engine_monitor::FlightLimits& in,
+[[nodiscard]] inline LimitsAdaptStatus to_planner_limits(const perf_model::FlightLimits& in,
                                                          planner::Limits& out,
                                                          double z_minus_pressure_altitude_m = 0.0) noexcept {
-  using engine_monitor::LimitsStatus;
+  using perf_model::LimitsStatus;
   if (in.status == LimitsStatus::kInvalidProfile || in.status == LimitsStatus::kImplausible ||
-      in.band_count > engine_monitor::kMaxAltitudeBands) {
+      in.band_count > perf_model::kMaxAltitudeBands) {
     return LimitsAdaptStatus::kUnusable;
   }
   planner::Limits l{};
@@ -63,7 +63,7 @@ enum class LimitsAdaptStatus : std::uint8_t {
   l.band_step_m = in.band_step_m;
   bool degraded = !(in.theta_max_rad > 0.0) || !(l.beta_max_rad > 0.0);
   for (std::size_t i = 0; i < in.band_count; ++i) {
-    const engine_monitor::BandLimits& b = in.bands[i];
+    const perf_model::BandLimits& b = in.bands[i];
     l.bands[i].theta_max_rad = b.theta_max_rad;
     l.bands[i].beta_max_rad = b.sustained_turn ? b.beta_max_rad : 0.0;
     degraded = degraded || !(b.theta_max_rad > 0.0) || !(l.bands[i].beta_max_rad > 0.0);

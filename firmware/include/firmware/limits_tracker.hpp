@@ -16,7 +16,7 @@
 // No heap.
 #include <cstdint>
 
-#include "engine_monitor/flight_limits.hpp"
+#include "perf_model/flight_limits.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "firmware/app_types.hpp"
 #include "firmware/logger.hpp"
@@ -33,7 +33,7 @@ class LimitsTracker {
   void update(const engine_monitor::TelemetryMonitor& telemetry, std::uint64_t now_ns) noexcept;
   void update_epoch(std::uint64_t now_ns) noexcept;
 
-  [[nodiscard]] const engine_monitor::FlightLimits& flight_limits() const noexcept { return limits_; }
+  [[nodiscard]] const perf_model::FlightLimits& flight_limits() const noexcept { return limits_; }
   [[nodiscard]] const planner::Limits& planner_limits() const noexcept { return plimits_; }
   [[nodiscard]] bool usable() const noexcept { return limits_usable_; }
   [[nodiscard]] LimitsMode mode() const noexcept { return mode_; }
@@ -56,7 +56,7 @@ class LimitsTracker {
   double fuel_kg_ = 0.0;  // last fresh FUEL_STATE value
   bool have_health_ = false;
   double held_health_ = 1.0;  // last measured engine health factor (held while unmeasured)
-  engine_monitor::FlightLimits limits_{};
+  perf_model::FlightLimits limits_{};
   planner::Limits plimits_{};
   bool limits_usable_ = false;
   LimitsMode mode_ = LimitsMode::kFallback;

@@ -43,7 +43,7 @@ void put_step(Text& t, const char* label, const uavw::StepRecord& s) noexcept {
 }
 
 void put_app_limits(Text& t, const firmware::App& app) noexcept {
-  const engine_monitor::FlightLimits& l = app.flight_limits();
+  const perf_model::FlightLimits& l = app.flight_limits();
   t.str("app: limits mode=").str(firmware::to_string(app.limits_mode()));
   kv(t, "epoch", static_cast<std::uint64_t>(app.limits_epoch()));
   kv(t, "theta_max_rad", l.theta_max_rad);

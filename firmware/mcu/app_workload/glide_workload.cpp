@@ -1,12 +1,12 @@
 // The glide-plan workload (issue 11): one glide::plan_glide from an engine
 // failure on the seed mission (UAV1, 10 m/s from the north, on the climb
 // towards the peaks: the first plan of a study case that flies an orbit to
-// the east strip), the glide model from engine_monitor::glide_performance at
+// the east strip), the glide model from perf_model::glide_performance at
 // the design condition. State in static storage (no heap).
 #include <cstring>
 
 #include "app_workload.hpp"
-#include "engine_monitor/glide_performance.hpp"
+#include "perf_model/glide_performance.hpp"
 #include "workload.hpp"
 
 namespace {
@@ -39,9 +39,9 @@ bool prepare() noexcept {
   if (!uavw::add_seed_sites(g_world)) {
     return false;
   }
-  engine_monitor::GlidePerformance perf{};
-  if (engine_monitor::glide_performance(uavw::uav1_profile(), uavw::design_condition(), 30.0 * kDeg, perf) !=
-      engine_monitor::GlideStatus::kOk) {
+  perf_model::GlidePerformance perf{};
+  if (perf_model::glide_performance(uavw::uav1_profile(), uavw::design_condition(), 30.0 * kDeg, perf) !=
+      perf_model::GlideStatus::kOk) {
     return false;
   }
   g_model = glide::GlideModel{perf.horizontal_speed_mps, perf.sink_rate_mps, perf.turn_radius_m, perf.height_per_rad_m};

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <memory>
 
-#include "engine_monitor/atmosphere.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/atmosphere.hpp"
+#include "perf_model/performance_model.hpp"
 
 namespace uavw {
 
@@ -75,10 +75,10 @@ void ScriptedPeer::publish() noexcept {
   const PeerTruth& t = truth;
   // Air at the aircraft's altitude on an ISA day; the engine gives the model's
   // corrected-lapse power, so the health factor the application derives is 1.
-  const double p_pa = engine_monitor::isa_pressure_pa(t.up_m);
-  const double temp_k = engine_monitor::isa_temperature_k(t.up_m);
+  const double p_pa = perf_model::isa_pressure_pa(t.up_m);
+  const double temp_k = perf_model::isa_temperature_k(t.up_m);
   const double full_w =
-      t.health * t.power_sl_w * engine_monitor::power_lapse_ratio(engine_monitor::LapseLaw::kCorrected, p_pa, temp_k);
+      t.health * t.power_sl_w * perf_model::power_lapse_ratio(perf_model::LapseLaw::kCorrected, p_pa, temp_k);
   hal::CanFrame f;
 
   EngFast ef;
@@ -114,8 +114,8 @@ void ScriptedPeer::publish() noexcept {
 
   AirSpeed as;
   as.tas_mps = t.tas_mps;
-  as.ias_mps = t.tas_mps * std::sqrt(p_pa * engine_monitor::isa::kSeaLevelTemperatureK /
-                                     (engine_monitor::isa::kSeaLevelPressurePa * temp_k));
+  as.ias_mps = t.tas_mps * std::sqrt(p_pa * perf_model::isa::kSeaLevelTemperatureK /
+                                     (perf_model::isa::kSeaLevelPressurePa * temp_k));
   as.wind_east_mps = t.wind_east_mps;
   as.wind_north_mps = t.wind_north_mps;
   queue(codec_.encode(as, tx_counters_.next(MsgId::kAirSpeed), f), f);

@@ -74,7 +74,7 @@ uav_mcu_image(uav_mcu_ram_limit_negative SOURCES ${UAV_MCU_DIR}/main/mcu_main.cp
               LINK_OPTIONS -Wl,--defsym=RAM_BUDGET=4096 EXCLUDE_FROM_ALL)
 
 add_custom_target(uav_mcu_images DEPENDS uav_mcu_flight uav_mcu_app uav_mcu_sbrk_net uav_mcu_fault
-                  hal_core engine_monitor planner firmware_core)
+                  hal_core perf_model engine_monitor planner firmware_core)
 
 # A direct cross build (cmake -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi-cm7.cmake)
 # can run the flight image with plain ctest: the toolchain file makes QEMU the

@@ -102,7 +102,8 @@ add_test(NAME mcu_host_qemu_identical
 add_test(NAME mcu_no_allocator_symbols
   COMMAND bash ${S}/check_no_alloc.sh --nm ${UAV_ARM_NM} --symbols ${UAV_MCU_DIR}/alloc_symbols.txt
           --image ${FLIGHT} --image ${APP_IMAGE} --image ${UAV_MCU_IMAGES}/uav_mcu_fault.elf
-          --lib ${UAV_MCU_BINARY_DIR}/lib/libhal_core.a --lib ${UAV_MCU_BINARY_DIR}/lib/libengine_monitor.a
+          --lib ${UAV_MCU_BINARY_DIR}/lib/libhal_core.a --lib ${UAV_MCU_BINARY_DIR}/lib/libperf_model.a
+          --lib ${UAV_MCU_BINARY_DIR}/lib/libengine_monitor.a
           --lib ${UAV_MCU_BINARY_DIR}/lib/libplanner.a --lib ${UAV_MCU_BINARY_DIR}/lib/libfirmware_core.a
           --lib ${UAV_MCU_BINARY_DIR}/lib/libuav_workload.a --lib ${UAV_MCU_BINARY_DIR}/lib/libuav_app_workload.a
           --lib ${UAV_MCU_BINARY_DIR}/lib/libuav_mcu_harness.a --lib ${UAV_MCU_BINARY_DIR}/lib/libuav_mcu_app_harness.a

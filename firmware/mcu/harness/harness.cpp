@@ -23,9 +23,9 @@ using report::kv;
 using report::measure;
 using report::put_frame;
 
-// ---- engine_monitor ------------------------------------------------------
-void put_limits(Text& t, const char* label, const engine_monitor::FlightLimits& l) noexcept {
-  t.str(label).str(" status=").str(engine_monitor::to_string(l.status));
+// ---- perf_model ----------------------------------------------------------
+void put_limits(Text& t, const char* label, const perf_model::FlightLimits& l) noexcept {
+  t.str(label).str(" status=").str(perf_model::to_string(l.status));
   kv(t, "theta_max_rad", l.theta_max_rad);
   kv(t, "beta_max_rad", l.beta_max_rad);
   kv(t, "r_min_m", l.r_min_m);
@@ -38,7 +38,7 @@ void put_limits(Text& t, const char* label, const engine_monitor::FlightLimits& 
   kv(t, "available_power_w", l.available_power_w);
   kv(t, "v_max_mps", l.v_max_mps).nl();
   for (std::size_t b = 0; b < l.band_count && b < l.bands.size(); ++b) {
-    const engine_monitor::BandLimits& bl = l.bands[b];
+    const perf_model::BandLimits& bl = l.bands[b];
     t.str(label).str(" band ").u64(b);
     kv(t, "alt_m", bl.altitude_m);
     kv(t, "theta_rad", bl.theta_max_rad);
@@ -54,9 +54,9 @@ void put_limits(Text& t, const char* label, const engine_monitor::FlightLimits& 
 
 void section_limits(Text& t, Checks& c) noexcept {
   measure(t, "compute_limits", [] { uavw_compute_limits(); });
-  const engine_monitor::FlightLimits& l = uavw::limits();
+  const perf_model::FlightLimits& l = uavw::limits();
   put_limits(t, "limits:", l);
-  check(t, c, l.status == engine_monitor::LimitsStatus::kOk, "compute_limits status kOk at the design point");
+  check(t, c, l.status == perf_model::LimitsStatus::kOk, "compute_limits status kOk at the design point");
   // The seed's Table 2 for UAV1, to its printed precision.
   check(t, c, abs_diff(l.theta_max_rad * kRadToDeg, 26.87) <= 0.005, "theta_max = 26.87 deg (Table 2)");
   check(t, c, abs_diff(l.beta_max_rad * kRadToDeg, 47.34) <= 0.005, "beta_max = 47.34 deg (Table 2)");

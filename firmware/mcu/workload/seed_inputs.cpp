@@ -13,26 +13,26 @@ namespace {
 
 using detmath::kDegToRad;
 
-constexpr engine_monitor::Profile kUav1{
+constexpr perf_model::Profile kUav1{
     .airframe = {.mass_kg = 86.0, .wing_area_m2 = 5.75, .cd0 = 0.033, .k_induced = 0.075, .cl_max = 1.4,
                  .n_z_structural = 3.8},
     .engine = {.power_sl_w = 22.0 * 1000.0, .mass_kg = 25.5, .sfc_kg_per_j = 0.394 / 3.6e6},
     .propeller = {.efficiency = 0.746971},
     .fuel = {.fraction = 0.039926},
-    .cruise = {.speed_mps = 50.865853, .policy = engine_monitor::CruiseSpeedPolicy::kFractionOfVmax},
-    .climb = {.policy = engine_monitor::ClimbSpeedPolicy::kMinDrag, .speed_mps = 0.0},
+    .cruise = {.speed_mps = 50.865853, .policy = perf_model::CruiseSpeedPolicy::kFractionOfVmax},
+    .climb = {.policy = perf_model::ClimbSpeedPolicy::kMinDrag, .speed_mps = 0.0},
     .design = {.altitude_m = 1000.0, .isa_offset_k = 0.0},
     .limits = {.min_segment_m = 1200.0, .max_turn_rad = 90.0 * kDegToRad},
     .bands = {.base_m = 0.0, .step_m = 250.0, .count = 17},
     .fallback = {.max_climb_rad = 5.0 * kDegToRad, .max_turn_rad = 29.0 * kDegToRad, .climb_rate_mps = 2.5,
                  .range_m = 140.0 * 1000.0, .endurance_s = 1.5 * 3600.0},
-    .model = {.lapse = engine_monitor::LapseLaw::kCorrected, .design_lapse = engine_monitor::LapseLaw::kCorrected},
+    .model = {.lapse = perf_model::LapseLaw::kCorrected, .design_lapse = perf_model::LapseLaw::kCorrected},
 };
 
 // The design point: pressure altitude 1000 m, ISA day, take-off mass and full
 // tank (NaN mass/fuel select them), no live airspeed, no power measurement.
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr engine_monitor::FlightCondition kDesign{
+constexpr perf_model::FlightCondition kDesign{
     .static_pressure_pa = kNaN,
     .altitude_m = 1000.0,
     .oat_k = kNaN,
@@ -163,8 +163,8 @@ const planner::Limits& family_worst_limits() noexcept {
   return limits;
 }
 
-const engine_monitor::Profile& uav1_profile() noexcept { return kUav1; }
-const engine_monitor::FlightCondition& design_condition() noexcept { return kDesign; }
+const perf_model::Profile& uav1_profile() noexcept { return kUav1; }
+const perf_model::FlightCondition& design_condition() noexcept { return kDesign; }
 const hal::native::EngFast& eng_fast_input() noexcept { return kEngFast; }
 
 }  // namespace uavw

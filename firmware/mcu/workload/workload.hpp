@@ -22,7 +22,7 @@
 // path) are in app_workload/app_workload.hpp, measured in their own image.
 #include <cstdint>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "hal/can_frame.hpp"
 #include "hal/protocol/native.hpp"
 #include "planner/config.hpp"
@@ -30,7 +30,7 @@
 extern "C" {
 // Set up every workload's inputs. Returns 0 when all inputs are valid.
 int uavw_prepare(void);
-// engine_monitor::compute_limits for the UAV1 profile at its design point.
+// perf_model::compute_limits for the UAV1 profile at its design point.
 void uavw_compute_limits(void);
 // Native protocol: encode PLN_LIMITS_A from the computed limits (after
 // uavw_compute_limits), and decode one ENG_FAST frame.
@@ -50,8 +50,8 @@ void uavw_plan_family_worst(void);
 namespace uavw {
 
 // ---- inputs ------------------------------------------------------------------
-[[nodiscard]] const engine_monitor::Profile& uav1_profile() noexcept;
-[[nodiscard]] const engine_monitor::FlightCondition& design_condition() noexcept;
+[[nodiscard]] const perf_model::Profile& uav1_profile() noexcept;
+[[nodiscard]] const perf_model::FlightCondition& design_condition() noexcept;
 // The ENG_FAST content encoded into the frame that uavw_decode_frame decodes.
 [[nodiscard]] const hal::native::EngFast& eng_fast_input() noexcept;
 // Seed scenario (docs/seed-scenario.md): box, peaks, clearance, start and goal.
@@ -64,7 +64,7 @@ namespace uavw {
 // ISA + 20 K day with the engine delivering 60 % of its model power (l_min
 // and R as in Table 2). Valid after uavw_prepare().
 [[nodiscard]] const planner::Limits& replan_limits() noexcept;
-[[nodiscard]] const engine_monitor::FlightLimits& degraded_engine_limits() noexcept;
+[[nodiscard]] const perf_model::FlightLimits& degraded_engine_limits() noexcept;
 // The family's most expensive run (scenarios/family/f110.toml, planner seed 1).
 [[nodiscard]] const planner::DefaultWorld& family_worst_world() noexcept;
 [[nodiscard]] const planner::Query& family_worst_query() noexcept;
@@ -82,7 +82,7 @@ struct FrameResults {
   hal::native::EngFast eng_fast;      // decoded
 };
 
-[[nodiscard]] const engine_monitor::FlightLimits& limits() noexcept;
+[[nodiscard]] const perf_model::FlightLimits& limits() noexcept;
 [[nodiscard]] const FrameResults& frames() noexcept;
 // Copies of the planner's results right after each plan.
 [[nodiscard]] const planner::DefaultPlanner::ResultType& plan_result() noexcept;

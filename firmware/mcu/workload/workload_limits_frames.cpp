@@ -5,7 +5,7 @@
 
 namespace {
 
-engine_monitor::FlightLimits g_limits{};
+perf_model::FlightLimits g_limits{};
 uavw::FrameResults g_frames{};
 const hal::native::Codec g_codec{};
 
@@ -14,16 +14,16 @@ using detmath::kRadToDeg;
 }  // namespace
 
 namespace uavw {
-const engine_monitor::FlightLimits& limits() noexcept { return g_limits; }
+const perf_model::FlightLimits& limits() noexcept { return g_limits; }
 const FrameResults& frames() noexcept { return g_frames; }
 // Defined in workload_plan.cpp: the planner's part of the set-up.
 int prepare_plan() noexcept;
 }  // namespace uavw
 
 extern "C" int uavw_prepare(void) {
-  g_limits = engine_monitor::FlightLimits{};
+  g_limits = perf_model::FlightLimits{};
   g_frames = uavw::FrameResults{};
-  int rc = engine_monitor::validate_profile(uavw::uav1_profile()) == engine_monitor::ProfileStatus::kOk ? 0 : 1;
+  int rc = perf_model::validate_profile(uavw::uav1_profile()) == perf_model::ProfileStatus::kOk ? 0 : 1;
   // The frame decoded by uavw_decode_frame, encoded once here.
   if (g_codec.encode(uavw::eng_fast_input(), 5U, g_frames.eng_fast_frame) != hal::native::EncodeStatus::kOk) {
     rc = 1;
@@ -35,7 +35,7 @@ extern "C" int uavw_prepare(void) {
 }
 
 extern "C" __attribute__((noinline)) void uavw_compute_limits(void) {
-  (void)engine_monitor::compute_limits(uavw::uav1_profile(), uavw::design_condition(), g_limits);
+  (void)perf_model::compute_limits(uavw::uav1_profile(), uavw::design_condition(), g_limits);
 }
 
 extern "C" __attribute__((noinline)) void uavw_encode_frame(void) {
@@ -44,7 +44,7 @@ extern "C" __attribute__((noinline)) void uavw_encode_frame(void) {
   a.beta_max_deg = g_limits.beta_max_rad * kRadToDeg;
   a.l_min_m = g_limits.min_segment_m;
   a.limits_epoch = 1U;
-  a.limits_valid = g_limits.status == engine_monitor::LimitsStatus::kOk;
+  a.limits_valid = g_limits.status == perf_model::LimitsStatus::kOk;
   a.degraded = g_limits.is_fallback;
   a.limits_source = hal::native::LimitsSource::kLive;
   g_frames.encode_status = g_codec.encode(a, 3U, g_frames.limits_frame);

@@ -17,7 +17,7 @@ Result g_plan{};
 Result g_replan{};
 Result g_family_worst{};
 planner::Limits g_replan_limits{};
-engine_monitor::FlightLimits g_degraded{};
+perf_model::FlightLimits g_degraded{};
 
 }  // namespace
 
@@ -27,7 +27,7 @@ const Result& plan_result() noexcept { return g_plan; }
 const Result& replan_result() noexcept { return g_replan; }
 const Result& family_worst_result() noexcept { return g_family_worst; }
 const planner::Limits& replan_limits() noexcept { return g_replan_limits; }
-const engine_monitor::FlightLimits& degraded_engine_limits() noexcept { return g_degraded; }
+const perf_model::FlightLimits& degraded_engine_limits() noexcept { return g_degraded; }
 
 int prepare_plan() noexcept {
   g_plan = Result{};
@@ -40,14 +40,14 @@ int prepare_plan() noexcept {
   // The degraded engine of the replan: the model's power at the design
   // altitude on an ISA + 20 K day, of which the engine delivers 60 %
   // (theta_max drops from 26.9 to about 12 deg, beta_max from 47.3 to 44 deg).
-  engine_monitor::FlightCondition hot = design_condition();
+  perf_model::FlightCondition hot = design_condition();
   hot.isa_offset_k = 20.0;
-  engine_monitor::FlightLimits model{};
-  if (engine_monitor::compute_limits(uav1_profile(), hot, model) != engine_monitor::LimitsStatus::kOk) {
+  perf_model::FlightLimits model{};
+  if (perf_model::compute_limits(uav1_profile(), hot, model) != perf_model::LimitsStatus::kOk) {
     rc = 1;
   }
   hot.measured_power_w = 0.6 * model.model_power_w;
-  if (engine_monitor::compute_limits(uav1_profile(), hot, g_degraded) != engine_monitor::LimitsStatus::kOk) {
+  if (perf_model::compute_limits(uav1_profile(), hot, g_degraded) != perf_model::LimitsStatus::kOk) {
     rc = 1;
   }
   g_replan_limits = table2_limits();

@@ -3,9 +3,9 @@
 // the truth the peer sends (not from the application's state), the route the
 // autopilot received as a planner route, and a quantisation allowance.
 //
-// The flight limits come from engine_monitor::compute_limits, the model
+// The flight limits come from perf_model::compute_limits, the model
 // itself, whose results are checked on their own against the seed's Table 2
-// and a second implementation (engine_monitor/tests: model_table2_test,
+// and a second implementation (perf_model/tests: model_table2_test,
 // model_property_test). The step from FlightLimits to the planner's Limits,
 // which the App does with firmware::to_planner_limits, is written here a
 // second time from its documented mapping (firmware/limits_adapter.hpp,
@@ -14,8 +14,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "engine_monitor/config.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/config.hpp"
+#include "perf_model/performance_model.hpp"
 #include "firmware/app.hpp"
 #include "peer.hpp"
 #include "planner/route_checker.hpp"
@@ -25,8 +25,8 @@ namespace fwtest {
 inline constexpr double kRadToDeg = 180.0 / kPi;
 
 // Flight condition the peer's frames describe (TAS as sent; no filtering).
-inline engine_monitor::FlightCondition truth_condition(const Truth& t) {
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+inline perf_model::FlightCondition truth_condition(const Truth& t) {
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.static_pressure_pa = isa_pressure_pa(t.up_m);
   c.oat_k = isa_temperature_k(t.up_m) + t.isa_offset_k;
   c.fuel_kg = t.fuel_kg;
@@ -35,9 +35,9 @@ inline engine_monitor::FlightCondition truth_condition(const Truth& t) {
   return c;
 }
 
-inline engine_monitor::FlightLimits truth_flight_limits(const firmware::AppConfig& cfg, const Truth& t) {
-  engine_monitor::FlightLimits fl{};
-  (void)engine_monitor::compute_limits(cfg.profile, truth_condition(t), fl);
+inline perf_model::FlightLimits truth_flight_limits(const firmware::AppConfig& cfg, const Truth& t) {
+  perf_model::FlightLimits fl{};
+  (void)perf_model::compute_limits(cfg.profile, truth_condition(t), fl);
   return fl;
 }
 
@@ -50,11 +50,11 @@ inline engine_monitor::FlightLimits truth_flight_limits(const firmware::AppConfi
 // profile, an implausible model result, more bands than the model can
 // produce, values the planner rejects) give all-zero limits, as the App's
 // adapter leaves its output untouched then.
-inline planner::Limits expected_planner_limits(const engine_monitor::FlightLimits& in,
+inline planner::Limits expected_planner_limits(const perf_model::FlightLimits& in,
                                                double z_minus_pressure_altitude_m) {
-  using engine_monitor::LimitsStatus;
+  using perf_model::LimitsStatus;
   if (in.status == LimitsStatus::kInvalidProfile || in.status == LimitsStatus::kImplausible ||
-      in.band_count > engine_monitor::kMaxAltitudeBands) {
+      in.band_count > perf_model::kMaxAltitudeBands) {
     return planner::Limits{};
   }
   planner::Limits l{};
@@ -82,8 +82,8 @@ inline planner::Limits truth_limits(const firmware::AppConfig& cfg, const Truth&
 }
 
 inline planner::Limits fallback_limits(const firmware::AppConfig& cfg) {
-  engine_monitor::FlightLimits fl{};
-  engine_monitor::make_fallback_limits(cfg.profile, fl);
+  perf_model::FlightLimits fl{};
+  perf_model::make_fallback_limits(cfg.profile, fl);
   return expected_planner_limits(fl, cfg.z_minus_pressure_altitude_m);
 }
 

@@ -71,7 +71,7 @@
 
 namespace glide {
 
-// What the aircraft can do gliding now (engine_monitor::GlidePerformance).
+// What the aircraft can do gliding now (perf_model::GlidePerformance).
 struct GlideModel {
   double horizontal_speed_mps = 0.0;  // v_bg cos(gamma)
   double sink_rate_mps = 0.0;         // straight glide

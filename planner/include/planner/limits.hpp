@@ -1,5 +1,5 @@
 #pragma once
-// Flight limits as the planner sees them (a plain value; engine_monitor's
+// Flight limits as the planner sees them (a plain value; perf_model's
 // FlightLimits is converted by firmware/limits_adapter.hpp).
 //
 // A route p0..pn must satisfy, with the definitions of docs/seed-scenario.md:
@@ -14,7 +14,7 @@
 // [band_base_m + i * band_step_m, band_base_m + (i + 1) * band_step_m); an
 // altitude below the first band uses band 0 and one above the last band uses
 // the last band, so the table should cover the flight box. The limits stored
-// for a band must hold over the whole band (engine_monitor evaluates them at the
+// for a band must hold over the whole band (perf_model evaluates them at the
 // band's worst altitude). With band_count == 0 the scalar theta/beta hold
 // everywhere.
 #include <array>
@@ -26,7 +26,7 @@
 namespace planner {
 
 // The flight code's one band-table capacity (detmath/detmath.hpp), the same
-// number as engine_monitor::kMaxAltitudeBands.
+// number as perf_model::kMaxAltitudeBands.
 inline constexpr std::size_t kMaxLimitBands = det::kMaxAltitudeBands;
 
 struct BandLimits {
@@ -35,7 +35,7 @@ struct BandLimits {
 };
 
 // theta = 0 allows level segments only, beta = 0 straight flight only
-// (engine_monitor reports those when no climb or no sustained turn is
+// (perf_model reports those when no climb or no sustained turn is
 // possible).
 struct Limits {
   double theta_max_rad = 0.0;  // [0, pi/2)

@@ -16,7 +16,7 @@ namespace planner::supported {
 inline constexpr double kMaxAbsHorizontalM = 1.0e6;
 
 // Altitudes (box floor and ceiling, no-fly tops): the span of the ISA model the
-// engine limits are computed over (engine_monitor: -1000 m .. 20 000 m).
+// engine limits are computed over (perf_model: -1000 m .. 20 000 m).
 inline constexpr double kMinAltitudeM = -1000.0;
 inline constexpr double kMaxAltitudeM = 20000.0;
 

@@ -6,10 +6,10 @@
 
 namespace sim_bus_config {
 
-void apply_profile(const engine_monitor::Profile& profile, sim_bus::SimConfig& cfg) {
-  const engine_monitor::Profile& p = profile;
-  cfg.airframe.mass_empty_kg = engine_monitor::dry_mass_kg(p);
-  cfg.airframe.fuel_mass_kg = engine_monitor::fuel_capacity_kg(p);
+void apply_profile(const perf_model::Profile& profile, sim_bus::SimConfig& cfg) {
+  const perf_model::Profile& p = profile;
+  cfg.airframe.mass_empty_kg = perf_model::dry_mass_kg(p);
+  cfg.airframe.fuel_mass_kg = perf_model::fuel_capacity_kg(p);
   cfg.airframe.wing_area_m2 = p.airframe.wing_area_m2;
   cfg.airframe.cd0 = p.airframe.cd0;
   cfg.airframe.k_induced = p.airframe.k_induced;
@@ -20,7 +20,7 @@ void apply_profile(const engine_monitor::Profile& profile, sim_bus::SimConfig& c
   cfg.engine.sfc_kg_per_j = p.engine.sfc_kg_per_j;
   cfg.engine.cooling_reference_speed_mps = p.cruise.speed_mps;
   cfg.cruise.speed_mps = p.cruise.speed_mps;
-  cfg.cruise.policy = p.cruise.policy == engine_monitor::CruiseSpeedPolicy::kFixed
+  cfg.cruise.policy = p.cruise.policy == perf_model::CruiseSpeedPolicy::kFixed
                           ? sim_bus::CruisePolicy::kFixed
                           : sim_bus::CruisePolicy::kFractionOfVmax;
   cfg.cruise.design_altitude_m = p.design.altitude_m;

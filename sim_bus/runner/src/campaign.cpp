@@ -21,7 +21,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "firmware/limits_adapter.hpp"
 #include "planner/route_checker.hpp"
 #include "sim_bus/rng.hpp"
@@ -82,7 +82,7 @@ bool in_share(double share) { return share > 0.0; }
 
 }  // namespace
 
-bool safe_airborne_start(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+bool safe_airborne_start(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                          double start_heading_deg) {
   sim_bus::FaultSchedule none;
   none.source = "campaign start check";
@@ -236,7 +236,7 @@ DrawnMission draw_mission(const CampaignSetup& setup, std::size_t index) {
   m.start_draws = 0;
   m.aircraft = static_cast<std::uint8_t>(cond.below(setup.aircraft.size()));
   m.isa_offset_k = round_to(uniform(cond, o.isa_offset_min_k, o.isa_offset_max_k), 0.1);
-  const engine_monitor::Profile& profile = setup.aircraft[m.aircraft].profile;
+  const perf_model::Profile& profile = setup.aircraft[m.aircraft].profile;
   const double l_min = profile.limits.min_segment_m;
 
   bool placed = false;
@@ -247,7 +247,7 @@ DrawnMission draw_mission(const CampaignSetup& setup, std::size_t index) {
     const uavcfg::FamilyScenario fs = uavcfg::make_family_scenario(m.family_seed, index);
     const std::string name = "family seed " + std::to_string(m.family_seed) + " " + fs.name;
     const uavcfg::Document doc = uavcfg::Document::from_text(name, fs.toml);
-    uavcfg::Scenario sc = uavcfg::parse_scenario(doc, [](const std::string& p) -> engine_monitor::Profile {
+    uavcfg::Scenario sc = uavcfg::parse_scenario(doc, [](const std::string& p) -> perf_model::Profile {
       throw uavcfg::ConfigError(p + ": family scenarios name no profile");
     });
     const planner::Box b = sc.world.box();
@@ -436,15 +436,15 @@ Mission make_campaign_mission(const CampaignSetup& setup, const DrawnMission& d)
 
 // ---- limits of the offline policies -----------------------------------------------------
 
-planner::Limits design_point_limits(const engine_monitor::Profile& profile) {
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+planner::Limits design_point_limits(const perf_model::Profile& profile) {
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.altitude_m = profile.design.altitude_m;
   c.isa_offset_k = profile.design.isa_offset_k;
-  engine_monitor::FlightLimits fl{};
-  (void)engine_monitor::compute_limits(profile, c, fl);
+  perf_model::FlightLimits fl{};
+  (void)perf_model::compute_limits(profile, c, fl);
   planner::Limits l{};
-  if (fl.status == engine_monitor::LimitsStatus::kInvalidInput ||
-      fl.status == engine_monitor::LimitsStatus::kInvalidProfile ||
+  if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
+      fl.status == perf_model::LimitsStatus::kInvalidProfile ||
       firmware::to_planner_limits(fl, l) == firmware::LimitsAdaptStatus::kUnusable) {
     throw std::invalid_argument("campaign: the engine model cannot evaluate the design point");
   }
@@ -453,7 +453,7 @@ planner::Limits design_point_limits(const engine_monitor::Profile& profile) {
   return l;
 }
 
-planner::Limits generic_limits(const engine_monitor::Profile& profile, const CampaignOptions& o) {
+planner::Limits generic_limits(const perf_model::Profile& profile, const CampaignOptions& o) {
   const planner::Limits d = design_point_limits(profile);
   planner::Limits l{};
   l.theta_max_rad = o.generic_theta_deg * kDegToRad;
@@ -481,7 +481,7 @@ namespace {
 // The speed above the best-glide speed at the failure (its kinetic energy)
 // is not counted.
 double reach_margin_m(const Mission& m, const sim_bus::Simulation& sim) {
-  const engine_monitor::AirframeData& af = m.app.profile.airframe;
+  const perf_model::AirframeData& af = m.app.profile.airframe;
   const double e_glide = 0.75 / (2.0 * std::sqrt(af.cd0 * af.k_induced));
   const sim_bus::AircraftState& a = sim.aircraft();
   double best = kNaN;
@@ -756,7 +756,7 @@ PolicyOutcome fly_offline(const Mission& m, const planner::Limits& limits, const
 MissionResult run_campaign_mission(const CampaignSetup& setup, std::size_t index, MissionTraces* traces) {
   const DrawnMission d = draw_mission(setup, index);
   const Mission m = make_campaign_mission(setup, d);
-  const engine_monitor::Profile& profile = setup.aircraft.at(d.mission.aircraft).profile;
+  const perf_model::Profile& profile = setup.aircraft.at(d.mission.aircraft).profile;
   MissionResult r;
   r.mission = d.mission;
   const auto trace = [traces](Policy p) {

@@ -37,7 +37,7 @@ sim_bus::FaultSchedule failure_at(double t_s, double dt_k, double wind_e_mps, do
   return f;
 }
 
-EngineOutCase fly(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario, const std::string& aircraft,
+EngineOutCase fly(const perf_model::Profile& profile, const uavcfg::Scenario& scenario, const std::string& aircraft,
                   double dt_k, double wind_from_deg, double wind_mps, double fail_s, double max_glide_s) {
   EngineOutCase c;
   c.aircraft = aircraft;
@@ -99,7 +99,7 @@ EngineOutCase fly(const engine_monitor::Profile& profile, const uavcfg::Scenario
   return c;
 }
 
-double mission_duration(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario) {
+double mission_duration(const perf_model::Profile& profile, const uavcfg::Scenario& scenario) {
   Mission m = make_mission(profile, scenario, sim_bus::FaultSchedule{}, std::uint64_t{1});
   LockstepOptions lo;
   LockstepRunner run(m, lo);
@@ -113,7 +113,7 @@ double mission_duration(const engine_monitor::Profile& profile, const uavcfg::Sc
 
 }  // namespace
 
-EngineOutStudy run_engine_out_study(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+EngineOutStudy run_engine_out_study(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                                     const std::string& aircraft, const EngineOutStudyOptions& o) {
   if (o.times < 1 || o.times > 10000 || !(o.first_s >= 0.0) || !(o.wind_mps >= 0.0 && o.wind_mps <= 30.0) ||
       !(o.max_glide_s > 0.0)) {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
 #include "firmware/limits_adapter.hpp"
@@ -61,16 +61,16 @@ uavcfg::Scenario variant(const uavcfg::Scenario& base, double z, double dt_k, do
   return s;
 }
 
-planner::Limits engine_limits(const engine_monitor::Profile& profile, double z, double dt_k, double& theta_deg,
+planner::Limits engine_limits(const perf_model::Profile& profile, double z, double dt_k, double& theta_deg,
                               double& beta_deg) {
-  engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
   c.altitude_m = z;
   c.isa_offset_k = dt_k;
-  engine_monitor::FlightLimits fl{};
-  (void)engine_monitor::compute_limits(profile, c, fl);
+  perf_model::FlightLimits fl{};
+  (void)perf_model::compute_limits(profile, c, fl);
   planner::Limits l{};
-  if (fl.status == engine_monitor::LimitsStatus::kInvalidInput ||
-      fl.status == engine_monitor::LimitsStatus::kInvalidProfile ||
+  if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
+      fl.status == perf_model::LimitsStatus::kInvalidProfile ||
       firmware::to_planner_limits(fl, l) == firmware::LimitsAdaptStatus::kUnusable) {
     throw std::invalid_argument("flyability: the engine model cannot evaluate the start condition");
   }
@@ -261,7 +261,7 @@ FixedRouteFlight fly_fixed_route(const sim_bus::SimConfig& cfg, std::span<const 
 }
 
 // ---- the study ------------------------------------------------------------------------------
-FlyabilityStudy run_flyability(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+FlyabilityStudy run_flyability(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                                const FlyabilityOptions& opt) {
   if (opt.start_altitudes_m.empty() || opt.isa_offsets_k.empty()) {
     throw std::invalid_argument("flyability: no start altitude or no ISA offset");

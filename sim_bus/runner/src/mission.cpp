@@ -14,7 +14,7 @@ namespace {
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 }  // namespace
 
-Mission make_mission(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+Mission make_mission(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                      const sim_bus::FaultSchedule& faults, std::optional<std::uint64_t> seed) {
   Mission m;
   m.files.scenario_path = scenario.path;
@@ -42,7 +42,7 @@ Mission make_mission(const engine_monitor::Profile& profile, const uavcfg::Scena
 }
 
 Mission load_mission(const MissionFiles& files, std::optional<std::uint64_t> seed) {
-  const engine_monitor::Profile profile = uavcfg::load_profile(files.profile_path);
+  const perf_model::Profile profile = uavcfg::load_profile(files.profile_path);
   const uavcfg::Scenario scenario = uavcfg::load_scenario(files.scenario_path);
   sim_bus::FaultSchedule faults;
   if (!files.faults_path.empty()) {

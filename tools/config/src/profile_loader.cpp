@@ -4,17 +4,17 @@
 #include <string_view>
 
 #include "detmath/detmath.hpp"
-#include "engine_monitor/config.hpp"
+#include "perf_model/config.hpp"
 
 namespace uavcfg {
 
 namespace {
 
-using engine_monitor::ClimbSpeedPolicy;
-using engine_monitor::CruiseSpeedPolicy;
-using engine_monitor::LapseLaw;
-using engine_monitor::Profile;
-using engine_monitor::ProfileStatus;
+using perf_model::ClimbSpeedPolicy;
+using perf_model::CruiseSpeedPolicy;
+using perf_model::LapseLaw;
+using perf_model::Profile;
+using perf_model::ProfileStatus;
 
 using detmath::kDegToRad;
 constexpr double kWPerKw = 1000.0;
@@ -122,7 +122,7 @@ void read_bands(std::optional<TableReader> t, Profile& p) {
   p.bands.base_m = t->optional_number("base_m").value_or(0.0);
   p.bands.step_m = t->optional_number("step_m").value_or(250.0);
   p.bands.count = static_cast<std::uint8_t>(
-      t->optional_integer_in("count", 1, static_cast<std::int64_t>(engine_monitor::kMaxAltitudeBands)).value_or(17));
+      t->optional_integer_in("count", 1, static_cast<std::int64_t>(perf_model::kMaxAltitudeBands)).value_or(17));
   t->finish();
 }
 
@@ -201,15 +201,15 @@ Profile read_profile(TableReader& root) {
   p.model.design_lapse = p.model.lapse;
   root.finish();
 
-  const ProfileStatus status = engine_monitor::validate_profile(p);
+  const ProfileStatus status = perf_model::validate_profile(p);
   if (status != ProfileStatus::kOk) {
     for (const StatusKey& sk : kStatusKeys) {
       if (sk.status == status) {
         throw ConfigError(root.file() + ": key '" + dotted(sk.table, sk.key) +
-                          "': invalid profile: " + engine_monitor::to_string(status));
+                          "': invalid profile: " + perf_model::to_string(status));
       }
     }
-    throw ConfigError(root.file() + ": invalid profile: " + engine_monitor::to_string(status));
+    throw ConfigError(root.file() + ": invalid profile: " + perf_model::to_string(status));
   }
   return p;
 }

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "detmath/detmath.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "export/origin_config.hpp"
 #include "firmware/limits_adapter.hpp"
 #include "planner/supported_ranges.hpp"
@@ -242,21 +242,21 @@ void read_limits(TableReader& l, Scenario& s, const std::string& file, const Pro
     }
     l.finish();
     s.profile_path = resolve_profile(file, rel);
-    const engine_monitor::Profile profile = load_profile_file(s.profile_path);
-    engine_monitor::FlightCondition c = engine_monitor::FlightCondition::unknown();
+    const perf_model::Profile profile = load_profile_file(s.profile_path);
+    perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
     c.altitude_m = s.query.start_m.z();
     c.isa_offset_k = s.isa_offset_k.value_or(0.0);
-    engine_monitor::FlightLimits fl{};
-    (void)engine_monitor::compute_limits(profile, c, fl);
-    if (fl.status == engine_monitor::LimitsStatus::kInvalidInput ||
-        fl.status == engine_monitor::LimitsStatus::kInvalidProfile) {
+    perf_model::FlightLimits fl{};
+    (void)perf_model::compute_limits(profile, c, fl);
+    if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
+        fl.status == perf_model::LimitsStatus::kInvalidProfile) {
       l.fail("profile", std::string("the engine model cannot evaluate the start condition: ") +
-                            engine_monitor::to_string(fl.status) + " (" + engine_monitor::to_string(fl.input_fault) + ")");
+                            perf_model::to_string(fl.status) + " (" + perf_model::to_string(fl.input_fault) + ")");
     }
     // No climb, no level flight or an implausible result at the start is what
     // the aircraft can do there, not a file error: the planning outcome says so.
     if (firmware::to_planner_limits(fl, s.limits) == firmware::LimitsAdaptStatus::kUnusable) {
-      std::string why = std::string("the engine model gives ") + engine_monitor::to_string(fl.status) + " at " +
+      std::string why = std::string("the engine model gives ") + perf_model::to_string(fl.status) + " at " +
                         fmt(c.altitude_m) + " m, ISA" + (c.isa_offset_k < 0.0 ? "" : "+") + fmt(c.isa_offset_k) +
                         " K";
       if (!(fl.range_m > 0.0)) {

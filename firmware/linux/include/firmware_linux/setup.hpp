@@ -14,7 +14,7 @@
 // Telemetry: one port, the flight bus, with the native profile decoder.
 #include <string>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "firmware/app.hpp"
 #include "uavcfg/scenario_loader.hpp"
 
@@ -22,7 +22,7 @@ namespace firmware::setup {
 
 // AppConfig for one native flight-bus port. Throws uavcfg::ConfigError when
 // the combination cannot work (e.g. a box outside the transfer's range).
-[[nodiscard]] AppConfig make_app_config(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario);
+[[nodiscard]] AppConfig make_app_config(const perf_model::Profile& profile, const uavcfg::Scenario& scenario);
 
 // Loads both files (uavcfg::load_profile / load_scenario) and combines them.
 [[nodiscard]] AppConfig load_app_config(const std::string& profile_path, const std::string& scenario_path);

@@ -4,7 +4,7 @@
 // same aircraft profile the planner reads (profiles/*.toml, loaded with
 // uavcfg::load_profile); the truth models themselves (atmosphere, engine
 // lapse, thermal model, guidance) are the simulator's own.
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "sim_bus/simulation.hpp"
 #include "uavcfg/scenario_loader.hpp"
 
@@ -13,7 +13,7 @@ namespace sim_bus_config {
 // Airframe, engine, cruise policy and design point of `profile` into `cfg`
 // (everything else keeps its value). The engine's truth lapse stays the
 // simulator's (Gagg-Ferrar unless set otherwise): model mismatch is intended.
-void apply_profile(const engine_monitor::Profile& profile, sim_bus::SimConfig& cfg);
+void apply_profile(const perf_model::Profile& profile, sim_bus::SimConfig& cfg);
 
 // World (peaks, no-fly cylinders, clearance), start, goal, start heading and
 // the day's ISA offset of a scenario into `cfg`. The scenario's heading is

@@ -53,7 +53,7 @@
 #include <string>
 #include <vector>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "hal/protocol/native.hpp"
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
@@ -73,7 +73,7 @@ inline constexpr std::array<Policy, kPolicyCount> kPolicies{Policy::kEngineAware
 
 struct CampaignAircraft {
   std::string name;  // e.g. "uav1" (the profile file's stem)
-  engine_monitor::Profile profile{};
+  perf_model::Profile profile{};
 };
 
 struct CampaignOptions {
@@ -196,7 +196,7 @@ struct DrawnMission {
 // three fly into the terrain while still waiting for, or capturing, their
 // first route); docs/campaign.md has the numbers. Cost: ~120 s of simulated
 // flight (~15 ms).
-[[nodiscard]] bool safe_airborne_start(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+[[nodiscard]] bool safe_airborne_start(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                                        double start_heading_deg);
 
 // Mission `index` of the campaign. Throws std::runtime_error if no family
@@ -293,8 +293,8 @@ struct MissionTraces {
                                                  MissionTraces* traces = nullptr);
 
 // The limits the offline policies plan with.
-[[nodiscard]] planner::Limits design_point_limits(const engine_monitor::Profile& profile);
-[[nodiscard]] planner::Limits generic_limits(const engine_monitor::Profile& profile, const CampaignOptions& o);
+[[nodiscard]] planner::Limits design_point_limits(const perf_model::Profile& profile);
+[[nodiscard]] planner::Limits generic_limits(const perf_model::Profile& profile, const CampaignOptions& o);
 
 // Runs missions [0, setup.options.missions) on `jobs` worker processes
 // (fork; jobs = 1 runs them in this process). Mission i goes to worker

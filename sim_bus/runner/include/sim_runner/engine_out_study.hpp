@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "glide/glide_planner.hpp"
 #include "uavcfg/scenario_loader.hpp"
 
@@ -77,7 +77,7 @@ struct EngineOutStudy {
 };
 
 // Runs every case of one aircraft. Throws std::invalid_argument for bad options.
-[[nodiscard]] EngineOutStudy run_engine_out_study(const engine_monitor::Profile& profile,
+[[nodiscard]] EngineOutStudy run_engine_out_study(const perf_model::Profile& profile,
                                                   const uavcfg::Scenario& scenario, const std::string& aircraft,
                                                   const EngineOutStudyOptions& options = {});
 

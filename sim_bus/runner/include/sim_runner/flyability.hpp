@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "hal/protocol/route_transfer.hpp"
 #include "planner/limits.hpp"
 #include "sim_bus/simulation.hpp"
@@ -168,7 +168,7 @@ struct FlyabilityStudy {
 };
 
 // Runs every case. Throws std::invalid_argument for bad options.
-[[nodiscard]] FlyabilityStudy run_flyability(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+[[nodiscard]] FlyabilityStudy run_flyability(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                                              const FlyabilityOptions& options = {});
 
 // Max cross-track error ratio engine/generic for one condition (NaN when a

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "firmware/app.hpp"
 #include "sim_bus/faults.hpp"
 #include "sim_bus/simulation.hpp"
@@ -29,7 +29,7 @@ struct Mission {
   std::string profile_name;
   sim_bus::SimConfig sim{};
   sim_bus::FaultSchedule faults{};
-  engine_monitor::Profile profile{};
+  perf_model::Profile profile{};
   // The onboard application's configuration (world, planner settings,
   // default goal = the scenario's goal).
   firmware::AppConfig app{};
@@ -46,7 +46,7 @@ struct Mission {
 
 // The same from already loaded parts (tests, the flyability study's scenario
 // variants). `scenario.path` names the scenario in errors.
-[[nodiscard]] Mission make_mission(const engine_monitor::Profile& profile, const uavcfg::Scenario& scenario,
+[[nodiscard]] Mission make_mission(const perf_model::Profile& profile, const uavcfg::Scenario& scenario,
                                    const sim_bus::FaultSchedule& faults, std::optional<std::uint64_t> seed = std::nullopt);
 
 }  // namespace sim_runner

@@ -1,4 +1,6 @@
 add_library(flight_core INTERFACE)
+# The performance model's stand-in: links nothing (case model_hal adds hal_bus).
+add_library(flight_model INTERFACE)
 add_library(flight_core_alias ALIAS flight_core)
 # Static libraries need a compiler; their PRIVATE links appear as
 # $<LINK_ONLY:x> in INTERFACE_LINK_LIBRARIES, written out here instead

@@ -1,10 +1,10 @@
 #pragma once
-// Aircraft profile files (profiles/*.toml) -> engine_monitor::Profile (host
+// Aircraft profile files (profiles/*.toml) -> perf_model::Profile (host
 // tools and flight-process init only). Keys carry their units; the loader
 // converts to SI (kW -> W, kg/(kW h) -> kg/J, deg -> rad, km -> m, h -> s).
 // Every missing, mistyped, out-of-range or unknown key is a ConfigError that
 // names the file and the dotted key; the finished profile must also pass
-// engine_monitor::validate_profile (design point flyable, cruise below v_max).
+// perf_model::validate_profile (design point flyable, cruise below v_max).
 //
 // Layout (optional keys show their default):
 //   [airframe]  mass_kg wing_area_m2 cd0 k_induced cl_max n_z_structural
@@ -20,19 +20,19 @@
 //   [model]     lapse = "corrected" | "printed"
 #include <string>
 
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 #include "uavcfg/toml_reader.hpp"
 
 namespace uavcfg {
 
 // Reads and validates a profile file. Throws ConfigError.
-[[nodiscard]] engine_monitor::Profile load_profile(const std::string& path);
+[[nodiscard]] perf_model::Profile load_profile(const std::string& path);
 
 // The same from an already parsed document's root table (for files that
 // embed a profile); `root` is finished (unknown keys rejected).
-[[nodiscard]] engine_monitor::Profile read_profile(TableReader& root);
+[[nodiscard]] perf_model::Profile read_profile(TableReader& root);
 
 // Parses "corrected" / "printed"; throws ConfigError naming `what` otherwise.
-[[nodiscard]] engine_monitor::LapseLaw parse_lapse_law(const std::string& text, const std::string& what);
+[[nodiscard]] perf_model::LapseLaw parse_lapse_law(const std::string& text, const std::string& what);
 
 }  // namespace uavcfg

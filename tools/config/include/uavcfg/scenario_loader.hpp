@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "engine_monitor/flight_limits.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/flight_limits.hpp"
+#include "perf_model/profile.hpp"
 #include "export/geodetic.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/toml_reader.hpp"
@@ -50,7 +50,7 @@ struct Scenario {
   std::optional<uavexport::GeodeticOrigin> origin;
   // Set when [limits] names a profile.
   std::string profile_path;  // resolved path; empty for fixed limits
-  std::optional<engine_monitor::FlightLimits> engine_limits;
+  std::optional<perf_model::FlightLimits> engine_limits;
   // Keys accepted for compatibility but without effect (dotted names).
   std::vector<std::string> ignored_keys;
   // Set (with the reason) when the profile's limits at the start condition
@@ -66,7 +66,7 @@ struct Scenario {
 // The same from a parsed document; a [limits] profile is read through
 // `load_profile_file` (given the resolved path), so callers can supply the
 // profile from memory (the fuzz targets).
-using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
+using ProfileLoader = std::function<perf_model::Profile(const std::string& resolved_path)>;
 [[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
 
 }  // namespace uavcfg

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "engine_monitor/atmosphere.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/atmosphere.hpp"
+#include "perf_model/performance_model.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 

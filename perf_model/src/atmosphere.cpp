@@ -1,9 +1,9 @@
 // ISA atmosphere (ISO 2533 constants as in docs/performance-model.md A.1).
-#include "engine_monitor/atmosphere.hpp"
+#include "perf_model/atmosphere.hpp"
 
 #include "detmath/detmath.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 namespace {
 
@@ -95,4 +95,4 @@ AtmosphereStatus air_from_measurement(double static_pressure_pa, double oat_k, A
   return AtmosphereStatus::kOk;
 }
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 

@@ -6,12 +6,12 @@
 // deviations from the seed.
 #include <limits>
 
-#include "engine_monitor/atmosphere.hpp"
-#include "engine_monitor/config.hpp"
-#include "engine_monitor/flight_limits.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/atmosphere.hpp"
+#include "perf_model/config.hpp"
+#include "perf_model/flight_limits.hpp"
+#include "perf_model/profile.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 // One cycle's measurements. NaN = not available.
 struct FlightCondition {
@@ -71,4 +71,4 @@ LimitsStatus compute_limits(const Profile& profile, const FlightCondition& condi
 // most restrictive limits. Cost: validate_profile plus O(band count) copies.
 void make_fallback_limits(const Profile& profile, FlightLimits& out) noexcept;
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -9,10 +9,10 @@
 #include <string>
 #include <unistd.h>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 

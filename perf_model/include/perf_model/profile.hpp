@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <type_traits>
 
-namespace engine_monitor {
+namespace perf_model {
 
 // Altitude/temperature lapse of full-throttle piston power, seed formula (8).
 //   kCorrected: P_H/P_0 = 1.11 (p/p0) sqrt(T0/T) - 0.11   (charge mass flow ~ p/sqrt(T); default)
@@ -160,4 +160,4 @@ enum class ProfileStatus : std::uint8_t {
   return takeoff_mass_kg(p) * p.fuel.fraction;
 }
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -1,8 +1,8 @@
 // Seed formulas (3)-(33) in SI (docs/performance-model.md section 3), corrected lapse (8),
 // health calibration, band table. Every loop is bounded by a constant from
 // config.hpp; nothing allocates.
-#include "engine_monitor/performance_model.hpp"
-#include "engine_monitor/glide_performance.hpp"
+#include "perf_model/performance_model.hpp"
+#include "perf_model/glide_performance.hpp"
 
 #include <cmath>
 #include <limits>
@@ -10,7 +10,7 @@
 #include "model_core.hpp"
 #include "detmath/detmath.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 namespace {
 
@@ -655,11 +655,11 @@ const char* to_string(TurnLimit limit) noexcept {
   return "unknown";
 }
 
-}  // namespace engine_monitor
+}  // namespace perf_model
 
 // ---------------------------------------------------------------- glide
 
-namespace engine_monitor {
+namespace perf_model {
 
 namespace {
 
@@ -754,4 +754,4 @@ GlideStatus glide_performance(const Profile& profile, const FlightCondition& c, 
   return out.status;
 }
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -24,10 +24,10 @@
 // bit-identical on every target (no libm). No loops.
 #include <cstdint>
 
-#include "engine_monitor/performance_model.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/performance_model.hpp"
+#include "perf_model/profile.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 enum class GlideStatus : std::uint8_t {
   kOk = 0,
@@ -61,4 +61,4 @@ struct GlidePerformance {
 GlideStatus glide_performance(const Profile& profile, const FlightCondition& condition, double bank_limit_rad,
                               GlidePerformance& out) noexcept;
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -1,13 +1,13 @@
 // Profile validation: every field against a physical range, then the design
 // point against the model.
-#include "engine_monitor/profile.hpp"
+#include "perf_model/profile.hpp"
 
-#include "engine_monitor/atmosphere.hpp"
-#include "engine_monitor/config.hpp"
+#include "perf_model/atmosphere.hpp"
+#include "perf_model/config.hpp"
 #include "model_core.hpp"
 #include "detmath/detmath.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 namespace {
 
@@ -154,4 +154,4 @@ const char* to_string(ClimbSpeedPolicy policy) noexcept {
   return "unknown";
 }
 
-}  // namespace engine_monitor
+}  // namespace perf_model

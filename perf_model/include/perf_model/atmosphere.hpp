@@ -7,7 +7,7 @@
 // deterministic implementation, identical on host and Cortex-M7).
 #include <cstdint>
 
-namespace engine_monitor {
+namespace perf_model {
 
 namespace isa {
 inline constexpr double kGravityMps2 = 9.80665;                 // standard gravity g0
@@ -58,4 +58,4 @@ struct AirState {
 [[nodiscard]] AtmosphereStatus air_from_measurement(double static_pressure_pa, double oat_k,
                                                     AirState& out) noexcept;
 
-}  // namespace engine_monitor
+}  // namespace perf_model

@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/glide_performance.hpp"
+#include "perf_model/glide_performance.hpp"
 #include "uavcfg/profile_loader.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 

@@ -7,20 +7,20 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine_monitor/config.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/config.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
 namespace {
 
-using engine_monitor::compute_limits;
-using engine_monitor::CruiseSpeedPolicy;
-using engine_monitor::FlightCondition;
-using engine_monitor::FlightLimits;
-using engine_monitor::LimitsStatus;
-using engine_monitor::Profile;
-using engine_monitor::ProfileStatus;
-using engine_monitor::validate_profile;
+using perf_model::compute_limits;
+using perf_model::CruiseSpeedPolicy;
+using perf_model::FlightCondition;
+using perf_model::FlightLimits;
+using perf_model::LimitsStatus;
+using perf_model::Profile;
+using perf_model::ProfileStatus;
+using perf_model::validate_profile;
 
 Profile uav1() {
   const char* src = std::getenv("UAV_SOURCE_DIR");
@@ -65,9 +65,9 @@ TEST(Plausibility, DragAndOtherFieldsOutsidePhysicalRangesAreRejected) {
   }
   // The ends of the ranges are accepted (as far as the design point allows).
   Profile p = uav1();
-  p.limits.min_segment_m = engine_monitor::kMinSegmentM;
+  p.limits.min_segment_m = perf_model::kMinSegmentM;
   EXPECT_EQ(validate_profile(p), ProfileStatus::kOk);
-  p.limits.min_segment_m = engine_monitor::kMaxSegmentM;
+  p.limits.min_segment_m = perf_model::kMaxSegmentM;
   EXPECT_EQ(validate_profile(p), ProfileStatus::kOk);
 }
 
@@ -79,7 +79,7 @@ TEST(Plausibility, DesignPointAboveHalfMachIsNamed) {
   EXPECT_EQ(validate_profile(p), ProfileStatus::kDesignImplausible);
   FlightLimits L{};
   EXPECT_EQ(compute_limits(p, at(1000.0), L), LimitsStatus::kInvalidProfile);
-  EXPECT_STRNE(engine_monitor::to_string(ProfileStatus::kDesignImplausible), "unknown profile status");
+  EXPECT_STRNE(perf_model::to_string(ProfileStatus::kDesignImplausible), "unknown profile status");
 }
 
 // A profile whose design point is just below Mach 0.5, flown with an engine
@@ -121,7 +121,7 @@ TEST(Plausibility, ModelResultAboveHalfMachIsANamedStatusNotOk) {
   EXPECT_EQ(L.theta_max_rad, 0.0);
   EXPECT_EQ(L.beta_max_rad, 0.0);
   EXPECT_EQ(L.range_m, 0.0);
-  EXPECT_STREQ(engine_monitor::to_string(LimitsStatus::kImplausible), "implausible");
+  EXPECT_STREQ(perf_model::to_string(LimitsStatus::kImplausible), "implausible");
 }
 
 }  // namespace

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "engine_monitor/config.hpp"
+#include "perf_model/config.hpp"
 
-namespace engine_monitor {
+namespace perf_model {
 
 // Most severe condition first wins: kInvalidProfile > kInvalidInput >
 // kImplausible > kNoClimb > kNoSustainedTurn > kFallback > kOk.
@@ -134,4 +134,4 @@ static_assert(std::is_aggregate_v<FlightLimits> && std::is_trivially_copyable_v<
 [[nodiscard]] const char* to_string(InputFault fault) noexcept;
 [[nodiscard]] const char* to_string(TurnLimit limit) noexcept;
 
-}  // namespace engine_monitor
+}  // namespace perf_model

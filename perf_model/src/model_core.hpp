@@ -1,13 +1,13 @@
 #pragma once
-// Private building blocks of the performance model (engine_monitor only),
+// Private building blocks of the performance model (perf_model only),
 // shared by profile.cpp (design-point check) and performance_model.cpp. Not
 // installed: users go through performance_model.hpp.
 #include <cstdint>
 
-#include "engine_monitor/flight_limits.hpp"
-#include "engine_monitor/profile.hpp"
+#include "perf_model/flight_limits.hpp"
+#include "perf_model/profile.hpp"
 
-namespace engine_monitor::model_core {
+namespace perf_model::model_core {
 
 // Field ranges only (no model evaluation).
 [[nodiscard]] ProfileStatus validate_fields(const Profile& profile) noexcept;
@@ -88,4 +88,4 @@ struct Turn {
 // The policy's cruise speed at a point (0 for kFractionOfVmax without level flight).
 [[nodiscard]] double cruise_speed(const Profile& profile, const Speeds& sp, double fraction) noexcept;
 
-}  // namespace engine_monitor::model_core
+}  // namespace perf_model::model_core

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "alloc_probe.hpp"
-#include "engine_monitor/performance_model.hpp"
+#include "perf_model/performance_model.hpp"
 #include "uavcfg/profile_loader.hpp"
 
-using namespace engine_monitor;
+using namespace perf_model;
 
 namespace {
 Profile load(const char* name) {

@@ -1,0 +1,1 @@
+add_library(hal_bus INTERFACE)
