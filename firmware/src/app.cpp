@@ -4,15 +4,16 @@
 // route_session, route_sender, route_commands, bus_monitor, publisher).
 #include "firmware/app.hpp"
 
+#include "detmath/detmath.hpp"
+#include "engine_monitor/telemetry_limits.hpp"
 #include "perf_model/performance_model.hpp"
 #include "perf_model/profile.hpp"
-#include "engine_monitor/telemetry_limits.hpp"
 
 namespace firmware {
 
 namespace {
 
-bool finite(double v) noexcept { return v == v && v - v == 0.0; }
+using detmath::finite;
 
 }  // namespace
 

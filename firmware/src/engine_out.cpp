@@ -3,16 +3,17 @@
 
 #include <cmath>
 
-#include "perf_model/performance_model.hpp"
+#include "detmath/detmath.hpp"
 #include "firmware/route_session.hpp"
+#include "perf_model/performance_model.hpp"
 #include "planner/det_math.hpp"
 
 namespace firmware {
 
 namespace {
 
-bool finite(double v) noexcept { return v == v && v - v == 0.0; }
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using detmath::finite;
+using detmath::kRadToDeg;
 
 }  // namespace
 

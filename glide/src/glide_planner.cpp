@@ -3,16 +3,17 @@
 
 #include <cmath>
 
+#include "detmath/detmath.hpp"
 #include "planner/det_math.hpp"
 
 namespace glide {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detmath::finite;
+using detmath::kPi;
 constexpr double kTwoPi = 2.0 * kPi;
 
-bool finite(double v) noexcept { return v == v && v - v == 0.0; }
 double sq(double v) noexcept { return v * v; }
 double min2(double a, double b) noexcept { return a < b ? a : b; }
 double max2(double a, double b) noexcept { return a > b ? a : b; }
@@ -37,6 +38,29 @@ V2 unit(V2 a) noexcept {
 double turn_between(V2 a, V2 b) noexcept {
   const double c = cross(a, b);
   return det_atan2(c < 0.0 ? -c : c, dot(a, b));
+}
+
+// Ground speed along the unit track t in the state's wind; false when the
+// crosswind reaches the airspeed or the aircraft would make under 1 m/s good.
+bool ground_speed(const GlideModel& model, const GlideState& state, V2 t, double& gs) noexcept {
+  const V2 w{state.wind_east_mps, state.wind_north_mps};
+  const double across = cross(t, w);
+  const double vh = model.horizontal_speed_mps;
+  if (!(across * across < vh * vh)) {
+    return false;
+  }
+  gs = dot(w, t) + std::sqrt(vh * vh - across * across);
+  return gs > 1.0;
+}
+// Height lost per metre of ground along unit track t; false when not flyable.
+bool height_per_metre(const GlideModel& model, const GlideState& state, const GlideConfig& cfg, V2 t,
+                      double& h) noexcept {
+  double gs = 0.0;
+  if (!ground_speed(model, state, t, gs)) {
+    return false;
+  }
+  h = model.sink_rate_mps / gs * cfg.height_loss_factor;
+  return true;
 }
 
 // atan on [0, 1] by two half-angle reductions and the Taylor series.
@@ -81,22 +105,7 @@ struct Ctx {
     const planner::Box& b = world.box();
     return p.x >= b.x_min_m && p.x <= b.x_max_m && p.y >= b.y_min_m && p.y <= b.y_max_m;
   }
-  // Height lost per metre of ground along unit track t; false when not flyable.
-  bool per_metre(V2 t, double& h) const noexcept {
-    const V2 w{state.wind_east_mps, state.wind_north_mps};
-    const double along = dot(w, t);
-    const double across = cross(t, w);
-    const double vh = model.horizontal_speed_mps;
-    if (!(across * across < vh * vh)) {
-      return false;
-    }
-    const double gs = along + std::sqrt(vh * vh - across * across);
-    if (!(gs > 1.0)) {
-      return false;
-    }
-    h = model.sink_rate_mps / gs * cfg.height_loss_factor;
-    return true;
-  }
+  bool per_metre(V2 t, double& h) const noexcept { return height_per_metre(model, state, cfg, t, h); }
   double turn_loss(double angle_rad) const noexcept { return angle_rad * model.height_per_rad_m * cfg.height_loss_factor; }
   // A fly-by turn of `angle_rad` at a waypoint between legs losing hpm_in and
   // hpm_out per metre: the arc's loss, less what the legs it cuts short
@@ -1151,20 +1160,6 @@ double remaining_gate_height(const GlideModel& model, const GlideState& state, c
   const std::size_t best_k = leg + 1U < route.count ? leg : route.count - 2U;
   const V2 q{state.position_m.x(), state.position_m.y()};
   const double r_g = ground_radius(model, state);
-  const auto per_metre = [&](V2 t, double& h) {
-    const V2 w{state.wind_east_mps, state.wind_north_mps};
-    const double across = cross(t, w);
-    const double vh = model.horizontal_speed_mps;
-    if (!(across * across < vh * vh)) {
-      return false;
-    }
-    const double gs = dot(w, t) + std::sqrt(vh * vh - across * across);
-    if (!(gs > 1.0)) {
-      return false;
-    }
-    h = model.sink_rate_mps / gs * cfg.height_loss_factor;
-    return true;
-  };
   double z = state.position_m.z();
   V2 dir = course_vec(state.track_rad);
   double prev_h = 0.0;
@@ -1179,7 +1174,7 @@ double remaining_gate_height(const GlideModel& model, const GlideState& state, c
     }
     const V2 t = unit(seg);
     double h = 0.0;
-    if (!per_metre(t, h)) {
+    if (!height_per_metre(model, state, cfg, t, h)) {
       return -1e9;  // the wind does not allow it
     }
     const double ang = turn_between(dir, t);
@@ -1197,15 +1192,8 @@ double remaining_gate_height(const GlideModel& model, const GlideState& state, c
 bool leg_loss_m(const GlideModel& model, const GlideState& state, const GlideConfig& cfg, double ax, double ay,
                 double bx, double by, double& loss_m) noexcept {
   const V2 ab{bx - ax, by - ay};
-  const V2 t = unit(ab);
-  const V2 w{state.wind_east_mps, state.wind_north_mps};
-  const double across = cross(t, w);
-  const double vh = model.horizontal_speed_mps;
-  if (!(across * across < vh * vh)) {
-    return false;
-  }
-  const double gs = dot(w, t) + std::sqrt(vh * vh - across * across);
-  if (!(gs > 1.0)) {
+  double gs = 0.0;
+  if (!ground_speed(model, state, unit(ab), gs)) {
     return false;
   }
   loss_m = norm(ab) * model.sink_rate_mps / gs * cfg.height_loss_factor;

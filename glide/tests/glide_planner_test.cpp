@@ -67,6 +67,27 @@ double ground_speed(const glide::GlideModel& m, const glide::GlideState& st, dou
   return along + std::sqrt(m.horizontal_speed_mps * m.horizontal_speed_mps - across * across);
 }
 
+// One planning set-up: the seed model, the default configuration, a start,
+// and the workspace and plan (on the heap: both are large).
+struct Rig {
+  glide::GlideModel m = seed_model();
+  glide::GlideConfig cfg;
+  glide::GlideState st;
+  std::unique_ptr<glide::GlideWorkspace> ws = std::make_unique<glide::GlideWorkspace>();
+  std::unique_ptr<glide::GlidePlan> p = std::make_unique<glide::GlidePlan>();
+
+  Rig(double x, double y, double z, double track_rad = 0.0) {
+    st.position_m = planner::Vec3(x, y, z);
+    st.track_rad = track_rad;
+  }
+  glide::GlideStatus plan(const glide::World& w) { return glide::plan_glide(w, m, st, cfg, nullptr, *ws, *p); }
+  glide::Footprint footprint(const glide::World& w, std::uint32_t& evals) const {
+    glide::Footprint fp;
+    glide::compute_footprint(w, m, st, cfg, fp, evals);
+    return fp;
+  }
+};
+
 // ---- footprint -------------------------------------------------------------------
 
 // Flat ground, calm air: a ray straight ahead reaches (z0 - clearance - margin) E / f;
@@ -74,14 +95,12 @@ double ground_speed(const glide::GlideModel& m, const glide::GlideState& st, dou
 // and starts from the turn's exit point.
 TEST(GlideFootprint, FlatCalmMatchesClosedForm) {
   auto w = flat_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(20000.0, 20000.0, 1200.0);
-  st.track_rad = 0.0;  // north
-  glide::Footprint fp;
+  const Rig g(20000.0, 20000.0, 1200.0, 0.0);  // north
+  const glide::GlideModel& m = g.m;
+  const glide::GlideConfig& cfg = g.cfg;
+  const glide::GlideState& st = g.st;
   std::uint32_t evals = 0;
-  glide::compute_footprint(*w, m, st, cfg, fp, evals);
+  const glide::Footprint fp = g.footprint(*w, evals);
   const double f = cfg.height_loss_factor;
   const double req = 100.0 + cfg.clearance_margin_m;
   const double hpm = m.sink_rate_mps / m.horizontal_speed_mps * f;
@@ -110,29 +129,23 @@ TEST(GlideFootprint, FlatCalmMatchesClosedForm) {
 // In wind the straight-ahead ray is (z0 - req) gs / (sink f): downwind longer, upwind shorter.
 TEST(GlideFootprint, WindStretchesDownwind) {
   auto w = flat_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(20000.0, 20000.0, 1200.0);
-  st.wind_east_mps = 0.0;
-  st.wind_north_mps = -10.0;  // from the north
-  const double req = 100.0 + cfg.clearance_margin_m;
+  Rig g(20000.0, 20000.0, 1200.0);
+  g.st.wind_east_mps = 0.0;
+  g.st.wind_north_mps = -10.0;  // from the north
+  const double req = 100.0 + g.cfg.clearance_margin_m;
+  std::uint32_t evals = 0;
   for (const double track : {0.0, kPi}) {
-    st.track_rad = track;
-    glide::Footprint fp;
-    std::uint32_t evals = 0;
-    glide::compute_footprint(*w, m, st, cfg, fp, evals);
+    g.st.track_rad = track;
+    const glide::Footprint fp = g.footprint(*w, evals);
     const std::size_t i = track == 0.0 ? 0U : glide::kFootprintDirections / 2U;
-    const double gs = ground_speed(m, st, track);
-    const double expected = (1200.0 - req) * gs / (m.sink_rate_mps * cfg.height_loss_factor);
+    const double gs = ground_speed(g.m, g.st, track);
+    const double expected = (1200.0 - req) * gs / (g.m.sink_rate_mps * g.cfg.height_loss_factor);
     EXPECT_NEAR(fp.reach_m[i], expected, 1.0) << "track " << track;
   }
   // A wind stronger than the airspeed: the upwind rays cannot be flown (reach 0), no crash.
-  st.wind_north_mps = -30.0;
-  st.track_rad = kPi;
-  glide::Footprint fp;
-  std::uint32_t evals = 0;
-  glide::compute_footprint(*w, m, st, cfg, fp, evals);
+  g.st.wind_north_mps = -30.0;
+  g.st.track_rad = kPi;
+  const glide::Footprint fp = g.footprint(*w, evals);
   EXPECT_EQ(fp.reach_m[0], 0.0);
   EXPECT_GT(fp.reach_m[glide::kFootprintDirections / 2U], 0.0);
 }
@@ -140,15 +153,10 @@ TEST(GlideFootprint, WindStretchesDownwind) {
 // Terrain: a ray stops where the glide line meets terrain + clearance (checked by dense sampling).
 TEST(GlideFootprint, StopsAtTheTerrain) {
   auto w = seed_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(2000.0, 1000.0, 700.0);
-  st.track_rad = 0.5;
-  glide::Footprint fp;
+  const Rig g(2000.0, 1000.0, 700.0, 0.5);
   std::uint32_t evals = 0;
-  glide::compute_footprint(*w, m, st, cfg, fp, evals);
-  const double req = w->clearance_m() + cfg.clearance_margin_m;
+  const glide::Footprint fp = g.footprint(*w, evals);
+  const double req = w->clearance_m() + g.cfg.clearance_margin_m;
   std::size_t terrain_ended = 0;
   for (std::size_t i = 0; i < glide::kFootprintDirections; ++i) {
     if (fp.clipped[i] || fp.reach_m[i] <= 0.0) {
@@ -205,14 +213,12 @@ void expect_route_keeps_clearance(const glide::World& w, const glide::GlideModel
 
 TEST(GlidePlan, RouteToTheRunwayGateAligned) {
   auto w = seed_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(5500.0, 1500.0, 900.0);
-  st.track_rad = 0.3;
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
-  ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  Rig rig(5500.0, 1500.0, 900.0, 0.3);
+  ASSERT_EQ(rig.plan(*w), glide::GlideStatus::kSiteRoute);
+  const glide::GlideModel& m = rig.m;
+  const glide::GlideConfig& cfg = rig.cfg;
+  const glide::GlideState& st = rig.st;
+  const std::unique_ptr<glide::GlidePlan>& p = rig.p;
   const planner::LandingSite& s = w->sites()[p->target.site];
   ASSERT_TRUE(s.has_heading);
   // The gate: final_length_m before the touchdown point on the landing course.
@@ -240,45 +246,35 @@ TEST(GlidePlan, RouteToTheRunwayGateAligned) {
 // Height margin first: of two runways at the same distance, the one with more
 // height to spare (the lower one); the world's order does not matter.
 TEST(GlidePlan, SiteChoiceMarginThenDistance) {
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(20000.0, 20000.0, 1500.0);
-  st.track_rad = 0.0;
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
-  for (int order = 0; order < 2; ++order) {
-    auto w = flat_world();
-    const planner::LandingSite low = site("low", 20000.0, 25000.0, 0.0, 0.0);
-    const planner::LandingSite high = site("high", 20000.0, 15000.0, 400.0, 180.0);
-    ASSERT_EQ(w->add_site(order == 0 ? low : high), planner::WorldStatus::kOk);
-    ASSERT_EQ(w->add_site(order == 0 ? high : low), planner::WorldStatus::kOk);
-    ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
-    EXPECT_STREQ(w->sites()[p->target.site].name.data(), "low") << "order " << order;
-  }
-  // Equal margins (same elevation, the margin bucket the same): the nearer one.
-  for (int order = 0; order < 2; ++order) {
-    auto w = flat_world();
-    const planner::LandingSite near = site("near", 20000.0, 24000.0, 0.0, 0.0);
-    const planner::LandingSite far = site("far", 20000.0, 15800.0, 0.0, 180.0);
-    ASSERT_EQ(w->add_site(order == 0 ? near : far), planner::WorldStatus::kOk);
-    ASSERT_EQ(w->add_site(order == 0 ? far : near), planner::WorldStatus::kOk);
-    ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
-    // Both within one margin bucket? Then the distance decides; else the margin (which also favours near).
-    EXPECT_STREQ(w->sites()[p->target.site].name.data(), "near") << "order " << order;
+  Rig rig(20000.0, 20000.0, 1500.0);
+  struct Case {
+    planner::LandingSite pick;
+    planner::LandingSite other;
+  };
+  const Case cases[] = {
+      // The same distance: the lower one (more height to spare).
+      {site("low", 20000.0, 25000.0, 0.0, 0.0), site("high", 20000.0, 15000.0, 400.0, 180.0)},
+      // Equal margins (same elevation, the margin bucket the same): the nearer one. (Both within
+      // one margin bucket? Then the distance decides; else the margin, which also favours near.)
+      {site("near", 20000.0, 24000.0, 0.0, 0.0), site("far", 20000.0, 15800.0, 0.0, 180.0)},
+  };
+  for (const Case& c : cases) {
+    for (int order = 0; order < 2; ++order) {
+      auto w = flat_world();
+      ASSERT_EQ(w->add_site(order == 0 ? c.pick : c.other), planner::WorldStatus::kOk);
+      ASSERT_EQ(w->add_site(order == 0 ? c.other : c.pick), planner::WorldStatus::kOk);
+      ASSERT_EQ(rig.plan(*w), glide::GlideStatus::kSiteRoute);
+      EXPECT_STREQ(w->sites()[rig.p->target.site].name.data(), c.pick.name.data()) << "order " << order;
+    }
   }
 }
 
 TEST(GlidePlan, NoReachableSiteFliesOffField) {
   auto w = seed_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(3000.0, 7500.0, 300.0);  // low, north of the peaks, 3.8 km and more from every site
-  st.track_rad = 0.0;
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
-  ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kNoReachableSite);
+  Rig rig(3000.0, 7500.0, 300.0);  // low, north of the peaks, 3.8 km and more from every site
+  ASSERT_EQ(rig.plan(*w), glide::GlideStatus::kNoReachableSite);
+  const glide::GlideState& st = rig.st;
+  const std::unique_ptr<glide::GlidePlan>& p = rig.p;
   EXPECT_STREQ(glide::to_string(p->status), "no_reachable_site");
   ASSERT_EQ(p->route.count, 2U);
   // The off-field point lies within the footprint's reach and on lower ground than the start.
@@ -301,19 +297,13 @@ TEST(GlidePlan, NoReachableSiteFliesOffField) {
 TEST(GlidePlan, TooLowForASiteRoute) {
   auto w = flat_world();
   ASSERT_EQ(w->add_site(site("ahead", 20000.0, 23000.0, 0.0, 0.0)), planner::WorldStatus::kOk);
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.track_rad = 0.0;
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
   // 500 m: plenty. The gate (1000 m before touchdown) is 2 km ahead.
-  st.position_m = planner::Vec3(20000.0, 20000.0, 500.0);
-  EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  Rig rig(20000.0, 20000.0, 500.0);
+  EXPECT_EQ(rig.plan(*w), glide::GlideStatus::kSiteRoute);
   // The same with site routes not allowed (the engine-out unit after a pass below the clearance).
-  cfg.site_routes = false;
-  EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kNoReachableSite);
-  cfg.site_routes = true;
+  rig.cfg.site_routes = false;
+  EXPECT_EQ(rig.plan(*w), glide::GlideStatus::kNoReachableSite);
+  rig.cfg.site_routes = true;
   // On the north slope of a hill (600 m, spread 1 km; the ground falls away
   // three times faster than the glide), flying north towards the site.
   auto hill = flat_world();
@@ -321,13 +311,13 @@ TEST(GlidePlan, TooLowForASiteRoute) {
   ASSERT_EQ(hill->add_site(site("ahead", 20000.0, 23500.0, 0.0, 0.0)), planner::WorldStatus::kOk);
   const double ground = 600.0 * std::exp(-0.09);
   // 100 + 5 + 5 + 2 m above the ground: kept 107 m >= 105 m, a site route.
-  st.position_m = planner::Vec3(20000.0, 20300.0, ground + 112.0);
-  EXPECT_EQ(glide::plan_glide(*hill, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
-  EXPECT_NEAR(p->clearance_kept_m, 107.0, 1e-6);
+  rig.st.position_m = planner::Vec3(20000.0, 20300.0, ground + 112.0);
+  EXPECT_EQ(rig.plan(*hill), glide::GlideStatus::kSiteRoute);
+  EXPECT_NEAR(rig.p->clearance_kept_m, 107.0, 1e-6);
   // 2 m lower than 100 + 5 + 5: kept 103 m < 105 m, no site route.
-  st.position_m = planner::Vec3(20000.0, 20300.0, ground + 108.0);
-  EXPECT_EQ(glide::plan_glide(*hill, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kNoReachableSite);
-  EXPECT_NEAR(p->clearance_kept_m, 103.0, 1e-6);
+  rig.st.position_m = planner::Vec3(20000.0, 20300.0, ground + 108.0);
+  EXPECT_EQ(rig.plan(*hill), glide::GlideStatus::kNoReachableSite);
+  EXPECT_NEAR(rig.p->clearance_kept_m, 103.0, 1e-6);
 }
 
 // On the final but beside its centreline: the route joins the course line
@@ -336,15 +326,10 @@ TEST(GlidePlan, TooLowForASiteRoute) {
 TEST(GlidePlan, OnTheFinalFromTheSideArrivesAligned) {
   auto w = flat_world();
   ASSERT_EQ(w->add_site(site("ahead", 20000.0, 23000.0, 0.0, 0.0)), planner::WorldStatus::kOk);
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.track_rad = 0.0;
   // 80 m right of the centreline, 1.5 km before the gate, at about what the straight-in needs.
-  st.position_m = planner::Vec3(20080.0, 20500.0, 320.0);
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
-  ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kSiteRoute);
+  Rig rig(20080.0, 20500.0, 320.0);
+  ASSERT_EQ(rig.plan(*w), glide::GlideStatus::kSiteRoute);
+  const std::unique_ptr<glide::GlidePlan>& p = rig.p;
   ASSERT_GE(p->route.count, 3U);
   const planner::Vec3& g = p->route.points[p->route.count - 1U];
   const planner::Vec3& f = p->route.points[p->route.count - 2U];
@@ -352,7 +337,7 @@ TEST(GlidePlan, OnTheFinalFromTheSideArrivesAligned) {
   EXPECT_NEAR(g.y(), 22000.0, 1e-6);
   EXPECT_NEAR(f.x(), 20000.0, 1e-6) << "the last leg starts on the centreline";
   EXPECT_LT(f.y(), g.y() - 100.0);
-  expect_route_keeps_clearance(*w, m, st, cfg, *p);
+  expect_route_keeps_clearance(*w, rig.m, rig.st, rig.cfg, *p);
 }
 
 TEST(GlidePlan, NamedStatusesForBadInput) {
@@ -387,14 +372,13 @@ TEST(GlidePlan, NamedStatusesForBadInput) {
 // The same inputs give the same bits; a replan keeps the approach of the route in force.
 TEST(GlidePlan, DeterministicAndKeepsItsTarget) {
   auto w = seed_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(3500.0, 1500.0, 1000.0);
-  st.track_rad = 1.2;
-  st.wind_east_mps = -7.0;
-  st.wind_north_mps = 7.0;
-  auto ws = std::make_unique<glide::GlideWorkspace>();
+  Rig rig(3500.0, 1500.0, 1000.0, 1.2);
+  rig.st.wind_east_mps = -7.0;
+  rig.st.wind_north_mps = 7.0;
+  const glide::GlideModel& m = rig.m;
+  const glide::GlideConfig& cfg = rig.cfg;
+  const glide::GlideState& st = rig.st;
+  glide::GlideWorkspace* const ws = rig.ws.get();
   auto a = std::make_unique<glide::GlidePlan>();
   auto b = std::make_unique<glide::GlidePlan>();
   ASSERT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *a), glide::GlideStatus::kSiteRoute);
@@ -454,17 +438,12 @@ TEST(GlidePlan, WorkWithinTheBound) {
 
 TEST(GlidePlan, NoHeap) {
   auto w = seed_world();
-  const glide::GlideModel m = seed_model();
-  glide::GlideConfig cfg;
-  glide::GlideState st;
-  st.position_m = planner::Vec3(5500.0, 1500.0, 900.0);
-  auto ws = std::make_unique<glide::GlideWorkspace>();
-  auto p = std::make_unique<glide::GlidePlan>();
+  Rig rig(5500.0, 1500.0, 900.0);
   {
     alloc_probe::Scope scope;
-    (void)glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p);
-    st.position_m = planner::Vec3(3000.0, 7500.0, 300.0);
-    (void)glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p);
+    (void)rig.plan(*w);
+    rig.st.position_m = planner::Vec3(3000.0, 7500.0, 300.0);
+    (void)rig.plan(*w);
     EXPECT_EQ(scope.counts().total(), 0U);
   }
   {

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "detmath/detmath.hpp"
 #include "hal/protocol/native.hpp"
 #include "planner/limits.hpp"
 
@@ -15,8 +16,8 @@ namespace firmware {
 // new limits epoch). Compared against the limits the active route was planned
 // with (for the replan) or the limits of the current epoch (for the epoch).
 struct LimitsHysteresis {
-  double theta_rad = 0.5 * 3.14159265358979323846 / 180.0;  // climb limit, any band in use
-  double beta_rad = 1.0 * 3.14159265358979323846 / 180.0;   // turn limit, any band in use
+  double theta_rad = 0.5 * detmath::kPi / 180.0;  // climb limit, any band in use
+  double beta_rad = 1.0 * detmath::kPi / 180.0;   // turn limit, any band in use
   double min_segment_m = 10.0;                              // l_min
   double range_fraction = 0.05;                             // |R - R_ref| > 5 % of R_ref
 };
@@ -41,8 +42,8 @@ struct LimitsHysteresis {
 // defaults) the route in force can only break the current limits once they
 // moved beyond the hysteresis, which is a limits change anyway.
 struct PlanningMargin {
-  double theta_rad = 0.5 * 3.14159265358979323846 / 180.0;
-  double beta_rad = 1.0 * 3.14159265358979323846 / 180.0;
+  double theta_rad = 0.5 * detmath::kPi / 180.0;
+  double beta_rad = 1.0 * detmath::kPi / 180.0;
 };
 [[nodiscard]] bool valid(const PlanningMargin& m) noexcept;
 

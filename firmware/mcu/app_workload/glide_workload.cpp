@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "app_workload.hpp"
+#include "detmath/detmath.hpp"
 #include "perf_model/glide_performance.hpp"
 #include "workload.hpp"
 
@@ -32,7 +33,7 @@ planner::LandingSite site(const char* name, double x, double y, double elev, boo
   return s;
 }
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = detmath::kDegToRad;
 
 bool prepare() noexcept {
   g_world = uavw::seed_world();

@@ -10,6 +10,27 @@ namespace {
 constexpr std::string_view kDigitsUpper = "0123456789ABCDEF";
 constexpr std::string_view kDigitsLower = "0123456789abcdef";
 
+// v in base Base, at least min_digits digits (zero-padded), at most Max: the
+// digits come out least significant first, so they are kept and written back
+// to front. Base is a template argument so that / and % stay shifts and
+// multiplications.
+template <std::uint64_t Base, std::size_t Max>
+TextWriter& put_digits(TextWriter& t, std::uint64_t v, unsigned min_digits, std::string_view digits) noexcept {
+  std::array<char, Max> rev{};
+  std::size_t n = 0;
+  do {
+    rev[n++] = digits[static_cast<std::size_t>(v % Base)];
+    v /= Base;
+  } while (v != 0U && n < rev.size());
+  while (n < min_digits && n < rev.size()) {
+    rev[n++] = '0';
+  }
+  while (n > 0U) {
+    t.chr(rev[--n]);
+  }
+  return t;
+}
+
 }  // namespace
 
 TextWriter& TextWriter::chr(char c) noexcept {
@@ -32,19 +53,7 @@ TextWriter& TextWriter::str(std::string_view s) noexcept {
 }
 
 TextWriter& TextWriter::u64(std::uint64_t v, unsigned min_digits) noexcept {
-  std::array<char, kTextU64MaxChars> rev{};  // 2^64 - 1 has 20 digits
-  std::size_t n = 0;
-  do {
-    rev[n++] = static_cast<char>('0' + static_cast<int>(v % 10U));
-    v /= 10U;
-  } while (v != 0U && n < rev.size());
-  while (n < min_digits && n < rev.size()) {
-    rev[n++] = '0';
-  }
-  while (n > 0U) {
-    chr(rev[--n]);
-  }
-  return *this;
+  return put_digits<10U, kTextU64MaxChars>(*this, v, min_digits, kDigitsUpper);  // 2^64 - 1 has 20 digits
 }
 
 TextWriter& TextWriter::i64(std::int64_t v) noexcept {
@@ -57,20 +66,7 @@ TextWriter& TextWriter::i64(std::int64_t v) noexcept {
 }
 
 TextWriter& TextWriter::hex(std::uint64_t v, unsigned min_digits, HexCase letters) noexcept {
-  const std::string_view digits = letters == HexCase::kUpper ? kDigitsUpper : kDigitsLower;
-  std::array<char, 16> rev{};
-  std::size_t n = 0;
-  do {
-    rev[n++] = digits[static_cast<std::size_t>(v & 0xFU)];
-    v >>= 4U;
-  } while (v != 0U && n < rev.size());
-  while (n < min_digits && n < rev.size()) {
-    rev[n++] = '0';
-  }
-  while (n > 0U) {
-    chr(rev[--n]);
-  }
-  return *this;
+  return put_digits<16U, 16>(*this, v, min_digits, letters == HexCase::kUpper ? kDigitsUpper : kDigitsLower);
 }
 
 TextWriter& TextWriter::fixed(double v, unsigned decimals) noexcept {

@@ -18,12 +18,7 @@ double gaussian_terrain_m(const std::vector<Peak>& peaks, double x_m, double y_m
 
 void WorldView::set_world(const planner::Box& box, double clearance, std::span<const Peak> world_peaks,
                           std::span<const NoFlyZone> world_zones) {
-  x_min_m = box.x_min_m;
-  x_max_m = box.x_max_m;
-  y_min_m = box.y_min_m;
-  y_max_m = box.y_max_m;
-  z_min_m = box.z_min_m;
-  z_max_m = box.z_max_m;
+  static_cast<planner::Box&>(*this) = box;
   clearance_m = clearance;
   peaks.assign(world_peaks.begin(), world_peaks.end());
   no_fly.assign(world_zones.begin(), world_zones.end());

@@ -22,13 +22,9 @@ using Point3 = uavexport::LocalPoint;
 using Peak = planner::Peak;
 using NoFlyZone = planner::NoFlyZone;
 
-struct WorldView {
-  double x_min_m = 0.0;
-  double x_max_m = 0.0;
-  double y_min_m = 0.0;
-  double y_max_m = 0.0;
-  double z_min_m = 0.0;
-  double z_max_m = 0.0;
+// The scenario box is the planner's (x_min_m .. z_max_m), as a base so that
+// the pictures keep reading view.x_min_m.
+struct WorldView : planner::Box {
   std::vector<Peak> peaks;
   std::vector<NoFlyZone> no_fly;
   double clearance_m = 0.0;  // required height above terrain
