@@ -29,6 +29,24 @@ bool same_work(const WorkCounters& a, const WorkCounters& b) {
          a.refine_accepted == b.refine_accepted && a.refine_removed == b.refine_removed && a.ops == b.ops;
 }
 
+// Plans q under l after a fresh reset with each seed 1..seeds: every route
+// is found and passes the independent checker; more(route, seed) adds the
+// case's own expectations.
+template <class More>
+void plan_each_seed(DefaultPlanner& p, const DefaultWorld& w, const Query& q, const Limits& l, std::uint64_t seeds,
+                    More&& more) {
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    ASSERT_EQ(p.reset(w, config(seed)), PlanStatus::kNotStarted);
+    const auto& r = p.plan(q, l);
+    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
+    EXPECT_TRUE(checked_route(w, r, l, q)) << seed;
+    more(r, seed);
+  }
+}
+void plan_each_seed(DefaultPlanner& p, const DefaultWorld& w, const Query& q, const Limits& l, std::uint64_t seeds) {
+  plan_each_seed(p, w, q, l, seeds, [](const auto&, std::uint64_t) {});
+}
+
 // No constructor runs at start-up for a planner with static storage.
 constinit DefaultPlanner g_static_planner;
 
@@ -354,13 +372,10 @@ TEST(Plan, StartHeadingAwayFromTheGoalForcesATurningDetour) {
   // roadmap planner never solved): every seed finds a way round.
   for (const double heading_deg : {180.0, 225.0}) {
     q.start_heading_rad = heading_deg * ptest::kDeg;
-    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-      ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-      const auto& rw = p->plan(q, uav1_limits());
-      ASSERT_EQ(rw.status, PlanStatus::kOk) << heading_deg << " " << seed;
-      EXPECT_TRUE(checked_route(w, rw, uav1_limits(), q));
+    SCOPED_TRACE(heading_deg);
+    plan_each_seed(*p, w, q, uav1_limits(), 6, [&](const auto& rw, std::uint64_t) {
       EXPECT_GT(rw.route.cost_m, free_cost + 500.0);
-    }
+    });
   }
 }
 
@@ -377,16 +392,12 @@ TEST(Plan, TightClimbLimitForcesALongerRoute) {
   const double bound = 2300.0 / std::sin(15.0 * ptest::kDeg);
   ASSERT_GT(bound, ptest::kBestKnownM);
   ASSERT_NEAR(bound, ptest::climb_lower_bound(q.start_m, q.goal_m, l.theta_max_rad), 1e-6);
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& r = p->plan(q, l);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
-    EXPECT_TRUE(checked_route(w, r, l, q));
+  plan_each_seed(*p, w, q, l, 5, [&](const auto& r, std::uint64_t seed) {
     EXPECT_GE(r.route.cost_m, bound);
     // The route climbs at the limit nearly all the way: within 1 % of the
     // geometric bound (the earlier roadmap planner needed about 20 km).
     EXPECT_LE(r.route.cost_m, bound * 1.01) << seed;
-  }
+  });
 }
 
 TEST(Plan, DescentLimitedFromAHighStart) {
@@ -402,14 +413,10 @@ TEST(Plan, DescentLimitedFromAHighStart) {
   q.goal_m = Vec3(1500, 6500, 300);
   const double bound = ptest::climb_lower_bound(q.start_m, q.goal_m, l.theta_max_rad);
   ASSERT_GT(bound, (q.goal_m - q.start_m).norm() * 1.3);
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& r = p->plan(q, l);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
-    EXPECT_TRUE(checked_route(w, r, l, q));
+  plan_each_seed(*p, w, q, l, 5, [&](const auto& r, std::uint64_t seed) {
     EXPECT_GE(r.route.cost_m, bound);
     EXPECT_LE(r.route.cost_m, bound * 1.01) << seed;
-  }
+  });
 }
 
 TEST(Plan, ShortSegmentsAndTightTurns) {
@@ -420,13 +427,9 @@ TEST(Plan, ShortSegmentsAndTightTurns) {
   Limits l = uav1_limits();
   l.min_segment_m = 600.0;
   l.beta_max_rad = 30.0 * ptest::kDeg;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& r = p->plan(seed_query(), l);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
-    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
+  plan_each_seed(*p, w, seed_query(), l, 5, [](const auto& r, std::uint64_t seed) {
     EXPECT_LE(r.route.cost_m, ptest::kLowerBoundM * 1.01) << seed;
-  }
+  });
 }
 
 TEST(Plan, TightTurnLimit) {
@@ -435,20 +438,10 @@ TEST(Plan, TightTurnLimit) {
   auto p = ptest::make_planner();
   Limits l = uav1_limits();
   l.beta_max_rad = 30.0 * ptest::kDeg;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& r = p->plan(seed_query(), l);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
-    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
-  }
+  plan_each_seed(*p, w, seed_query(), l, 6);
   // 20 deg (the earlier roadmap planner: 1 roadmap in 40): still found.
   l.beta_max_rad = 20.0 * ptest::kDeg;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    ASSERT_EQ(p->reset(w, config(seed)), PlanStatus::kNotStarted);
-    const auto& r = p->plan(seed_query(), l);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << seed;
-    EXPECT_TRUE(checked_route(w, r, l, seed_query()));
-  }
+  plan_each_seed(*p, w, seed_query(), l, 3);
 }
 
 TEST(Plan, ImpossibleLimitsGiveNoRouteNotABadRoute) {

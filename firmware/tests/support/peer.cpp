@@ -57,100 +57,46 @@ hal::CanFrame Peer::encode(MsgId m, std::uint8_t counter) const {
   const double temp = isa_temperature_k(t.up_m) + t.isa_offset_k;
   const double heading_rad = t.heading_deg * kPi / 180.0;
   hal::CanFrame f;
-  EncodeStatus st = EncodeStatus::kOk;
+  // Each message from the truth (designated fields; the rest keep their defaults).
+  const auto put = [&](const auto& v) { (void)codec_.encode(v, counter, f); };
   switch (m) {
-    case MsgId::kEngFast: {
-      EngFast v;
-      v.engine_speed_rpm = t.engine_speed_rpm;
-      v.shaft_power_w = t.throttle_pct / 100.0 * t.health * lapse_power_w(t.power_sl_w, p, temp);
-      v.throttle_pct = t.throttle_pct;
-      v.engine_state = t.engine_state;
-      v.power_source = t.power_source;
-      st = codec_.encode(v, counter, f);
+    case MsgId::kEngFast:
+      put(EngFast{.engine_speed_rpm = t.engine_speed_rpm,
+                  .shaft_power_w = t.throttle_pct / 100.0 * t.health * lapse_power_w(t.power_sl_w, p, temp),
+                  .throttle_pct = t.throttle_pct,
+                  .engine_state = t.engine_state,
+                  .power_source = t.power_source});
       break;
-    }
-    case MsgId::kEngTemp: {
-      EngTemp v;
-      v.cht_max_k = t.cht_k;
-      v.egt_max_k = t.egt_k;
-      v.oil_temp_k = t.oil_k;
-      st = codec_.encode(v, counter, f);
+    case MsgId::kEngTemp: put(EngTemp{.cht_max_k = t.cht_k, .egt_max_k = t.egt_k, .oil_temp_k = t.oil_k}); break;
+    case MsgId::kEngAux:
+      put(EngAux{.max_available_power_w = t.health * lapse_power_w(t.power_sl_w, p, temp),
+                 .fuel_flow_cm3pm = t.fuel_flow_cm3pm,
+                 .coolant_temp_k = std::nan("")});
       break;
-    }
-    case MsgId::kEngAux: {
-      EngAux v;
-      v.max_available_power_w = t.health * lapse_power_w(t.power_sl_w, p, temp);
-      v.fuel_flow_cm3pm = t.fuel_flow_cm3pm;
-      v.coolant_temp_k = std::nan("");
-      st = codec_.encode(v, counter, f);
+    case MsgId::kFuelState: put(FuelState{.fuel_remaining_kg = t.fuel_kg, .fuel_source = t.fuel_source}); break;
+    case MsgId::kAirData:
+      put(AirData{.static_pressure_pa = p, .oat_k = temp, .oat_source = OatSource::kExternalProbe});
       break;
-    }
-    case MsgId::kFuelState: {
-      FuelState v;
-      v.fuel_remaining_kg = t.fuel_kg;
-      v.fuel_source = t.fuel_source;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
-    case MsgId::kAirData: {
-      AirData v;
-      v.static_pressure_pa = p;
-      v.oat_k = temp;
-      v.oat_source = OatSource::kExternalProbe;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
-    case MsgId::kAirSpeed: {
-      AirSpeed v;
-      v.tas_mps = t.tas_mps;
+    case MsgId::kAirSpeed:
       // IAS ~ TAS sqrt(rho / rho0) (incompressible; only informational here).
-      v.ias_mps = t.tas_mps * std::sqrt((p / (287.05287 * temp)) / 1.225);
-      v.wind_east_mps = t.wind_east_mps;
-      v.wind_north_mps = t.wind_north_mps;
-      st = codec_.encode(v, counter, f);
+      put(AirSpeed{.tas_mps = t.tas_mps,
+                   .ias_mps = t.tas_mps * std::sqrt((p / (287.05287 * temp)) / 1.225),
+                   .wind_east_mps = t.wind_east_mps,
+                   .wind_north_mps = t.wind_north_mps});
       break;
-    }
-    case MsgId::kNavPos: {
-      NavPos v;
-      v.east_m = t.east_m;
-      v.north_m = t.north_m;
-      st = codec_.encode(v, counter, f);
+    case MsgId::kNavPos: put(NavPos{.east_m = t.east_m, .north_m = t.north_m}); break;
+    case MsgId::kNavAlt: put(NavAlt{.up_m = t.up_m, .heading_deg = t.heading_deg, .nav_status = t.nav_status}); break;
+    case MsgId::kNavVel:
+      put(NavVel{.vel_east_mps = t.tas_mps * std::sin(heading_rad),
+                 .vel_north_mps = t.tas_mps * std::cos(heading_rad),
+                 .vel_up_mps = 0.0});
       break;
-    }
-    case MsgId::kNavAlt: {
-      NavAlt v;
-      v.up_m = t.up_m;
-      v.heading_deg = t.heading_deg;
-      v.nav_status = t.nav_status;
-      st = codec_.encode(v, counter, f);
+    case MsgId::kMsnGoalH:
+      put(MsnGoalH{.east_m = t.goal_east_m, .north_m = t.goal_north_m, .goal_id = t.goal_id});
       break;
-    }
-    case MsgId::kNavVel: {
-      NavVel v;
-      v.vel_east_mps = t.tas_mps * std::sin(heading_rad);
-      v.vel_north_mps = t.tas_mps * std::cos(heading_rad);
-      v.vel_up_mps = 0.0;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
-    case MsgId::kMsnGoalH: {
-      MsnGoalH v;
-      v.east_m = t.goal_east_m;
-      v.north_m = t.goal_north_m;
-      v.goal_id = t.goal_id;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
-    case MsgId::kMsnGoalV: {
-      MsnGoalV v;
-      v.up_m = t.goal_up_m;
-      v.goal_id = t.goal_id;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
+    case MsgId::kMsnGoalV: put(MsnGoalV{.up_m = t.goal_up_m, .goal_id = t.goal_id}); break;
     default: break;
   }
-  (void)st;
   return f;
 }
 
