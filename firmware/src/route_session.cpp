@@ -182,6 +182,25 @@ void RouteSession::activated(std::uint64_t now_ns) noexcept {
 void RouteSession::new_step(const planner::Vec3& position_m) noexcept {
   position_m_ = position_m;
   check_budget_ = cfg_->check_evals_per_step;
+  // The leg being flown: it only advances, when the aircraft has passed the
+  // leg's end waypoint (horizontally, along the leg), the way an autopilot
+  // sequences its legs. Unlike the nearest segment it cannot jump to another
+  // lap of a route that climbs around over itself. O(1) amortised.
+  const ActiveRoute& r = routes_[active_];
+  if (!r.valid || r.route_id != leg_route_id_) {
+    leg_ = 0;
+    leg_route_id_ = r.valid ? r.route_id : leg_route_id_;
+  }
+  while (r.valid && leg_ + 2U < r.route.count) {
+    const planner::Vec3& a = r.route.points[leg_];
+    const planner::Vec3& b = r.route.points[leg_ + 1U];
+    const double dx = b.x() - a.x();
+    const double dy = b.y() - a.y();
+    if ((position_m.x() - a.x()) * dx + (position_m.y() - a.y()) * dy < dx * dx + dy * dy) {
+      break;
+    }
+    ++leg_;
+  }
 }
 
 void RouteSession::step(std::uint64_t now_ns) noexcept {
@@ -203,8 +222,12 @@ void RouteSession::step(std::uint64_t now_ns) noexcept {
 }
 
 void RouteSession::make_flown(const planner::Limits& limits) noexcept {
-  const planner::Vec3& a = scratch_route_.points[0];
-  const planner::Vec3& b = scratch_route_.points[1];
+  const AppRoute& route = routes_[active_].route;
+  if (leg_ + 1U >= route.count) {
+    return;
+  }
+  const planner::Vec3& a = route.points[leg_];
+  const planner::Vec3& b = route.points[leg_ + 1U];
   const double dx = b.x() - a.x();
   const double dy = b.y() - a.y();
   const double h2 = dx * dx + dy * dy;
@@ -214,6 +237,13 @@ void RouteSession::make_flown(const planner::Limits& limits) noexcept {
   if (!(below_m > cfg_->rejoin_below_m)) {
     return;
   }
+  // The leg's end and the rest of the route, as flown from the aircraft.
+  scratch_route_.count = route.count - leg_;
+  scratch_route_.cost_m = 0.0;
+  for (std::size_t i = 0; i < scratch_route_.count; ++i) {
+    scratch_route_.points[i] = route.points[leg_ + i];
+  }
+  check_from_segment_ = leg_;
   // The first waypoint at least l_min ahead of the aircraft: a nearer one is
   // passed, not flown to (the autopilot joins the next leg).
   std::size_t next = 1;

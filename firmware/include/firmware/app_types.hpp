@@ -216,7 +216,7 @@ struct AppCounters {
   std::uint64_t check_steps = 0;       // steps that ran a slice of a route check
   std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)
   std::uint64_t violations_found = 0;
-  std::uint64_t flown_checks = 0;  // remaining-route checks made from the aircraft (off the route)
+  std::uint64_t flown_checks = 0;  // remaining-route checks made from the aircraft (below the route)
   // engine out
   std::uint64_t engine_out_detections = 0;
   std::uint64_t engine_out_restarts = 0;

@@ -116,7 +116,7 @@ class RouteSession {
   // Starts a check of the active route's remaining part (from the segment
   // nearest the aircraft) against `limits`; O(waypoints).
   void begin_remaining_check(CheckKind kind, const planner::Limits& limits) noexcept;
-  // The aircraft is below the route (AppConfig::rejoin_below_m):
+  // The aircraft is below the leg it flies (AppConfig::rejoin_below_m):
   // scratch_route_ becomes the remaining route as it must now be flown, from
   // the aircraft. O(waypoints) plus one terrain evaluation (O(peaks)).
   void make_flown(const planner::Limits& limits) noexcept;
@@ -155,6 +155,8 @@ class RouteSession {
   planner::Vec3 position_m_{};      // the aircraft, this step
   std::size_t check_from_segment_ = 0;
   bool check_flown_ = false;          // the remaining route is checked from the aircraft
+  std::size_t leg_ = 0;               // the leg of the route in force being flown (new_step)
+  std::uint8_t leg_route_id_ = 0;     // the route leg_ belongs to
   const char* failed_why_ = "";      // the failed plan waiting for the kept check
 
   // routes: double buffer, routes_[active_] is in force
