@@ -67,12 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (res.status == planner::PlanStatus::kOk) {
     planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-    planner::CheckOptions co;
-    co.has_start_heading = s.query.has_start_heading;
-    co.start_heading_rad = s.query.start_heading_rad;
-    co.check_endpoints = true;
-    co.start_m = s.query.start_m;
-    co.goal_m = s.query.goal_m;
+    const planner::CheckOptions co = uavcfg::route_check_options(s);
     if (!planner::check_route(s.world, res.route, s.limits, co, chk)) {
       __builtin_trap();
     }

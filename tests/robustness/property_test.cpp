@@ -26,24 +26,17 @@
 #include "planner/supported_ranges.hpp"
 #include "uavcfg/profile_loader.hpp"
 #include "uavcfg/scenario_loader.hpp"
+#include "uavcfg/splitmix64.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace sr = planner::supported;
 
-// splitmix64: the test's own deterministic generator.
-class Rng {
+// A deterministic generator (splitmix64) with the draws the inputs need.
+class Rng : public uavcfg::SplitMix64 {
  public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  using SplitMix64::SplitMix64;
   // Log-uniform in [lo, hi] (lo > 0); the ends themselves with probability
   // 1/8 each, so the extremes are always exercised.
   double log_uniform(double lo, double hi) {
@@ -62,9 +55,6 @@ class Rng {
   }
   bool chance(double p) { return uniform() < p; }
   std::uint64_t below(std::uint64_t n) { return next() % n; }
-
- private:
-  std::uint64_t s_;
 };
 
 std::string num(double v) {
@@ -279,12 +269,7 @@ TEST_F(PropertyTest, RandomValidatedScenariosAndProfilesPlanWithNamedStatuses) {
     if (res.status == planner::PlanStatus::kOk) {
       ++routes;
       planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-      planner::CheckOptions co;
-      co.has_start_heading = s.query.has_start_heading;
-      co.start_heading_rad = s.query.start_heading_rad;
-      co.check_endpoints = true;
-      co.start_m = s.query.start_m;
-      co.goal_m = s.query.goal_m;
+      const planner::CheckOptions co = uavcfg::route_check_options(s);
       EXPECT_TRUE(planner::check_route(s.world, res.route, s.limits, co, chk))
           << "violations 0x" << std::hex << chk.violations << std::dec << "\n" << text;
       EXPECT_TRUE(std::isfinite(res.route.cost_m));

@@ -162,7 +162,7 @@ int cmd_plan(int argc, char** argv, uavcli::OutputFiles& files) {
   Check chk{};
   bool checked_ok = false;
   if (!res.route.empty()) {
-    checked_ok = planner::check_route(s.world, res.route, s.limits, uavplan::route_check_options(s), chk);
+    checked_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
   }
   const bool ok = res.status == planner::PlanStatus::kOk && checked_ok;
 

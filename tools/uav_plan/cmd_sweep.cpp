@@ -166,7 +166,7 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
       r.has_route = true;
       r.cost_m = res.route.cost_m;
       planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-      r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavplan::route_check_options(s), chk);
+      r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
       r.violations = chk.violations;
     }
     results.push_back(r);

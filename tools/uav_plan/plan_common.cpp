@@ -107,16 +107,6 @@ void apply_planner_options(const uavcli::Args& args, uavcfg::Scenario& s) {
   }
 }
 
-planner::CheckOptions route_check_options(const uavcfg::Scenario& s) {
-  planner::CheckOptions co;
-  co.has_start_heading = s.query.has_start_heading;
-  co.start_heading_rad = s.query.start_heading_rad;
-  co.check_endpoints = true;
-  co.start_m = s.query.start_m;
-  co.goal_m = s.query.goal_m;
-  return co;
-}
-
 TimedPlan timed_plan(planner::DefaultPlanner& p, const uavcfg::Scenario& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& res = p.plan(s.query, s.limits);

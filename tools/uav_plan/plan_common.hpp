@@ -21,10 +21,6 @@ void apply_planner_options(const uavcli::Args& args, uavcfg::Scenario& s);
 // sweeps in docs/planner.md); UsageError on an unknown key or bad number.
 void apply_tuning(const std::string& text, planner::PlannerConfig& c);
 
-// Checks a route planned for the scenario's query: its endpoints and, when the
-// query has one, the start heading.
-[[nodiscard]] planner::CheckOptions route_check_options(const uavcfg::Scenario& s);
-
 // One plan() of the scenario's query and limits on a reset planner, with its
 // wall time in microseconds (a figure for the user, never a decision).
 struct TimedPlan {

@@ -193,7 +193,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
         r.has_route = true;
         r.cost_m = res.route.cost_m;
         planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-        r.checker_ok = planner::check_route(s.world, res.route, s.limits, route_check_options(s), chk);
+        r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
       }
       runs.push_back(r);
       progress.update(runs.size(), name);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "uavcfg/splitmix64.hpp"
+
 namespace uavcfg {
 
 const char* to_string(FamilyClass c) noexcept {
@@ -21,23 +23,8 @@ const char* to_string(FamilyClass c) noexcept {
 
 namespace {
 
-// splitmix64: small, fully specified, so the family is the same on every
-// platform and standard library (std:: distributions are not).
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-
- private:
-  std::uint64_t s_;
-};
+// The family must be the same on every platform: our own generator.
+using Rng = SplitMix64;
 
 // Values are rounded to what the file prints, before anything is derived from
 // them, so the file is exactly the scenario the generator reasoned about.

@@ -335,4 +335,14 @@ Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_f
   return s;
 }
 
+planner::CheckOptions route_check_options(const Scenario& s) {
+  planner::CheckOptions co;
+  co.has_start_heading = s.query.has_start_heading;
+  co.start_heading_rad = s.query.start_heading_rad;
+  co.check_endpoints = true;
+  co.start_m = s.query.start_m;
+  co.goal_m = s.query.goal_m;
+  return co;
+}
+
 }  // namespace uavcfg

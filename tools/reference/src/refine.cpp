@@ -3,21 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "uavcfg/splitmix64.hpp"
+
 namespace uavref {
 
 namespace {
 
-// splitmix64: small, seeded, reproducible everywhere.
-class Rng {
+// Seeded, reproducible everywhere (splitmix64), plus directions.
+class Rng : public uavcfg::SplitMix64 {
  public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * (1.0 / 9007199254740992.0); }
+  using SplitMix64::SplitMix64;
   // Uniform on the unit sphere (normalised Gaussian by Box-Muller would need
   // log/cos; the rejection method needs only arithmetic).
   Vec3d unit() {
@@ -29,9 +24,6 @@ class Rng {
       }
     }
   }
-
- private:
-  std::uint64_t s_;
 };
 
 class Refiner {

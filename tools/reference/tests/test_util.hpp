@@ -48,12 +48,7 @@ inline bool project_checker_accepts(const uavcfg::Scenario& s, const uavref::Pol
     r.points[i] = planner::Vec3(route[i].x(), route[i].y(), route[i].z());
   }
   r.count = route.size();
-  planner::CheckOptions co;
-  co.has_start_heading = s.query.has_start_heading;
-  co.start_heading_rad = s.query.start_heading_rad;
-  co.check_endpoints = true;
-  co.start_m = s.query.start_m;
-  co.goal_m = s.query.goal_m;
+  const planner::CheckOptions co = uavcfg::route_check_options(s);
   auto chk = std::make_unique<planner::RouteCheck<256>>();
   const bool ok = planner::check_route(s.world, r, s.limits, co, *chk);
   why = "violations " + std::to_string(chk->violations);

@@ -35,6 +35,7 @@
 #include "engine_monitor/profile.hpp"
 #include "export/geodetic.hpp"
 #include "planner/config.hpp"
+#include "planner/route_checker.hpp"
 #include "uavcfg/toml_reader.hpp"
 
 namespace uavcfg {
@@ -68,5 +69,10 @@ struct Scenario {
 // profile from memory (the fuzz targets).
 using ProfileLoader = std::function<engine_monitor::Profile(const std::string& resolved_path)>;
 [[nodiscard]] Scenario parse_scenario(const Document& doc, const ProfileLoader& load_profile_file);
+
+// How a route planned for the scenario's query is checked: its endpoints and,
+// when the query has one, the start heading (every host check of a planned
+// route uses these, so they all ask the same question).
+[[nodiscard]] planner::CheckOptions route_check_options(const Scenario& s);
 
 }  // namespace uavcfg
