@@ -23,9 +23,9 @@ if(TARGET sim_runner)
 endif()
 if(TARGET uav-sim)
   # The uav-sim command line (runs the program; label unit as firmware_cli_test).
-  uav_add_gtest(NAME sim_cli_test SOURCES test_uav_sim_cli.cpp LABELS unit)
+  uav_add_gtest(NAME sim_cli_test SOURCES test_uav_sim_cli.cpp LIBS uav_cli_runner LABELS unit)
   add_dependencies(sim_cli_test uav-sim)
   # The campaign's 50-mission smoke test through the program.
-  uav_add_gtest(NAME sim_campaign_smoke_test SOURCES test_campaign_cli.cpp LABELS sim TIMEOUT 120)
+  uav_add_gtest(NAME sim_campaign_smoke_test SOURCES test_campaign_cli.cpp LIBS uav_cli_runner LABELS sim TIMEOUT 120)
   add_dependencies(sim_campaign_smoke_test uav-sim)
 endif()

@@ -6,69 +6,31 @@
 // violation or contact where it flew a route); the same JSON from one
 // process; the Markdown and the picture written; bad usage exits 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli_runner.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = uavtest::CliResult;  // stdout and stderr merged in `out`
+using uavtest::contains;
+using uavtest::read_file;
 
-Result run(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    r.output += buf;
-  }
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result sim(const std::string& args) { return uavtest::run_cli(uavtest::bin_path("uav-sim"), args); }
 
-std::string uav_sim() {
-  const char* dir = std::getenv("UAV_BINARY_DIR");
-  return std::string(dir != nullptr ? dir : "build") + "/bin/uav-sim";
-}
-
-std::string tmpdir() {
-  static const std::string d = [] {
-    std::string t =
-        (std::filesystem::temp_directory_path() / ("uav_campaign_cli_" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(t);
-    return t;
-  }();
-  return d;
-}
-
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+std::string tmpdir() { return uavtest::process_temp_dir("uav_campaign_cli"); }
 
 }  // namespace
 
 TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
   const std::string d = tmpdir();
-  const std::string common = uav_sim() + " --campaign --missions 50 --seed 11 --engine-failure-share 0.3 --quiet";
-  const Result r = run(common + " --jobs 2 --json " + d + "/c2.json --markdown " + d + "/c.md --svg " + d + "/c.svg");
-  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
+  const std::string common = "--campaign --missions 50 --seed 11 --engine-failure-share 0.3 --quiet";
+  const Result r = sim(common + " --jobs 2 --json " + d + "/c2.json --markdown " + d + "/c.md --svg " + d + "/c.svg");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.out;
   // The JSON, checked by an independent parser; prints the engine-aware
   // missions with a route and a violation or contact.
   const std::string py =
@@ -124,21 +86,21 @@ TEST(CampaignCli, FiftyMissionsOnTwoProcesses) {
     std::ofstream f(d + "/check.py");
     f << py;
   }
-  const Result c = run("/usr/bin/python3 " + d + "/check.py " + d + "/c2.json");
-  ASSERT_EQ(c.status, 0) << c.output;
-  ASSERT_TRUE(contains(c.output, "unsafe ")) << c.output;
-  const bool safe = contains(c.output, "unsafe 0\n");
-  EXPECT_EQ(r.status, safe ? 0 : 1) << c.output;
+  const Result c = uavtest::run_cli("/usr/bin/python3", d + "/check.py " + d + "/c2.json");
+  ASSERT_EQ(c.status, 0) << c.out;
+  ASSERT_TRUE(contains(c.out, "unsafe ")) << c.out;
+  const bool safe = contains(c.out, "unsafe 0\n");
+  EXPECT_EQ(r.status, safe ? 0 : 1) << c.out;
 
   // One process: the same JSON.
-  const Result one = run(common + " --jobs 1 --json " + d + "/c1.json");
-  ASSERT_EQ(one.status, r.status) << one.output;
-  EXPECT_EQ(read(d + "/c1.json"), read(d + "/c2.json"));
+  const Result one = sim(common + " --jobs 1 --json " + d + "/c1.json");
+  ASSERT_EQ(one.status, r.status) << one.out;
+  EXPECT_EQ(read_file(d + "/c1.json"), read_file(d + "/c2.json"));
 
-  const std::string md = read(d + "/c.md");
+  const std::string md = read_file(d + "/c.md");
   EXPECT_TRUE(contains(md, "### Outcomes per policy")) << md.substr(0, 400);
   EXPECT_TRUE(contains(md, "--campaign --missions 50 --seed 11")) << md.substr(0, 400);
-  const std::string svg = read(d + "/c.svg");
+  const std::string svg = read_file(d + "/c.svg");
   EXPECT_TRUE(contains(svg, "class=\"rate-bar\""));
   EXPECT_TRUE(contains(svg, "uav:series=\"engine-aware\""));
 }
@@ -164,21 +126,21 @@ TEST(CampaignCli, BadInputLeavesNoOutputFile) {
   const std::string json = stale("c.json");
   const std::string md = stale("c.md");
   const std::string svg = stale("c.svg");
-  const Result r = run(uav_sim() + " --campaign --missions 2 --quiet --profile profiles/uav1.toml," + bad_profile +
+  const Result r = sim("--campaign --missions 2 --quiet --profile profiles/uav1.toml," + bad_profile +
                        " --json " + json + " --markdown " + md + " --svg " + svg);
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "broken.toml")) << r.output;
-  EXPECT_FALSE(fs::exists(json)) << r.output;
-  EXPECT_FALSE(fs::exists(md)) << r.output;
-  EXPECT_FALSE(fs::exists(svg)) << r.output;
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "broken.toml")) << r.out;
+  EXPECT_FALSE(fs::exists(json)) << r.out;
+  EXPECT_FALSE(fs::exists(md)) << r.out;
+  EXPECT_FALSE(fs::exists(svg)) << r.out;
 
-  const Result missing = run(uav_sim() + " --campaign --missions 2 --quiet --json " + d + "/no/such/dir/c.json");
-  EXPECT_EQ(missing.status, 2) << missing.output;
-  EXPECT_TRUE(contains(missing.output, "--json")) << missing.output;
+  const Result missing = sim("--campaign --missions 2 --quiet --json " + d + "/no/such/dir/c.json");
+  EXPECT_EQ(missing.status, 2) << missing.out;
+  EXPECT_TRUE(contains(missing.out, "--json")) << missing.out;
 
   const Result onto_input =
-      run(uav_sim() + " --campaign --missions 2 --quiet --profile profiles/uav1.toml --json profiles/uav1.toml");
-  EXPECT_EQ(onto_input.status, 2) << onto_input.output;
+      sim("--campaign --missions 2 --quiet --profile profiles/uav1.toml --json profiles/uav1.toml");
+  EXPECT_EQ(onto_input.status, 2) << onto_input.out;
   EXPECT_TRUE(fs::exists("profiles/uav1.toml"));
 
   // Nothing of the temporary files is left in the directory either.
@@ -193,8 +155,8 @@ TEST(CampaignCli, BadUsageExitsTwo) {
                            "--lockstep --missions 5 --scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml",
                            "--campaign --svg out.png", "--campaign --climb-margin-deg 21",
                            "--lockstep --climb-margin-deg 1 --scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml"}) {
-    const Result r = run(uav_sim() + " " + args);
-    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
-    EXPECT_TRUE(contains(r.output, "uav-sim: error:")) << args << "\n" << r.output;
+    const Result r = sim(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_TRUE(contains(r.out, "uav-sim: error:")) << args << "\n" << r.out;
   }
 }

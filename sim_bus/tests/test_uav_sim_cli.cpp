@@ -5,63 +5,25 @@
 // SocketCAN mode's interface errors (this machine's kernel has no CAN; the
 // vcan run is the hil test hil_mission).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
+#include "cli_runner.hpp"
 #include "require.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = uavtest::CliResult;  // stdout and stderr merged in `out`
+using uavtest::contains;
+using uavtest::read_file;
 
-std::string binary() {
-  const char* dir = std::getenv("UAV_BINARY_DIR");
-  return std::string(dir != nullptr ? dir : "build") + "/bin/uav-sim";
-}
+Result run(const std::string& args) { return uavtest::run_cli(uavtest::bin_path("uav-sim"), args); }
 
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = binary() + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    r.output += buf;
-  }
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
-
-std::string tmpdir() {
-  static const std::string d = [] {
-    std::string t = (std::filesystem::temp_directory_path() / ("uav_sim_cli_" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(t);
-    return t;
-  }();
-  return d;
-}
-
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string tmpdir() { return uavtest::process_temp_dir("uav_sim_cli"); }
 
 const std::string kFiles = "--scenario scenarios/paper-uav1.toml --profile profiles/uav1.toml";
 const std::string kMain = kFiles + " --faults scenarios/faults/hot-day-power-loss.toml";
@@ -74,7 +36,7 @@ TEST(UavSimCli, HelpListsEveryModeAndOption) {
   for (const char* opt : {"--lockstep", "--can", "--replay", "--flyability", "--scenario", "--profile", "--faults",
                           "--log", "--duration-s", "--json", "--svg", "--png", "--seed", "--rate-hz", "--time-scale",
                           "--replay-tolerance-m", "--sched-fifo", "exit status"}) {
-    EXPECT_TRUE(contains(r.output, opt)) << opt;
+    EXPECT_TRUE(contains(r.out, opt)) << opt;
   }
 }
 
@@ -97,42 +59,42 @@ TEST(UavSimCli, BadUsageExitsTwoWithAClearMessage) {
                         Case{"--lockstep " + kFiles + " --app-log -", "--app-log needs a file name"},
                         Case{"--can vcan0 " + kFiles + " --sched-fifo 200", "--sched-fifo"}}) {
     const Result r = run(c.args);
-    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
-    EXPECT_TRUE(contains(r.output, c.message)) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_TRUE(contains(r.out, c.message)) << c.args << "\n" << r.out;
   }
 }
 
 TEST(UavSimCli, BadFilesExitTwoNamingTheFileAndKey) {
   Result r = run("--lockstep --scenario scenarios/nope.toml --profile profiles/uav1.toml");
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.output, "scenarios/nope.toml")) << r.output;
+  EXPECT_TRUE(contains(r.out, "scenarios/nope.toml")) << r.out;
   const std::string bad = tmpdir() + "/bad-faults.toml";
   std::ofstream(bad) << "[[fault]]\ntype = \"engine_power_loss\"\nat_s = 10.0\nfraction = 1.5\n";
   r = run("--lockstep " + kFiles + " --faults " + bad);
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.output, "bad-faults.toml")) << r.output;
-  EXPECT_TRUE(contains(r.output, "fault[0].fraction")) << r.output;
+  EXPECT_TRUE(contains(r.out, "bad-faults.toml")) << r.out;
+  EXPECT_TRUE(contains(r.out, "fault[0].fraction")) << r.out;
   const std::string log = tmpdir() + "/bad.log";
   std::ofstream(log) << "(0000000000.000000) vcan0 310#00\nnot a frame\n";
   r = run("--replay " + log + " " + kFiles);
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.output, "bad.log:2")) << r.output;
+  EXPECT_TRUE(contains(r.out, "bad.log:2")) << r.out;
   r = run("--lockstep " + kFiles + " --log /nonexistent-dir/x.log");
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.output, "/nonexistent-dir/x.log")) << r.output;
+  EXPECT_TRUE(contains(r.out, "/nonexistent-dir/x.log")) << r.out;
   r = run("--lockstep " + kFiles + " --app-log /nonexistent-dir/app.txt");
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.output, "/nonexistent-dir/app.txt")) << r.output;
+  EXPECT_TRUE(contains(r.out, "/nonexistent-dir/app.txt")) << r.out;
 }
 
 TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
   const std::string d = tmpdir();
   const Result r = run("--lockstep " + kMain + " --log " + d + "/m.log --json " + d + "/m.json --svg " + d +
                        "/m.svg --app-log " + d + "/app.txt");
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.status, 0) << r.out;
   // The onboard application's own log: the two plans and routes, the new
   // limits epoch at the loss, each line stamped with the flight time.
-  const std::string app = read(d + "/app.txt");
+  const std::string app = read_file(d + "/app.txt");
   for (const char* s : {"] info startup: planner started", "info plan: replan (start_of_flight)",
                         "info plan: replan (limits_changed)", "info route: route 0:", "info route: route 1:",
                         "info limits: limits epoch 3"}) {
@@ -141,14 +103,14 @@ TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
   EXPECT_EQ(app.rfind("[0.000] ", 0), 0U) << app.substr(0, 80);
   for (const char* s : {"power loss 30 % at 60.0 s", "before", "after", "LIMITS_CHANGED", "cross-track max",
                         "clearance: min", "goal: reached", "result: PASSED"}) {
-    EXPECT_TRUE(contains(r.output, s)) << s << "\n" << r.output;
+    EXPECT_TRUE(contains(r.out, s)) << s << "\n" << r.out;
   }
-  const std::string svg = read(d + "/m.svg");
+  const std::string svg = read_file(d + "/m.svg");
   EXPECT_TRUE(contains(svg, "<svg"));
   EXPECT_TRUE(contains(svg, "flown-track"));
   EXPECT_TRUE(contains(svg, "planned-route"));
   EXPECT_TRUE(contains(svg, "fault-event"));
-  EXPECT_TRUE(contains(read(d + "/m.log"), "(0000000000.000000) vcan0 "));
+  EXPECT_TRUE(contains(read_file(d + "/m.log"), "(0000000000.000000) vcan0 "));
   if (access("/usr/bin/python3", X_OK) != 0) {
     UAV_SKIP_OR_FAIL("UAV_REQUIRE_TOOLS", "needs /usr/bin/python3 to parse the JSON independently");
   }
@@ -163,29 +125,23 @@ TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
       "assert abs(e['after']['power_available_w'] / e['before']['power_available_w'] - 0.7) < 0.01; "
       "assert all(f['seen'] for f in d['faults']); "
       "assert len(d['limits']['over_time']) > 200; print('json ok')";
-  FILE* p = popen(("/usr/bin/python3 -c \"" + py + "\" " + d + "/m.json 2>&1").c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[512];
-  std::string out;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    out += buf;
-  }
-  EXPECT_EQ(pclose(p), 0) << out;
-  EXPECT_TRUE(contains(out, "json ok")) << out;
+  const Result py_run = uavtest::run_cli("/usr/bin/python3", "-c \"" + py + "\" " + d + "/m.json");
+  EXPECT_EQ(py_run.status, 0) << py_run.out;
+  EXPECT_TRUE(contains(py_run.out, "json ok")) << py_run.out;
 }
 
 TEST(UavSimCli, AMissionCutShortRanButFailedAndExitsOne) {
   const Result r = run("--lockstep " + kMain + " --duration-s 30");
-  EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_TRUE(contains(r.output, "goal not reached")) << r.output;
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "goal not reached")) << r.out;
 }
 
 TEST(UavSimCli, TheReplayOfALockstepLogReproducesTheRoutesAndATamperedOneDoesNot) {
   const std::string d = tmpdir();
   ASSERT_EQ(run("--lockstep " + kMain + " --log " + d + "/r.log --quiet").status, 0);
   Result r = run("--replay " + d + "/r.log " + kFiles);
-  EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "same routes")) << r.output;
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "same routes")) << r.out;
   // Without the ENG_AUX frames after 50 s the fresh planner never learns of
   // the power loss: its routes differ from the recorded ones.
   std::ifstream in(d + "/r.log");
@@ -199,28 +155,28 @@ TEST(UavSimCli, TheReplayOfALockstepLogReproducesTheRoutesAndATamperedOneDoesNot
   }
   out.close();
   r = run("--replay " + d + "/t.log " + kFiles);
-  EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_TRUE(contains(r.output, "DIFFERENT")) << r.output;
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "DIFFERENT")) << r.out;
 }
 
 TEST(UavSimCli, TheFlyabilityStudyWritesItsTable) {
   const std::string d = tmpdir();
   const Result r = run("--flyability " + kFiles + " --markdown " + d + "/f.md --json " + d + "/f.json");
-  ASSERT_EQ(r.status, 0) << r.output;
-  const std::string md = read(d + "/f.md");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string md = read_file(d + "/f.md");
   EXPECT_TRUE(contains(md, "| 500 m | ISA | engine model |"));
   EXPECT_TRUE(contains(md, "| 3000 m | ISA+20 | generic |"));
   EXPECT_TRUE(contains(md, "closed loop"));
-  EXPECT_TRUE(contains(read(d + "/f.json"), "\"max_cross_track_ratio\""));
+  EXPECT_TRUE(contains(read_file(d + "/f.json"), "\"max_cross_track_ratio\""));
 }
 
 TEST(UavSimCli, SocketCanModeRefusesAnUnusableInterface) {
   // Without CAN in the kernel: the one-line reason and exit 2; with it (a
   // host with vcan): a missing interface is named.
   const Result r = run("--can vcan-nope " + kMain + " --duration-s 1");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "no CAN support") || contains(r.output, "'vcan-nope' does not exist")) << r.output;
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "no CAN support") || contains(r.out, "'vcan-nope' does not exist")) << r.out;
   const Result b = run("--can vcan0 " + kFiles + " --faults scenarios/faults/tx-busy.toml");
-  EXPECT_EQ(b.status, 2) << b.output;
-  EXPECT_TRUE(contains(b.output, "only the lockstep mode")) << b.output;
+  EXPECT_EQ(b.status, 2) << b.out;
+  EXPECT_TRUE(contains(b.out, "only the lockstep mode")) << b.out;
 }

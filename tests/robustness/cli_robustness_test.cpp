@@ -25,6 +25,8 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "scenario_text.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -32,13 +34,8 @@ namespace fs = std::filesystem;
 using uavtest::Capture;
 using uavtest::CliResult;
 using uavtest::contains;
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using uavtest::with_origin;
+const auto& slurp = uavtest::read_file;
 
 std::string src(const std::string& rel) { return uavtest::source_dir() + "/" + rel; }
 
@@ -60,29 +57,8 @@ std::string with_line(const std::string& text, const std::string& key, const std
   return out;
 }
 
-std::string with_origin(const std::string& scenario_text) {
-  const std::string key = "[mission]\n";
-  const auto at = scenario_text.find(key);
-  EXPECT_NE(at, std::string::npos);
-  std::string s = scenario_text;
-  s.insert(at + key.size(), "origin_lat_deg = 47.397742\norigin_lon_deg = 8.545594\norigin_alt_m = 488\n");
-  return s;
-}
-
-class CliRobustness : public ::testing::Test {
+class CliRobustness : public uavtest::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("uav_robust_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  [[nodiscard]] std::string path(const std::string& n) const { return (dir_ / n).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
-  }
   static std::string q(const std::string& s) { return uavtest::shell_quote(s); }
   static CliResult plan(const std::string& args) {
     return uavtest::run_cli(uavtest::bin_path("uav-plan"), "plan " + args, Capture::kSeparate);
@@ -103,7 +79,6 @@ class CliRobustness : public ::testing::Test {
     }
     return v;
   }
-  fs::path dir_;
 };
 
 std::string lockstep_args(const std::string& extra, const std::string& scenario = src("scenarios/paper-uav1.toml"),

@@ -8,12 +8,10 @@
 // every status is named, every limit finite, and an "ok" result plausible
 // (top speed below Mach 0.5, from the speed of sound computed here).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -27,10 +25,10 @@
 #include "uavcfg/profile_loader.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcfg/splitmix64.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace sr = planner::supported;
 
 // A deterministic generator (splitmix64) with the draws the inputs need.
@@ -210,20 +208,7 @@ std::string file_name(const char* prefix, int i) {
 
 bool named(const char* s) { return std::strstr(s, "unknown") == nullptr; }
 
-class PropertyTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("uav_property_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+using PropertyTest = uavtest::TempDirTest;
 
 TEST_F(PropertyTest, RandomValidatedScenariosAndProfilesPlanWithNamedStatuses) {
   constexpr int kCases = 400;

@@ -10,6 +10,7 @@
 #include "hal/candump.hpp"
 #include "hal/protocol/native.hpp"
 #include "mini_json.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -17,15 +18,8 @@ namespace hn = hal::native;
 
 using uavtest::CliResult;
 
-class CliDecode : public ::testing::Test {
+class CliDecode : public uavtest::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("uav_tools_cli_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  [[nodiscard]] std::string path(const std::string& n) const { return (dir_ / n).string(); }
-
   static CliResult run(const std::string& args) {
     return uavtest::run_cli(UAV_PLAN_BIN, "decode " + args, uavtest::Capture::kSeparate);
   }
@@ -58,8 +52,6 @@ class CliDecode : public ::testing::Test {
     std::ofstream(path(name)) << s.str();
     return path(name);
   }
-
-  std::filesystem::path dir_;
 };
 
 TEST_F(CliDecode, CleanLogExitsZero) {

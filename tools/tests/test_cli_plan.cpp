@@ -12,39 +12,22 @@
 #include "mini_json.hpp"
 #include "mini_xml.hpp"
 #include "svg_test_util.hpp"
+#include "scenario_text.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
+const auto& slurp = uavtest::read_file;
+using uavtest::with_origin;
 
-class CliPlan : public ::testing::Test {
+class CliPlan : public uavtest::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("uav_tools_plan_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  [[nodiscard]] std::string path(const std::string& n) const { return (dir_ / n).string(); }
   static uavtest::CliResult run(const std::string& args) {
     return uavtest::run_cli(UAV_PLAN_BIN, "plan " + args, uavtest::Capture::kSeparate);
   }
-  std::filesystem::path dir_;
 };
-
-// The seed scenario with a geodetic origin added to its [mission] table.
-std::string with_origin(const std::string& scenario_text) {
-  const std::string key = "[mission]\n";
-  const auto at = scenario_text.find(key);
-  EXPECT_NE(at, std::string::npos);
-  std::string s = scenario_text;
-  s.insert(at + key.size(), "origin_lat_deg = 47.397742\norigin_lon_deg = 8.545594\norigin_alt_m = 488\n");
-  return s;
-}
 
 TEST_F(CliPlan, SeedScenarioPictureAndQgcExportOfThePlannersRoute) {
   const std::string scenario = path("seed.toml");

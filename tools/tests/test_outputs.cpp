@@ -11,21 +11,13 @@
 #include "render/png.hpp"
 #include "require.hpp"
 #include "seed_scenario.hpp"
+#include "temp_dir.hpp"
 #include "uavcli/args.hpp"
 #include "uavcli/outputs.hpp"
 
 namespace {
 
-class Outputs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("uav_tools_outputs_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
-};
+using Outputs = uavtest::TempDirTest;
 
 uavcli::Args parse(std::vector<std::string> argv) {
   std::set<std::string> values = {"seed"};
@@ -190,10 +182,7 @@ TEST_F(Outputs, PngReportsAMissingToolOrABadSvg) {
 
 namespace {
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
+const auto& slurp = uavtest::read_file;
 
 std::vector<std::string> listing(const std::filesystem::path& dir) {
   std::vector<std::string> v;

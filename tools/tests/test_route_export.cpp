@@ -14,6 +14,7 @@
 #include "export/route_export.hpp"
 #include "mini_json.hpp"
 #include "seed_scenario.hpp"
+#include "temp_dir.hpp"
 #include "uavcfg/toml_reader.hpp"
 
 namespace {
@@ -214,15 +215,7 @@ TEST(GeoJsonExport, StructureAndCoordinates) {
   }
 }
 
-class TempDir : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("uav_tools_export_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
-};
+using TempDir = uavtest::TempDirTest;
 
 using WriteTextFile = TempDir;
 
