@@ -50,16 +50,8 @@ constexpr const char* kHelp =
     "Exit status: 0 every returned route passed the checker and at least one route was\n"
     "found, 1 otherwise, 2 bad usage or bad scenario file.\n";
 
-struct SeedResult {
-  std::uint64_t seed = 0;
-  planner::PlanStatus status = planner::PlanStatus::kNotStarted;
-  double cost_m = 0.0;
-  double time_us = 0.0;
-  bool has_route = false;
-  bool checker_ok = false;
-  std::uint32_t violations = 0;
-  std::uint64_t ops = 0;
-};
+using uavplan::quantile;
+using SeedResult = uavplan::SeedRun;
 
 void parse_seeds(const std::string& text, std::uint64_t& a, std::uint64_t& b) {
   const std::size_t dots = text.find("..");
@@ -94,17 +86,6 @@ void parse_seeds(const std::string& text, std::uint64_t& a, std::uint64_t& b) {
   if (b - a >= 1000000) {
     throw uavcli::UsageError("--seeds " + text + ": at most 1000000 seeds");
   }
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) {
-    return std::nan("");
-  }
-  std::sort(v.begin(), v.end());
-  // Nearest rank.
-  const double rank = std::ceil(q * static_cast<double>(v.size()));
-  const std::size_t idx = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
-  return v[std::min(idx, v.size() - 1)];
 }
 
 }  // namespace
@@ -151,24 +132,7 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
   const std::uint64_t total = seed_hi - seed_lo + 1;
   uavexport::ProgressLine progress("sweep", total);
   for (std::uint64_t seed = seed_lo;; ++seed) {
-    SeedResult r;
-    r.seed = seed;
-    s.config.seed = seed;
-    if (p.reset(s.world, s.config) != planner::PlanStatus::kNotStarted) {
-      throw std::runtime_error("planner rejected the scenario configuration");
-    }
-    const uavplan::TimedPlan tp = uavplan::timed_plan(p, s);
-    const auto& res = tp.result;
-    r.time_us = tp.time_us;
-    r.status = res.status;
-    r.ops = res.work.ops;
-    if (res.status == planner::PlanStatus::kOk) {
-      r.has_route = true;
-      r.cost_m = res.route.cost_m;
-      planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-      r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
-      r.violations = chk.violations;
-    }
+    const SeedResult r = uavplan::run_seed(p, s, seed);
     results.push_back(r);
     progress.update(results.size(), "seed " + std::to_string(seed));
     if (seed == seed_hi) {
@@ -212,11 +176,7 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
     w.key("routes").unsigned_integer(costs.size());
     w.key("success_rate").number(static_cast<double>(costs.size()) / static_cast<double>(results.size()), 4);
     w.key("checker_failures").unsigned_integer(checker_failures);
-    w.key("statuses").begin_object();
-    for (const auto& [k, n] : statuses) {
-      w.key(k).unsigned_integer(n);
-    }
-    w.end_object();
+    uavplan::counts_json(w, "statuses", statuses);
     w.key("reference_cost_m").number(reference, 3);
     w.key("reference_is_best_known").boolean(best_known.has_value());
     w.key("within_1pct").unsigned_integer(within);
@@ -227,12 +187,7 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
     w.key("p95").number(quantile(costs, 0.95), 3);
     w.key("max").number(quantile(costs, 1.0), 3);
     w.end_object();
-    w.key("plan_time_us").begin_object();
-    w.key("min").number(quantile(times, 0.0), 1);
-    w.key("median").number(quantile(times, 0.5), 1);
-    w.key("p95").number(quantile(times, 0.95), 1);
-    w.key("max").number(quantile(times, 1.0), 1);
-    w.end_object();
+    uavplan::quantiles_json(w, "plan_time_us", times, {{"min", 0.0}, {"median", 0.5}, {"p95", 0.95}, {"max", 1.0}}, 1);
     w.key("per_seed").begin_array();
     for (const SeedResult& r : results) {
       w.begin_object(true);

@@ -1,6 +1,8 @@
 #include "plan_common.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -125,6 +127,59 @@ std::optional<std::string> add_json_output(const uavcli::Args& args, uavcli::Out
 
 void write_json(uavcli::OutputFiles& files, const std::string& path, const std::string& json) {
   files.write(path, json + "\n");
+}
+
+SeedRun run_seed(planner::DefaultPlanner& p, uavcfg::Scenario& s, std::uint64_t seed) {
+  SeedRun r;
+  r.seed = seed;
+  s.config.seed = seed;
+  if (p.reset(s.world, s.config) != planner::PlanStatus::kNotStarted) {
+    throw std::runtime_error(s.path + ": planner rejected the scenario configuration");
+  }
+  const TimedPlan tp = timed_plan(p, s);
+  const auto& res = tp.result;
+  r.status = res.status;
+  r.last_search = res.last_search;
+  r.time_us = tp.time_us;
+  r.ops = res.work.ops;
+  r.expanded = res.work.labels_expanded;
+  r.attempts = res.work.attempts;
+  if (res.status == planner::PlanStatus::kOk) {
+    r.has_route = true;
+    r.cost_m = res.route.cost_m;
+    planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
+    r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
+    r.violations = chk.violations;
+  }
+  return r;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) {
+    return std::nan("");
+  }
+  std::sort(v.begin(), v.end());
+  // Nearest rank.
+  const double rank = std::ceil(q * static_cast<double>(v.size()));
+  const std::size_t idx = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return v[std::min(idx, v.size() - 1)];
+}
+
+void quantiles_json(uavexport::JsonWriter& w, const char* key, const std::vector<double>& v,
+                    std::initializer_list<NamedQuantile> at, int decimals) {
+  w.key(key).begin_object();
+  for (const NamedQuantile& nq : at) {
+    w.key(nq.name).number(quantile(v, nq.q), decimals);
+  }
+  w.end_object();
+}
+
+void counts_json(uavexport::JsonWriter& w, const char* key, const std::map<std::string, std::size_t>& counts) {
+  w.key(key).begin_object();
+  for (const auto& [name, n] : counts) {
+    w.key(name).unsigned_integer(n);
+  }
+  w.end_object();
 }
 
 }  // namespace uavplan

@@ -2,9 +2,14 @@
 // What `uav-plan plan` and `uav-plan sweep` share: the planner options that
 // override a scenario's [planner] table, the checker options for a route of
 // the scenario's query, one timed plan() and writing a JSON result.
+#include <cstdint>
+#include <initializer_list>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "export/json_writer.hpp"
 #include "planner/config.hpp"
 #include "uavcfg/scenario_loader.hpp"
 #include "uavcli/args.hpp"
@@ -28,6 +33,40 @@ struct TimedPlan {
   double time_us;
 };
 [[nodiscard]] TimedPlan timed_plan(planner::DefaultPlanner& p, const uavcfg::Scenario& s);
+
+// One seed of a sweep (uav-plan sweep, --family): the scenario planned with
+// the planner's seed set to `seed` on a reset planner, and the route checked.
+struct SeedRun {
+  std::uint64_t seed = 0;
+  planner::PlanStatus status = planner::PlanStatus::kNotStarted;
+  planner::SearchOutcome last_search = planner::SearchOutcome::kRunning;
+  bool has_route = false;
+  bool checker_ok = false;
+  std::uint32_t violations = 0;
+  double cost_m = 0.0;
+  double time_us = 0.0;
+  std::uint64_t ops = 0;
+  std::uint32_t expanded = 0;
+  std::uint32_t attempts = 0;
+};
+// Sets s.config.seed. Throws std::runtime_error naming the scenario file when
+// the planner rejects the configuration.
+[[nodiscard]] SeedRun run_seed(planner::DefaultPlanner& p, uavcfg::Scenario& s, std::uint64_t seed);
+
+// The nearest-rank quantile q (0..1) of `v`; NaN when `v` is empty.
+[[nodiscard]] double quantile(std::vector<double> v, double q);
+
+// `key`: {name: quantile, ...} of `v` for each (name, q) in `at`, with
+// `decimals` decimals (null where `v` is empty): the sweeps' distributions.
+struct NamedQuantile {
+  const char* name;
+  double q;
+};
+void quantiles_json(uavexport::JsonWriter& w, const char* key, const std::vector<double>& v,
+                    std::initializer_list<NamedQuantile> at, int decimals);
+
+// `key`: {name: count, ...} (a map of planner statuses to runs).
+void counts_json(uavexport::JsonWriter& w, const char* key, const std::map<std::string, std::size_t>& counts);
 
 // Declares --json OUT|- (a report: kept when the command ran, also when its
 // result is a failure, which the JSON states) and checks every output path.

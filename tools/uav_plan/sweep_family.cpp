@@ -96,16 +96,6 @@ std::map<std::string, Reference> read_reference(const std::string& path) {
   return out;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) {
-    return std::nan("");
-  }
-  std::sort(v.begin(), v.end());
-  const double rank = std::ceil(q * static_cast<double>(v.size()));
-  const std::size_t idx = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
-  return v[std::min(idx, v.size() - 1)];
-}
-
 // max(|d|, |dz| sqrt(1 + 1/tan^2 theta_hi)): no route that keeps the climb
 // limit is shorter (docs/planner.md).
 double climb_lower_bound(const uavcfg::Scenario& s) {
@@ -122,18 +112,9 @@ double climb_lower_bound(const uavcfg::Scenario& s) {
   return std::max(e, std::fabs(d.z()) * std::sqrt(1.0 + 1.0 / (t * t)));
 }
 
-struct Run {
+// One seed of one scenario of the family.
+struct Run : SeedRun {
   std::string scenario;
-  std::uint64_t seed = 0;
-  planner::PlanStatus status = planner::PlanStatus::kNotStarted;
-  planner::SearchOutcome last_search = planner::SearchOutcome::kRunning;
-  bool has_route = false;
-  bool checker_ok = false;
-  double cost_m = 0.0;
-  double time_us = 0.0;
-  std::uint64_t ops = 0;
-  std::uint32_t expanded = 0;
-  std::uint32_t attempts = 0;
 };
 
 }  // namespace
@@ -174,28 +155,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     const std::string name = fs::path(file).filename().string();
     lower_bounds[name] = climb_lower_bound(s);
     for (std::uint64_t seed = seed_lo; seed <= seed_hi; ++seed) {
-      s.config.seed = seed;
-      Run r;
-      r.scenario = name;
-      r.seed = seed;
-      if (p.reset(s.world, s.config) != planner::PlanStatus::kNotStarted) {
-        throw std::runtime_error(file + ": planner rejected the scenario configuration");
-      }
-      const TimedPlan tp = timed_plan(p, s);
-      const auto& res = tp.result;
-      r.status = res.status;
-      r.last_search = res.last_search;
-      r.time_us = tp.time_us;
-      r.ops = res.work.ops;
-      r.expanded = res.work.labels_expanded;
-      r.attempts = res.work.attempts;
-      if (res.status == planner::PlanStatus::kOk) {
-        r.has_route = true;
-        r.cost_m = res.route.cost_m;
-        planner::RouteCheck<planner::kDefaultMaxWaypoints> chk{};
-        r.checker_ok = planner::check_route(s.world, res.route, s.limits, uavcfg::route_check_options(s), chk);
-      }
-      runs.push_back(r);
+      runs.push_back(Run{run_seed(p, s, seed), name});
       progress.update(runs.size(), name);
     }
   }
@@ -257,26 +217,10 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     w.key("success_rate").number(success, 5);
     w.key("reference_none_runs").unsigned_integer(ref_none_runs);
     w.key("routes_where_reference_found_none").unsigned_integer(ref_none_ok);
-    w.key("cost_ratio").begin_object();
-    w.key("median").number(quantile(ratios, 0.5), 5);
-    w.key("p95").number(quantile(ratios, 0.95), 5);
-    w.key("max").number(quantile(ratios, 1.0), 5);
-    w.end_object();
-    w.key("cost_over_lower_bound").begin_object();
-    w.key("median").number(quantile(lb_ratios, 0.5), 5);
-    w.key("p95").number(quantile(lb_ratios, 0.95), 5);
-    w.end_object();
-    w.key("plan_time_us").begin_object();
-    w.key("median").number(quantile(times, 0.5), 1);
-    w.key("p95").number(quantile(times, 0.95), 1);
-    w.key("p99").number(quantile(times, 0.99), 1);
-    w.key("max").number(quantile(times, 1.0), 1);
-    w.end_object();
-    w.key("statuses").begin_object();
-    for (const auto& [k, n] : statuses) {
-      w.key(k).unsigned_integer(n);
-    }
-    w.end_object();
+    quantiles_json(w, "cost_ratio", ratios, {{"median", 0.5}, {"p95", 0.95}, {"max", 1.0}}, 5);
+    quantiles_json(w, "cost_over_lower_bound", lb_ratios, {{"median", 0.5}, {"p95", 0.95}}, 5);
+    quantiles_json(w, "plan_time_us", times, {{"median", 0.5}, {"p95", 0.95}, {"p99", 0.99}, {"max", 1.0}}, 1);
+    counts_json(w, "statuses", statuses);
     w.key("per_run").begin_array();
     for (const Run& r : runs) {
       w.begin_object(true);
