@@ -30,16 +30,6 @@ double cpu_s(int who) {
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
-bool write_text(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
-  try {
-    files.write(path, text);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
-
 // The picture through the output files' temporary paths; PNG only: through a
 // temporary SVG next to the PNG's temporary file.
 void write_picture(const Options& o, const render::CampaignScene& scene, uavcli::OutputFiles& files) {
@@ -167,7 +157,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
     if (o.json) {
       std::ostringstream js;
       sim_runner::write_campaign_json(setup, one, js);
-      if (!write_text(files, *o.json, js.str())) {
+      if (!write_text_file(files, *o.json, js.str())) {
         return 2;
       }
     }
@@ -196,7 +186,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   if (o.json) {
     std::ostringstream js;
     sim_runner::write_campaign_json(setup, results, js);
-    if (!write_text(files, *o.json, js.str())) {
+    if (!write_text_file(files, *o.json, js.str())) {
       status = 2;
     }
   }
@@ -218,7 +208,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   if (o.markdown) {
     std::ostringstream md;
     sim_runner::write_campaign_markdown(setup, results, run, examples, md);
-    if (!write_text(files, *o.markdown, md.str())) {
+    if (!write_text_file(files, *o.markdown, md.str())) {
       status = 2;
     }
   }

@@ -465,16 +465,6 @@ void routes_json(uavexport::JsonWriter& j, const std::vector<sim_runner::BusRout
   j.end_array();
 }
 
-bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
-  try {
-    files.write(path, text);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
-
 int run_replay(const Options& o, uavcli::OutputFiles& files) {
   const firmware::AppConfig cfg = firmware::setup::load_app_config(o.profile, o.scenario);
   // A recording from a real bus may have frames a few ms out of timestamp
@@ -595,6 +585,16 @@ int run_engine_out_study(const Options& o, uavcli::OutputFiles& files) {
 }
 
 }  // namespace
+
+bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
+  try {
+    files.write(path, text);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "uav-sim: error: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
 
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
                   const sim_runner::FlightRecorder& rec, uavcli::OutputFiles& files) {

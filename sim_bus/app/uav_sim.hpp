@@ -65,6 +65,10 @@ int run_can(const Options& o, const sim_runner::Mission& mission, uavcli::Output
 void declare_campaign_files(const Options& o, uavcli::OutputFiles& files);
 int run_campaign_mode(const Options& o, uavcli::OutputFiles& files);
 
+// `text` to `path` through `files`; false, with the reason on stderr, when it
+// cannot be written (the caller exits 2).
+bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text);
+
 // Writes --json / --svg / --png and the text summary. Returns 0 when
 // written, 2 when a file could not be written (message printed).
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
