@@ -6,6 +6,7 @@
 #include "render/contours.hpp"
 #include "render/world.hpp"
 #include "seed_scenario.hpp"
+#include "svg_test_util.hpp"
 
 namespace {
 
@@ -14,20 +15,8 @@ using render::Polyline2;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Even-odd point-in-polygon over all loops (ray casting), written here.
-bool inside(const std::vector<Polyline2>& loops, double x, double y) {
-  bool in = false;
-  for (const Polyline2& l : loops) {
-    for (std::size_t i = 0, j = l.size() - 1; i < l.size(); j = i++) {
-      const auto [xi, yi] = l[i];
-      const auto [xj, yj] = l[j];
-      if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) {
-        in = !in;
-      }
-    }
-  }
-  return in;
-}
+// Even-odd point-in-polygon over all loops (ray casting), the tests' own.
+bool inside(const std::vector<Polyline2>& loops, double x, double y) { return svgtest::inside_evenodd(loops, x, y); }
 
 // Deterministic pseudo-random numbers for sample points (no std::rand).
 struct Lcg {
