@@ -13,6 +13,7 @@
 
 #include "cli_runner.hpp"
 #include "temp_dir.hpp"
+#include "uav_sim_cli.hpp"
 
 namespace {
 
@@ -20,7 +21,7 @@ using Result = uavtest::CliResult;  // stdout and stderr merged in `out`
 using uavtest::contains;
 using uavtest::read_file;
 
-Result sim(const std::string& args) { return uavtest::run_cli(uavtest::bin_path("uav-sim"), args); }
+const auto& sim = simtest::run_uav_sim;
 
 std::string tmpdir() { return uavtest::process_temp_dir("uav_campaign_cli"); }
 

@@ -14,6 +14,7 @@
 #include "cli_runner.hpp"
 #include "require.hpp"
 #include "temp_dir.hpp"
+#include "uav_sim_cli.hpp"
 
 namespace {
 
@@ -21,7 +22,7 @@ using Result = uavtest::CliResult;  // stdout and stderr merged in `out`
 using uavtest::contains;
 using uavtest::read_file;
 
-Result run(const std::string& args) { return uavtest::run_cli(uavtest::bin_path("uav-sim"), args); }
+const auto& run = simtest::run_uav_sim;
 
 std::string tmpdir() { return uavtest::process_temp_dir("uav_sim_cli"); }
 
