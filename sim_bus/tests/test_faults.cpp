@@ -264,18 +264,25 @@ TEST(Faults, TxBusyRefusesThePlannersFrames) {
   EXPECT_EQ(h.sim.summary().faults[0].frames_affected, 100U);
 }
 
-double last_max_power(const Harness& h, std::uint64_t before_ns) {
-  double p = NAN;
-  for (const auto& r : h.of(MsgId::kEngAux)) {
+// `field` of the last frame of message `id` sent before `before_ns` that
+// decodes (NaN if none).
+template <typename Msg, typename Field>
+double last_value(const Harness& h, MsgId id, std::uint64_t before_ns, Field Msg::*field) {
+  double v = NAN;
+  for (const auto& r : h.of(id)) {
     if (r.t_ns < before_ns) {
-      hn::EngAux a;
+      Msg m;
       hn::DecodeInfo info;
-      if (h.codec.decode(r.frame, a, info) == hn::DecodeStatus::kOk) {
-        p = a.max_available_power_w;
+      if (h.codec.decode(r.frame, m, info) == hn::DecodeStatus::kOk) {
+        v = static_cast<double>(m.*field);
       }
     }
   }
-  return p;
+  return v;
+}
+
+double last_max_power(const Harness& h, std::uint64_t before_ns) {
+  return last_value(h, MsgId::kEngAux, before_ns, &hn::EngAux::max_available_power_w);
 }
 
 TEST(Faults, EnginePowerLossLowersTheReportedAvailablePower) {
@@ -321,17 +328,7 @@ TEST(Faults, ChtOverheatSetsTheOverheatFlag) {
 }
 
 double last_oat(const Harness& h, std::uint64_t before_ns) {
-  double v = NAN;
-  for (const auto& r : h.of(MsgId::kAirData)) {
-    if (r.t_ns < before_ns) {
-      hn::AirData a;
-      hn::DecodeInfo info;
-      if (h.codec.decode(r.frame, a, info) == hn::DecodeStatus::kOk) {
-        v = a.oat_k;
-      }
-    }
-  }
-  return v;
+  return last_value(h, MsgId::kAirData, before_ns, &hn::AirData::oat_k);
 }
 
 TEST(Faults, OatStepAndHotDayChangeTheMeasuredTemperature) {
