@@ -455,11 +455,8 @@ void routes_json(uavexport::JsonWriter& j, const std::vector<sim_runner::BusRout
     j.key("cost_m").number(r.header.route_length_m, 1);
     j.key("crc16").unsigned_integer(r.crc16);
     j.key("transfers").unsigned_integer(r.transfers);
-    j.key("points").begin_array();
-    for (const auto& p : r.waypoints) {
-      j.begin_array(true).number(p.east_m, 1).number(p.north_m, 1).number(p.up_m, 3).end_array();
-    }
-    j.end_array();
+    j.key("points");
+    sim_runner::waypoints_json(j, r.waypoints);
     j.end_object();
   }
   j.end_array();

@@ -571,6 +571,14 @@ void strings(uavexport::JsonWriter& j, const std::vector<std::string>& v) {
 }
 }  // namespace
 
+void waypoints_json(uavexport::JsonWriter& j, const std::vector<hal::native::RouteWaypoint>& points) {
+  j.begin_array();
+  for (const auto& p : points) {
+    j.begin_array(true).number(p.east_m, 1).number(p.north_m, 1).number(p.up_m, 3).end_array();
+  }
+  j.end_array();
+}
+
 void write_report_json(const MissionReport& r, std::ostream& os) {
   uavexport::JsonWriter j;
   j.begin_object();
@@ -622,11 +630,8 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
     j.key("max_turn_deg").number(rt.max_turn_deg, 3);
     j.key("theta_max_deg").number(rt.theta_max_deg, 2);
     j.key("beta_max_deg").number(rt.beta_max_deg, 2);
-    j.key("points").begin_array();
-    for (const auto& p : rt.points) {
-      j.begin_array(true).number(p.east_m, 1).number(p.north_m, 1).number(p.up_m, 3).end_array();
-    }
-    j.end_array();
+    j.key("points");
+    waypoints_json(j, rt.points);
     j.end_object();
   }
   j.end_array();

@@ -22,6 +22,10 @@
 #include "sim_runner/mission.hpp"
 #include "sim_runner/recorder.hpp"
 
+namespace uavexport {
+class JsonWriter;
+}  // namespace uavexport
+
 namespace sim_runner {
 
 // One route the autopilot activated (the first one, then every replan).
@@ -195,6 +199,9 @@ struct ReportInputs {
 void write_report_text(const MissionReport& r, std::ostream& os);
 // The JSON summary (stable key order, units in the key names).
 void write_report_json(const MissionReport& r, std::ostream& os);
+// A route's waypoints as decoded from the bus, as the JSON reports write
+// them: an array of [east_m, north_m, up_m] (0.1 m, 0.1 m, 1 mm).
+void waypoints_json(uavexport::JsonWriter& j, const std::vector<hal::native::RouteWaypoint>& points);
 
 // The flight picture: flown track vs every activated route, limits and the
 // available power over time with the fault events marked.
