@@ -63,7 +63,7 @@ void SvgDocument::indent() {
   out_.append(open_.size() * 2, ' ');
 }
 
-void SvgDocument::open(std::string_view tag, const Attrs& attrs) {
+void SvgDocument::start_tag(std::string_view tag, const Attrs& attrs) {
   if (finished_) {
     throw std::logic_error("SVG: document already finished");
   }
@@ -73,6 +73,10 @@ void SvgDocument::open(std::string_view tag, const Attrs& attrs) {
   for (const auto& [k, v] : attrs) {
     out_ += std::string(" ") + k + "=\"" + xml_escape(v) + "\"";
   }
+}
+
+void SvgDocument::open(std::string_view tag, const Attrs& attrs) {
+  start_tag(tag, attrs);
   out_ += ">\n";
   open_.emplace_back(tag);
 }
@@ -89,28 +93,12 @@ void SvgDocument::close(std::string_view tag) {
 }
 
 void SvgDocument::leaf(std::string_view tag, const Attrs& attrs) {
-  if (finished_) {
-    throw std::logic_error("SVG: document already finished");
-  }
-  indent();
-  out_ += "<";
-  out_ += tag;
-  for (const auto& [k, v] : attrs) {
-    out_ += std::string(" ") + k + "=\"" + xml_escape(v) + "\"";
-  }
+  start_tag(tag, attrs);
   out_ += "/>\n";
 }
 
 void SvgDocument::text_element(std::string_view tag, const Attrs& attrs, std::string_view text) {
-  if (finished_) {
-    throw std::logic_error("SVG: document already finished");
-  }
-  indent();
-  out_ += "<";
-  out_ += tag;
-  for (const auto& [k, v] : attrs) {
-    out_ += std::string(" ") + k + "=\"" + xml_escape(v) + "\"";
-  }
+  start_tag(tag, attrs);
   out_ += '>';
   out_ += xml_escape(text);
   out_ += "</";

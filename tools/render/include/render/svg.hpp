@@ -41,6 +41,8 @@ class SvgDocument {
 
  private:
   void indent();
+  // Indentation, "<tag" and the escaped attributes; the caller ends the tag.
+  void start_tag(std::string_view tag, const Attrs& attrs);
   std::string out_;
   std::vector<std::string> open_;
   bool finished_ = false;
