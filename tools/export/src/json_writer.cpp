@@ -162,19 +162,16 @@ JsonWriter& JsonWriter::key(std::string_view name) {
   return *this;
 }
 
-JsonWriter& JsonWriter::begin_object(bool one_line) {
-  before_value();
-  const bool inherited = !stack_.empty() && stack_.back().one_line;
-  stack_.push_back(Level{true, one_line || inherited});
-  out_.push_back('{');
-  return *this;
-}
+JsonWriter& JsonWriter::begin_object(bool one_line) { return open(true, one_line); }
 
-JsonWriter& JsonWriter::begin_array(bool one_line) {
+JsonWriter& JsonWriter::begin_array(bool one_line) { return open(false, one_line); }
+
+JsonWriter& JsonWriter::open(bool is_object, bool one_line) {
   before_value();
+  // A container inside a one-line container is on that line too.
   const bool inherited = !stack_.empty() && stack_.back().one_line;
-  stack_.push_back(Level{false, one_line || inherited});
-  out_.push_back('[');
+  stack_.push_back(Level{is_object, one_line || inherited});
+  out_.push_back(is_object ? '{' : '[');
   return *this;
 }
 

@@ -50,6 +50,7 @@ class JsonWriter {
   };
   void before_value();
   void newline_indent(std::size_t depth);
+  JsonWriter& open(bool is_object, bool one_line);
   JsonWriter& close(bool is_object);
 
   int indent_;
