@@ -28,6 +28,19 @@ Leg leg_of(const RoutePoint& a, const RoutePoint& b) noexcept {
   return l;
 }
 
+// The aircraft relative to the leg from `pa` along `l`: the distance along the
+// leg from `pa` and the cross-track distance (right of the leg positive).
+struct LegPosition {
+  double along_m = 0.0;
+  double cross_m = 0.0;
+};
+
+LegPosition position_on(const Leg& l, const RoutePoint& pa, const AircraftState& a) noexcept {
+  const double re = a.e_m - pa.e_m;
+  const double rn = a.n_m - pa.n_m;
+  return {re * l.te + rn * l.tn, l.tn * re - l.te * rn};
+}
+
 // Angle in [-pi, pi]; NaN for a non-finite input (no unbounded loop).
 double wrap_pi(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
 
@@ -113,8 +126,7 @@ AircraftCommand RouteFollower::update(const AircraftState& a, double bank_limit_
     const RoutePoint& pa = route_.points[leg_];
     const Leg l = leg_of(pa, route_.points[leg_ + 1]);
     const Leg next = leg_of(route_.points[leg_ + 1], route_.points[leg_ + 2]);
-    const double s = (a.e_m - pa.e_m) * l.te + (a.n_m - pa.n_m) * l.tn;
-    const double rem = l.len - s;
+    const double rem = l.len - position_on(l, pa, a).along_m;
     const double dpsi = wrap_pi(std::atan2(next.te, next.tn) - std::atan2(l.te, l.tn));
     double d = 0.0;
     if (cfg_.anticipate_turns) {
@@ -135,10 +147,9 @@ AircraftCommand RouteFollower::update(const AircraftState& a, double bank_limit_
   const RoutePoint& pa = route_.points[leg_];
   const RoutePoint& pb = route_.points[leg_ + 1];
   const Leg l = leg_of(pa, pb);
-  const double re = a.e_m - pa.e_m;
-  const double rn = a.n_m - pa.n_m;
-  const double s = re * l.te + rn * l.tn;
-  const double xt = l.tn * re - l.te * rn;  // right of the leg positive
+  const LegPosition at = position_on(l, pa, a);
+  const double s = at.along_m;
+  const double xt = at.cross_m;
   const double course = std::atan2(l.te, l.tn);
   // Course over ground: the track, not the heading (they differ in wind).
   const double heading_error = wrap_pi(course - track_of(a));
@@ -220,11 +231,10 @@ void RouteFollower::compute_errors(const AircraftState& a) noexcept {
   const RoutePoint& pa = route_.points[leg_];
   const RoutePoint& pb = route_.points[leg_ + 1];
   const Leg l = leg_of(pa, pb);
-  const double re = a.e_m - pa.e_m;
-  const double rn = a.n_m - pa.n_m;
-  const double s = re * l.te + rn * l.tn;
+  const LegPosition at = position_on(l, pa, a);
+  const double s = at.along_m;
   err_.leg = leg_;
-  err_.cross_track_leg_m = l.tn * re - l.te * rn;
+  err_.cross_track_leg_m = at.cross_m;
   double d = distance_to_segment_m(a.e_m, a.n_m, pa, pb);
   if (leg_ > 0) {
     d = std::min(d, distance_to_segment_m(a.e_m, a.n_m, route_.points[leg_ - 1], pa));
