@@ -1,7 +1,6 @@
 // uav-plan limits: the engine-derived flight limits (seed formulas (3)-(33))
 // of a profile at one condition, human-readable or as JSON.
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "detmath/detmath.hpp"
 #include "engine_monitor/config.hpp"
 #include "engine_monitor/performance_model.hpp"
+#include "export/json_writer.hpp"
 #include "uavcfg/profile_loader.hpp"
 #include "uavcli/args.hpp"
 #include "uavcli/outputs.hpp"
@@ -112,23 +112,8 @@ std::string num(double v) {
   return os.str();
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20U) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
+// JSON strings through the project's one quoting (escapes, UTF-8 checked).
+std::string json_string(const std::string& s) { return uavexport::json_quote(s); }
 
 const char* boolean(bool b) { return b ? "true" : "false"; }
 
