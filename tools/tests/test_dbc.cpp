@@ -68,26 +68,28 @@ TEST(Dbc, ProjectDbcMatchesTheBuiltInTable) {
 
 TEST(Dbc, ExtractBitsIntelAndMotorola) {
   const std::uint8_t d[8] = {0x12, 0x34, 0x56, 0x78, 0x9A, 0xBC, 0xDE, 0xF0};
-  std::uint64_t raw = 0;
-  // Intel 0|16 = little-endian u16 at byte 0.
-  ASSERT_TRUE(extract_bits(d, 8, 0, 16, true, raw));
-  EXPECT_EQ(raw, 0x3412U);
-  // Intel 4|12: bits 4..15 = 0x341 (byte0 high nibble 1, byte1 0x34).
-  ASSERT_TRUE(extract_bits(d, 8, 4, 12, true, raw));
-  EXPECT_EQ(raw, 0x341U);
-  // Motorola 7|16 = big-endian u16 at byte 0.
-  ASSERT_TRUE(extract_bits(d, 8, 7, 16, false, raw));
-  EXPECT_EQ(raw, 0x1234U);
-  // Motorola 3|12: MSB at byte 0 bit 3 -> byte0 low nibble 0x2, then byte 1 = 0x34 -> 0x234.
-  ASSERT_TRUE(extract_bits(d, 8, 3, 12, false, raw));
-  EXPECT_EQ(raw, 0x234U);
-  // Motorola 39|32 = big-endian u32 at bytes 4..7.
-  ASSERT_TRUE(extract_bits(d, 8, 39, 32, false, raw));
-  EXPECT_EQ(raw, 0x9ABCDEF0U);
-  // Intel 0|64.
-  ASSERT_TRUE(extract_bits(d, 8, 0, 64, true, raw));
-  EXPECT_EQ(raw, 0xF0DEBC9A78563412ULL);
+  struct Case {
+    unsigned start_bit;
+    unsigned length;
+    bool intel;
+    std::uint64_t raw;  // worked out by hand from the bytes above
+    const char* why;
+  };
+  const Case cases[] = {
+      {0, 16, true, 0x3412U, "Intel 0|16 = little-endian u16 at byte 0"},
+      {4, 12, true, 0x341U, "Intel 4|12: bits 4..15 = 0x341 (byte0 high nibble 1, byte1 0x34)"},
+      {7, 16, false, 0x1234U, "Motorola 7|16 = big-endian u16 at byte 0"},
+      {3, 12, false, 0x234U, "Motorola 3|12: MSB at byte 0 bit 3 -> byte0 low nibble 0x2, then byte 1 = 0x34"},
+      {39, 32, false, 0x9ABCDEF0U, "Motorola 39|32 = big-endian u32 at bytes 4..7"},
+      {0, 64, true, 0xF0DEBC9A78563412ULL, "Intel 0|64"},
+  };
+  for (const Case& c : cases) {
+    std::uint64_t raw = 0;
+    ASSERT_TRUE(extract_bits(d, 8, c.start_bit, c.length, c.intel, raw)) << c.why;
+    EXPECT_EQ(raw, c.raw) << c.why;
+  }
   // Out of the payload.
+  std::uint64_t raw = 0;
   EXPECT_FALSE(extract_bits(d, 2, 8, 16, true, raw));
   EXPECT_FALSE(extract_bits(d, 2, 15, 16, false, raw));  // needs bytes 1 and 2
 }
