@@ -21,6 +21,15 @@ using namespace hal::native;  // NOLINT: test brevity
 using uavexport::bus::DecodedFrame;
 using uavexport::bus::LogDecoder;
 
+// The seed's UAV1 route as bus waypoints (the route every transfer here sends).
+std::vector<RouteWaypoint> seed_waypoints() {
+  std::vector<RouteWaypoint> wps;
+  for (const auto& p : seed::uav1_route()) {
+    wps.push_back({p.x_m, p.y_m, p.z_m});
+  }
+  return wps;
+}
+
 struct Expect {
   const char* message;
   const char* signal;
@@ -99,10 +108,7 @@ Recorded every_message() {
   d.plan_time_s = 4.31;
   d.coord_frame = CoordFrame::kEnuFromOrigin;
   d.origin = PlnRouteOrigin{47.397742, 8.545594};
-  std::vector<RouteWaypoint> wps;
-  for (const auto& p : seed::uav1_route()) {
-    wps.push_back({p.x_m, p.y_m, p.z_m});
-  }
+  const std::vector<RouteWaypoint> wps = seed_waypoints();
   RouteFrames rf;
   EXPECT_EQ(encode_route(c, d, wps, rf), RouteEncodeStatus::kOk);
   for (std::size_t i = 0; i < rf.count; ++i) {
@@ -435,10 +441,7 @@ std::vector<hal::CanFrame> route_frames(bool origin) {
   d.route_length_m = 8941.0;
   d.coord_frame = origin ? CoordFrame::kEnuFromOrigin : CoordFrame::kScenarioLocal;
   d.origin = PlnRouteOrigin{47.4, 8.5};
-  std::vector<RouteWaypoint> wps;
-  for (const auto& p : seed::uav1_route()) {
-    wps.push_back({p.x_m, p.y_m, p.z_m});
-  }
+  const std::vector<RouteWaypoint> wps = seed_waypoints();
   RouteFrames rf;
   EXPECT_EQ(encode_route(c, d, wps, rf), RouteEncodeStatus::kOk);
   std::vector<hal::CanFrame> v(rf.frames.begin(), rf.frames.begin() + static_cast<std::ptrdiff_t>(rf.count));
@@ -472,10 +475,7 @@ TEST(Decode, RouteTransfersAreCheckedLikeAReceiver) {
     RouteDescription d;
     d.route_id = 2;
     d.route_length_m = 8941.0;
-    std::vector<RouteWaypoint> wps;
-    for (const auto& p : seed::uav1_route()) {
-      wps.push_back({p.x_m, p.y_m, p.z_m});
-    }
+    const std::vector<RouteWaypoint> wps = seed_waypoints();
     ASSERT_EQ(encode_route(c, d, wps, rf), RouteEncodeStatus::kOk);
     std::vector<DecodedFrame> out;
     const auto s = run(route_frames(false), &out);
