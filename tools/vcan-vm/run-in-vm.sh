@@ -64,36 +64,13 @@ export UAV_VM_CACHE="$CACHE"
 LAYOUT=1
 CAN_UTILS="candump cansend canplayer cangen"
 
-out="" timeout_s=120 mem_mb=256 smp=1 mtu=16 offline=0 quiet=0 keep=0 icount=off
-bins=() files=() vcans=()
-
-usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; }
-bad_usage() { echo "run-in-vm: $*" >&2; exit 2; }
-need_arg() { [ $# -ge 2 ] || bad_usage "$1 needs a value"; }
 is_uint() { case "$1" in ''|*[!0-9]*) return 1 ;; esac; }
 
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) need_arg "$@"; out="$2"; shift ;;
-    --bin) need_arg "$@"; bins+=("$2"); shift ;;
-    --file) need_arg "$@"; files+=("$2"); shift ;;
-    --vcan) need_arg "$@"; vcans+=("$2"); shift ;;
-    --mtu) need_arg "$@"; mtu="$2"; shift ;;
-    --timeout) need_arg "$@"; timeout_s="$2"; shift ;;
-    --mem) need_arg "$@"; mem_mb="$2"; shift ;;
-    --smp) need_arg "$@"; smp="$2"; shift ;;
-    --icount) need_arg "$@"; icount="$2"; shift ;;
-    --offline) offline=1 ;;
-    --quiet) quiet=1 ;;
-    --keep) keep=1 ;;
-    -h|--help) usage; exit 0 ;;
-    --) shift; break ;;
-    -*) bad_usage "unknown option '$1' (see --help)" ;;
-    *) break ;;
-  esac
-  shift
-done
-[ $# -ge 1 ] || bad_usage "no guest script given (see --help)"
+RUNNER=run-in-vm
+# shellcheck source-path=SCRIPTDIR source=runner-options.sh
+. "$HERE/runner-options.sh"
+parse_runner_options "$@"
+set -- "${guest_args[@]}"
 script="$1"; shift
 [ -f "$script" ] || bad_usage "guest script '$script' not found"
 case "$mtu" in 16|72) ;; *) bad_usage "--mtu must be 16 or 72, not '$mtu'" ;; esac
@@ -121,14 +98,6 @@ for f in "${files[@]}"; do
   case "$dest" in /*|*..*|'') bad_usage "--file destination '$dest' must be a relative path without '..'" ;; esac
 done
 
-skip() {
-  if [ "${UAV_HIL_REQUIRE:-0}" = 1 ]; then
-    echo "run-in-vm: FAILED (UAV_HIL_REQUIRE=1): $*" >&2
-    exit 1
-  fi
-  echo "run-in-vm: SKIPPED: $*" >&2
-  exit 77
-}
 fail() { echo "run-in-vm: $*" >&2; exit 125; }
 
 # --- prerequisites --------------------------------------------------------

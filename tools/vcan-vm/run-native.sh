@@ -24,36 +24,12 @@
 set -euo pipefail
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-out="" timeout_s=120 mtu=16 quiet=0
-bins=() files=() vcans=()
-
-bad_usage() { echo "run-native: $*" >&2; exit 2; }
-need_arg() { [ $# -ge 2 ] || bad_usage "$1 needs a value"; }
-skip() {
-  if [ "${UAV_HIL_REQUIRE:-0}" = 1 ]; then echo "run-native: FAILED (UAV_HIL_REQUIRE=1): $*" >&2; exit 1; fi
-  echo "run-native: SKIPPED: $*" >&2
-  exit 77
-}
-
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) need_arg "$@"; out="$2"; shift ;;
-    --bin) need_arg "$@"; bins+=("$2"); shift ;;
-    --file) need_arg "$@"; files+=("$2"); shift ;;
-    --vcan) need_arg "$@"; vcans+=("$2"); shift ;;
-    --mtu) need_arg "$@"; mtu="$2"; shift ;;
-    --timeout) need_arg "$@"; timeout_s="$2"; shift ;;
-    --mem|--smp|--icount) need_arg "$@"; shift ;;
-    --offline|--keep) ;;
-    --quiet) quiet=1 ;;
-    -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
-    --) shift; break ;;
-    -*) bad_usage "unknown option '$1' (see --help)" ;;
-    *) break ;;
-  esac
-  shift
-done
-[ $# -ge 1 ] || bad_usage "no guest script given (see --help)"
+RUNNER=run-native
+# shellcheck source-path=SCRIPTDIR source=runner-options.sh
+. "$HERE/runner-options.sh"
+# --mem, --smp, --icount, --offline and --keep are parsed and not used.
+parse_runner_options "$@"
+set -- "${guest_args[@]}"
 script="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"; shift
 [ -f "$script" ] || bad_usage "guest script '$script' not found"
 case "$timeout_s" in ''|*[!0-9]*) bad_usage "--timeout must be a number of seconds" ;; esac
