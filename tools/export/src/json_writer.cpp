@@ -129,6 +129,10 @@ void JsonWriter::before_value() {
     top.expecting_value = false;
     return;
   }
+  next_item(top);
+}
+
+void JsonWriter::next_item(Level& top) {
   if (!top.empty) {
     out_.push_back(',');
     if (top.one_line || indent_ == 0) {
@@ -146,16 +150,7 @@ JsonWriter& JsonWriter::key(std::string_view name) {
     throw std::logic_error("JsonWriter: key outside an object or twice in a row");
   }
   Level& top = stack_.back();
-  if (!top.empty) {
-    out_.push_back(',');
-    if (top.one_line || indent_ == 0) {
-      out_.push_back(' ');
-    }
-  }
-  if (!top.one_line) {
-    newline_indent(stack_.size());
-  }
-  top.empty = false;
+  next_item(top);
   out_ += json_quote(name);
   out_ += ": ";
   top.expecting_value = true;

@@ -49,6 +49,8 @@ class JsonWriter {
     bool expecting_value = false;  // objects: a key was written
   };
   void before_value();
+  // The separator and line break before the next member or element of `top`.
+  void next_item(Level& top);
   void newline_indent(std::size_t depth);
   JsonWriter& open(bool is_object, bool one_line);
   JsonWriter& close(bool is_object);
