@@ -17,6 +17,13 @@ using sim_bus::RxFilter;
 using sim_bus::VirtualBus;
 using sim_bus::VirtualPort;
 
+// A bus on a manual clock (the arrangement most tests start from).
+class BusWithClock : public ::testing::Test {
+ protected:
+  hal::ManualClock clock;
+  VirtualBus bus{clock};
+};
+
 CanFrame data_frame(std::uint32_t id, std::uint8_t tag) {
   CanFrame f;
   f.id = id;
@@ -71,9 +78,7 @@ TEST(VirtualBus, FansOutToEveryOtherPortInOrderWithClockTimestamps) {
   EXPECT_EQ(b.readiness_fd(), -1);
 }
 
-TEST(VirtualBus, ReceiveOwnDeliversOwnFramesToo) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, ReceiveOwnDeliversOwnFramesToo) {
   PortOptions own;
   own.receive_own = true;
   VirtualPort& a = bus.attach("a", own);
@@ -83,9 +88,7 @@ TEST(VirtualBus, ReceiveOwnDeliversOwnFramesToo) {
   EXPECT_EQ(drain(b).size(), 1U);
 }
 
-TEST(VirtualBus, LoopbackOffMeansNobodyHearsTheSender) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, LoopbackOffMeansNobodyHearsTheSender) {
   Recorder tap;
   ASSERT_TRUE(bus.add_tap(tap));
   PortOptions quiet;
@@ -98,9 +101,7 @@ TEST(VirtualBus, LoopbackOffMeansNobodyHearsTheSender) {
   EXPECT_TRUE(tap.frames.empty());
 }
 
-TEST(VirtualBus, FullQueueLosesTheNewestFramesAndCountsThem) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, FullQueueLosesTheNewestFramesAndCountsThem) {
   VirtualPort& a = bus.attach("a");
   PortOptions small;
   small.rx_capacity = 4;
@@ -152,9 +153,7 @@ TEST(VirtualBus, FiltersFollowCanRawSemantics) {
   EXPECT_FALSE(sim_bus::filters_pass({}, false, 0x310));
 }
 
-TEST(VirtualBus, PortFiltersSelectWhatArrives) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, PortFiltersSelectWhatArrives) {
   VirtualPort& tx = bus.attach("tx");
   VirtualPort& rx = bus.attach("rx");
   VirtualPort& deaf = bus.attach("deaf");
@@ -172,9 +171,7 @@ TEST(VirtualBus, PortFiltersSelectWhatArrives) {
   EXPECT_EQ(rx.set_filters(too_many), sim_bus::BusStatus::kCapacityExhausted);
 }
 
-TEST(VirtualBus, ErrorFramesPassTheErrorMaskAndAreFoldedWhenRead) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, ErrorFramesPassTheErrorMaskAndAreFoldedWhenRead) {
   VirtualPort& sim = bus.attach("sim");
   VirtualPort& fw = bus.attach("fw");
   PortOptions no_errors;
@@ -221,9 +218,7 @@ TEST(VirtualBus, ErrorFramesPassTheErrorMaskAndAreFoldedWhenRead) {
   EXPECT_EQ(fw.counters().error_frames, 5U);
 }
 
-TEST(VirtualBus, ControllerOverflowAndErrorCountersAreFoldedLikeSocketCan) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, ControllerOverflowAndErrorCountersAreFoldedLikeSocketCan) {
   VirtualPort& sim = bus.attach("sim");
   VirtualPort& fw = bus.attach("fw");
   CanFrame ovfl;
@@ -260,9 +255,7 @@ TEST(VirtualBus, ControllerOverflowAndErrorCountersAreFoldedLikeSocketCan) {
   EXPECT_EQ(fw.bus_state(), hal::BusState::kBusOff);
 }
 
-TEST(VirtualBus, ControllerBusOffStopsTrafficUntilRestart) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, ControllerBusOffStopsTrafficUntilRestart) {
   Recorder tap;
   ASSERT_TRUE(bus.add_tap(tap));
   VirtualPort& sim = bus.attach("sim");
@@ -303,9 +296,7 @@ struct BusyForId final : sim_bus::TxFaultHook {
   }
 };
 
-TEST(VirtualBus, TxFaultsAnswerRetryLaterWithoutSending) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, TxFaultsAnswerRetryLaterWithoutSending) {
   VirtualPort& fw = bus.attach("fw");
   VirtualPort& sim = bus.attach("sim");
   fw.force_tx_status(TxStatus::kRetryLater, 2);
@@ -332,9 +323,7 @@ TEST(VirtualBus, TxFaultsAnswerRetryLaterWithoutSending) {
   EXPECT_EQ(fw.counters().tx_failed, 1U);
 }
 
-TEST(VirtualBus, BadFramesAndLinkDownFail) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, BadFramesAndLinkDownFail) {
   VirtualPort& a = bus.attach("a");
   VirtualPort& b = bus.attach("b");
   CanFrame long_frame = data_frame(0x300, 1);
@@ -355,9 +344,7 @@ TEST(VirtualBus, BadFramesAndLinkDownFail) {
   EXPECT_EQ(b.receive(f), RxStatus::kEmpty);  // the queue was flushed with the link
 }
 
-TEST(VirtualBus, AttachRejectsBadCapacityAndTooManyPorts) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, AttachRejectsBadCapacityAndTooManyPorts) {
   PortOptions zero;
   zero.rx_capacity = 0;
   EXPECT_THROW((void)bus.attach("z", zero), std::invalid_argument);
@@ -367,9 +354,7 @@ TEST(VirtualBus, AttachRejectsBadCapacityAndTooManyPorts) {
   EXPECT_THROW((void)bus.attach("one-too-many"), std::length_error);
 }
 
-TEST(VirtualBus, SendAndReceiveDoNotAllocate) {
-  hal::ManualClock clock;
-  VirtualBus bus(clock);
+TEST_F(BusWithClock, SendAndReceiveDoNotAllocate) {
   Recorder tap;  // allocates: not installed in the measured region
   VirtualPort& a = bus.attach("a");
   VirtualPort& b = bus.attach("b");
