@@ -203,9 +203,7 @@ double draw_altitude(SvgDocument& svg, const FlightScene& s, double left, double
   }
   lo = std::min(lo, 0.0);
   hi = hi > lo ? hi + 0.08 * (hi - lo) : lo + 1.0;
-  const double ystep = nice_step(hi - lo, 4);
-  hi = std::ceil(hi / ystep) * ystep;
-  lo = std::floor(lo / ystep) * ystep;
+  const double ystep = round_out(lo, hi, 4);
   const ChartAxes a{left, top, width, ph, t_lo, t_hi, lo, hi};
   svg.open("g", {{"id", "altitude"},
                  {"uav:value-min", num(lo, 6)},
@@ -315,9 +313,7 @@ void draw_limits(SvgDocument& svg, const FlightScene& s, const FlightPictureOpti
     }
     lo = std::min(lo, 0.0);
     hi = hi > lo ? hi + 0.1 * (hi - lo) : lo + 1.0;
-    const double ystep = nice_step(hi - lo, 3);
-    hi = std::ceil(hi / ystep) * ystep;
-    lo = std::floor(lo / ystep) * ystep;
+    const double ystep = round_out(lo, hi, 3);
     const ChartAxes a{left, ptop, width, ph, t_lo, t_hi, lo, hi};
     svg.open("g", {{"class", "limits-panel"},
                    {"uav:quantity", Q.key},

@@ -278,9 +278,7 @@ void draw_profile(SvgDocument& svg, const PlanScene& s, const PlanPictureOptions
     }
   }
   hi = lo + (hi - lo) * 1.08;
-  const double y_step = nice_step(hi - lo, 6);
-  hi = std::ceil(hi / y_step) * y_step;
-  lo = std::floor(lo / y_step) * y_step;
+  const double y_step = round_out(lo, hi, 6);
   const double x_hi = total > 0.0 ? total : 1.0;
   const ChartAxes a{left, top, width, height, 0.0, x_hi, lo, hi};
 

@@ -26,6 +26,13 @@ double nice_step(double range, int target_count) {
   return nice * mag;
 }
 
+double round_out(double& lo, double& hi, int target_count) {
+  const double step = nice_step(hi - lo, target_count);
+  hi = std::ceil(hi / step) * step;
+  lo = std::floor(lo / step) * step;
+  return step;
+}
+
 std::vector<double> ticks(double lo, double hi, double step) {
   std::vector<double> out;
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(step > 0.0) || hi < lo) {
