@@ -455,6 +455,12 @@ void draw_goal_marker(SvgDocument& svg, double x_px, double y_px, const std::str
   svg.close("g");
 }
 
+void legend_heading(SvgDocument& svg, double x_px, double y_px, const std::string& text) {
+  svg.text_element(
+      "text",
+      {{"x", num(x_px)}, {"y", num(y_px)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}}, text);
+}
+
 double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, const std::string& colour,
                     const std::string& text) {
   const double cy = y_px - 4.0;

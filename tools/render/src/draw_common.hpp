@@ -75,6 +75,8 @@ void draw_chart_axes(SvgDocument& svg, const ChartAxes& a, double x_step, double
 enum class Symbol { kLine, kDashedLine, kArc, kDot, kStart, kGoal, kPeak, kNoFly, kCross, kSwatch, kFaint, kDiamond, kRing };
 double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, const std::string& colour,
                     const std::string& text);
+// The bold heading of a legend section ("Map", "Profile", "Events") at y_px.
+void legend_heading(SvgDocument& svg, double x_px, double y_px, const std::string& text);
 
 // Text with a light halo the SVG 1.1 way (no paint-order): a stroked copy in
 // the halo colour underneath, then the text itself.

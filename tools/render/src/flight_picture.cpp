@@ -645,10 +645,7 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
   }
   if (!s.events.empty()) {
     y += 6.0;
-    svg.text_element(
-        "text",
-        {{"x", num(legend_x)}, {"y", num(y)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-        "Events");
+    detail::legend_heading(svg, legend_x, y, "Events");
     y += 17.0;
     for (std::size_t e = 0; e < s.events.size(); ++e) {
       svg.text_element(

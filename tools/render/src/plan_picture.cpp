@@ -473,9 +473,7 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   const double bar_h = std::min(220.0, std::max(120.0, t.height_px - 330.0));
   double y = detail::draw_terrain_colour_bar(svg, tl, legend_x, kMapTop + 4.0, bar_h);
   y += 6.0;
-  svg.text_element(
-      "text", {{"x", num(legend_x)}, {"y", num(y)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-      "Map");
+  detail::legend_heading(svg, legend_x, y, "Map");
   y += 18.0;
   if (s.route.size() >= 2) {
     y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, kRouteColour,
@@ -506,10 +504,7 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   }
   if (s.route.size() >= 2) {
     y += 8.0;
-    svg.text_element(
-        "text",
-        {{"x", num(legend_x)}, {"y", num(y)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-        "Profile");
+    detail::legend_heading(svg, legend_x, y, "Profile");
     y += 18.0;
     y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, kRouteColour, "route altitude");
     y = detail::legend_entry(svg, legend_x, y, Symbol::kSwatch, "#b08860", "terrain under the route");
