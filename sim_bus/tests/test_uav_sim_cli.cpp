@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "require.hpp"
@@ -66,26 +67,28 @@ TEST(UavSimCli, BadUsageExitsTwoWithAClearMessage) {
 }
 
 TEST(UavSimCli, BadFilesExitTwoNamingTheFileAndKey) {
-  Result r = run("--lockstep --scenario scenarios/nope.toml --profile profiles/uav1.toml");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.out, "scenarios/nope.toml")) << r.out;
   const std::string bad = tmpdir() + "/bad-faults.toml";
   std::ofstream(bad) << "[[fault]]\ntype = \"engine_power_loss\"\nat_s = 10.0\nfraction = 1.5\n";
-  r = run("--lockstep " + kFiles + " --faults " + bad);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.out, "bad-faults.toml")) << r.out;
-  EXPECT_TRUE(contains(r.out, "fault[0].fraction")) << r.out;
   const std::string log = tmpdir() + "/bad.log";
   std::ofstream(log) << "(0000000000.000000) vcan0 310#00\nnot a frame\n";
-  r = run("--replay " + log + " " + kFiles);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.out, "bad.log:2")) << r.out;
-  r = run("--lockstep " + kFiles + " --log /nonexistent-dir/x.log");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.out, "/nonexistent-dir/x.log")) << r.out;
-  r = run("--lockstep " + kFiles + " --app-log /nonexistent-dir/app.txt");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.out, "/nonexistent-dir/app.txt")) << r.out;
+  struct Case {
+    std::string args;
+    std::vector<const char*> named;  // every one must be in the message
+  };
+  const Case cases[] = {
+      {"--lockstep --scenario scenarios/nope.toml --profile profiles/uav1.toml", {"scenarios/nope.toml"}},
+      {"--lockstep " + kFiles + " --faults " + bad, {"bad-faults.toml", "fault[0].fraction"}},
+      {"--replay " + log + " " + kFiles, {"bad.log:2"}},
+      {"--lockstep " + kFiles + " --log /nonexistent-dir/x.log", {"/nonexistent-dir/x.log"}},
+      {"--lockstep " + kFiles + " --app-log /nonexistent-dir/app.txt", {"/nonexistent-dir/app.txt"}},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    for (const char* name : c.named) {
+      EXPECT_TRUE(contains(r.out, name)) << c.args << "\n" << r.out;
+    }
+  }
 }
 
 TEST(UavSimCli, TheMainMissionPassesWithSummaryJsonLogAndPicture) {
