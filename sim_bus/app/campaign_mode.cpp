@@ -105,18 +105,10 @@ void declare_campaign_files(const Options& o, uavcli::OutputFiles& files) {
   }
   // Reports: kept when the campaign ran, also when it found an engine-aware
   // exception (exit 1; they list it); nothing from a run that ends with 2.
-  if (o.json) {
-    files.add("json", *o.json, Keep::kWhenRan, true);
-  }
-  if (o.markdown) {
-    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
-  }
-  if (o.svg) {
-    files.add("svg", *o.svg, Keep::kWhenRan);
-  }
-  if (o.png) {
-    files.add("png", *o.png, Keep::kWhenRan);
-  }
+  files.add_if_set("json", o.json, Keep::kWhenRan, true);
+  files.add_if_set("markdown", o.markdown, Keep::kWhenRan, true);
+  files.add_if_set("svg", o.svg, Keep::kWhenRan);
+  files.add_if_set("png", o.png, Keep::kWhenRan);
   files.check();
 }
 

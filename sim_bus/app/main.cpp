@@ -206,24 +206,12 @@ void declare_files(const Options& o, uavcli::OutputFiles& files) {
   files.add_input(o.profile);
   files.add_input(o.faults);
   files.add_input(o.replay_log);
-  if (o.json) {
-    files.add("json", *o.json, Keep::kWhenRan, true);
-  }
-  if (o.svg) {
-    files.add("svg", *o.svg, Keep::kWhenRan);
-  }
-  if (o.png) {
-    files.add("png", *o.png, Keep::kWhenRan);
-  }
-  if (o.log) {
-    files.add("log", *o.log, Keep::kWhenRan);
-  }
-  if (o.app_log) {
-    files.add("app-log", *o.app_log, Keep::kWhenRan);
-  }
-  if (o.markdown) {
-    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
-  }
+  files.add_if_set("json", o.json, Keep::kWhenRan, true);
+  files.add_if_set("svg", o.svg, Keep::kWhenRan);
+  files.add_if_set("png", o.png, Keep::kWhenRan);
+  files.add_if_set("log", o.log, Keep::kWhenRan);
+  files.add_if_set("app-log", o.app_log, Keep::kWhenRan);
+  files.add_if_set("markdown", o.markdown, Keep::kWhenRan, true);
   files.check();
 }
 

@@ -104,9 +104,7 @@ int run(int argc, char** argv, uavcli::OutputFiles& files) {
   }
   args.expect_positional(0, 0, "");
   args.exclusive("output", "check");
-  if (const auto path = args.value("output")) {
-    files.add("output", *path, uavcli::Keep::kOnSuccess);
-  }
+  files.add_if_set("output", args.value("output"), uavcli::Keep::kOnSuccess);
   files.check();
   const std::uint16_t base = args.value("base") ? parse_base(*args.value("base")) : hal::native::kDefaultIdBase;
   const bool markdown = args.flag("markdown");

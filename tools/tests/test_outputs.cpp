@@ -287,6 +287,18 @@ TEST_F(Outputs, FilesAppearOnlyWhenTheRunEndsAndOnlyWhatTheOutcomeKeeps) {
   }
 }
 
+TEST_F(Outputs, AnOptionNotGivenAddsNoOutput) {
+  std::ostringstream err;
+  uavcli::OutputFiles f("prog", err);
+  f.add_if_set("json", std::nullopt, uavcli::Keep::kWhenRan, true);
+  f.add_if_set("svg", path("given.svg"), uavcli::Keep::kWhenRan);
+  f.check();
+  EXPECT_TRUE(f.has(path("given.svg")));
+  f.write(path("given.svg"), "<svg/>");
+  EXPECT_EQ(f.finish_with(0), 0);
+  EXPECT_EQ(listing(dir_), std::vector<std::string>{"given.svg"});
+}
+
 TEST_F(Outputs, AnExceptionEndsTheRunWithNothingKept) {
   std::ofstream(path("x.json")) << "stale\n";
   std::ostringstream err;

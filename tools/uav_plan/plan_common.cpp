@@ -118,9 +118,7 @@ TimedPlan timed_plan(planner::DefaultPlanner& p, const uavcfg::Scenario& s) {
 
 std::optional<std::string> add_json_output(const uavcli::Args& args, uavcli::OutputFiles& files) {
   std::optional<std::string> path = args.value("json");
-  if (path) {
-    files.add("json", *path, uavcli::Keep::kWhenRan, true);
-  }
+  files.add_if_set("json", path, uavcli::Keep::kWhenRan, true);
   files.check();
   return path;
 }

@@ -103,6 +103,13 @@ void OutputFiles::add(const std::string& option, const std::string& path, Keep k
   outputs_.push_back(std::move(o));
 }
 
+void OutputFiles::add_if_set(const std::string& option, const std::optional<std::string>& path, Keep keep,
+                             bool allow_stdout) {
+  if (path) {
+    add(option, *path, keep, allow_stdout);
+  }
+}
+
 void OutputFiles::check() {
   std::optional<std::string> first_error;
   const auto fail = [&first_error](Output& o, const std::string& why) {

@@ -71,18 +71,10 @@ const char* plan_output_help() {
 
 void add_plan_output_files(uavcli::OutputFiles& files, const PlanOutputOptions& options) {
   using uavcli::Keep;
-  if (options.svg_path) {
-    files.add("svg", *options.svg_path, Keep::kWhenRan);
-  }
-  if (options.png_path) {
-    files.add("png", *options.png_path, Keep::kWhenRan);
-  }
-  if (options.qgc_path) {
-    files.add("qgc", *options.qgc_path, Keep::kOnSuccess);
-  }
-  if (options.geojson_path) {
-    files.add("geojson", *options.geojson_path, Keep::kOnSuccess);
-  }
+  files.add_if_set("svg", options.svg_path, Keep::kWhenRan);
+  files.add_if_set("png", options.png_path, Keep::kWhenRan);
+  files.add_if_set("qgc", options.qgc_path, Keep::kOnSuccess);
+  files.add_if_set("geojson", options.geojson_path, Keep::kOnSuccess);
 }
 
 void check_plan_output_inputs(const PlanOutputOptions& options, bool scenario_has_origin) {

@@ -22,6 +22,7 @@
 // "-" (stdout) is accepted where the caller allows it; writing to it prints at
 // once (stdout is no file that could pass for a result).
 #include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ class OutputFiles {
   // The output of option `--option` at `path`. Never throws; problems are
   // reported by check().
   void add(const std::string& option, const std::string& path, Keep keep, bool allow_stdout = false);
+  // add() for an option that may not have been given: nothing when `path` is empty.
+  void add_if_set(const std::string& option, const std::optional<std::string>& path, Keep keep,
+                  bool allow_stdout = false);
   // Throws UsageError naming the option and the reason for the first output
   // that cannot be written. Creates each output's (empty) temporary file, so
   // the check is the operating system's own. Call again after adding more.
