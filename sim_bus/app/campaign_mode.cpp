@@ -30,16 +30,6 @@ double cpu_s(int who) {
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
-bool write_text(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
-  try {
-    files.write(path, text);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
-
 // The picture through the output files' temporary paths; PNG only: through a
 // temporary SVG next to the PNG's temporary file.
 void write_picture(const Options& o, const render::CampaignScene& scene, uavcli::OutputFiles& files) {
@@ -115,18 +105,10 @@ void declare_campaign_files(const Options& o, uavcli::OutputFiles& files) {
   }
   // Reports: kept when the campaign ran, also when it found an engine-aware
   // exception (exit 1; they list it); nothing from a run that ends with 2.
-  if (o.json) {
-    files.add("json", *o.json, Keep::kWhenRan, true);
-  }
-  if (o.markdown) {
-    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
-  }
-  if (o.svg) {
-    files.add("svg", *o.svg, Keep::kWhenRan);
-  }
-  if (o.png) {
-    files.add("png", *o.png, Keep::kWhenRan);
-  }
+  files.add_if_set("json", o.json, Keep::kWhenRan, true);
+  files.add_if_set("markdown", o.markdown, Keep::kWhenRan, true);
+  files.add_if_set("svg", o.svg, Keep::kWhenRan);
+  files.add_if_set("png", o.png, Keep::kWhenRan);
   files.check();
 }
 
@@ -170,7 +152,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
     if (o.json) {
       std::ostringstream js;
       sim_runner::write_campaign_json(setup, one, js);
-      if (!write_text(files, *o.json, js.str())) {
+      if (!write_text_file(files, *o.json, js.str())) {
         return 2;
       }
     }
@@ -199,7 +181,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   if (o.json) {
     std::ostringstream js;
     sim_runner::write_campaign_json(setup, results, js);
-    if (!write_text(files, *o.json, js.str())) {
+    if (!write_text_file(files, *o.json, js.str())) {
       status = 2;
     }
   }
@@ -221,7 +203,7 @@ int run_campaign_mode(const Options& o, uavcli::OutputFiles& files) {
   if (o.markdown) {
     std::ostringstream md;
     sim_runner::write_campaign_markdown(setup, results, run, examples, md);
-    if (!write_text(files, *o.markdown, md.str())) {
+    if (!write_text_file(files, *o.markdown, md.str())) {
       status = 2;
     }
   }

@@ -211,24 +211,12 @@ void declare_files(const Options& o, uavcli::OutputFiles& files) {
   files.add_input(o.profile);
   files.add_input(o.faults);
   files.add_input(o.replay_log);
-  if (o.json) {
-    files.add("json", *o.json, Keep::kWhenRan, true);
-  }
-  if (o.svg) {
-    files.add("svg", *o.svg, Keep::kWhenRan);
-  }
-  if (o.png) {
-    files.add("png", *o.png, Keep::kWhenRan);
-  }
-  if (o.log) {
-    files.add("log", *o.log, Keep::kWhenRan);
-  }
-  if (o.app_log) {
-    files.add("app-log", *o.app_log, Keep::kWhenRan);
-  }
-  if (o.markdown) {
-    files.add("markdown", *o.markdown, Keep::kWhenRan, true);
-  }
+  files.add_if_set("json", o.json, Keep::kWhenRan, true);
+  files.add_if_set("svg", o.svg, Keep::kWhenRan);
+  files.add_if_set("png", o.png, Keep::kWhenRan);
+  files.add_if_set("log", o.log, Keep::kWhenRan);
+  files.add_if_set("app-log", o.app_log, Keep::kWhenRan);
+  files.add_if_set("markdown", o.markdown, Keep::kWhenRan, true);
   files.check();
 }
 
@@ -460,24 +448,11 @@ void routes_json(uavexport::JsonWriter& j, const std::vector<sim_runner::BusRout
     j.key("cost_m").number(r.header.route_length_m, 1);
     j.key("crc16").unsigned_integer(r.crc16);
     j.key("transfers").unsigned_integer(r.transfers);
-    j.key("points").begin_array();
-    for (const auto& p : r.waypoints) {
-      j.begin_array(true).number(p.east_m, 1).number(p.north_m, 1).number(p.up_m, 3).end_array();
-    }
-    j.end_array();
+    j.key("points");
+    sim_runner::waypoints_json(j, r.waypoints);
     j.end_object();
   }
   j.end_array();
-}
-
-bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
-  try {
-    files.write(path, text);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-    return false;
-  }
-  return true;
 }
 
 int run_replay(const Options& o, uavcli::OutputFiles& files) {
@@ -600,6 +575,16 @@ int run_engine_out_study(const Options& o, uavcli::OutputFiles& files) {
 }
 
 }  // namespace
+
+bool write_text_file(uavcli::OutputFiles& files, const std::string& path, const std::string& text) {
+  try {
+    files.write(path, text);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "uav-sim: error: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
 
 int write_outputs(const Options& o, const sim_runner::MissionReport& r, const sim_runner::Mission& m,
                   const sim_runner::FlightRecorder& rec, uavcli::OutputFiles& files) {

@@ -129,6 +129,10 @@ void JsonWriter::before_value() {
     top.expecting_value = false;
     return;
   }
+  next_item(top);
+}
+
+void JsonWriter::next_item(Level& top) {
   if (!top.empty) {
     out_.push_back(',');
     if (top.one_line || indent_ == 0) {
@@ -146,35 +150,23 @@ JsonWriter& JsonWriter::key(std::string_view name) {
     throw std::logic_error("JsonWriter: key outside an object or twice in a row");
   }
   Level& top = stack_.back();
-  if (!top.empty) {
-    out_.push_back(',');
-    if (top.one_line || indent_ == 0) {
-      out_.push_back(' ');
-    }
-  }
-  if (!top.one_line) {
-    newline_indent(stack_.size());
-  }
-  top.empty = false;
+  next_item(top);
   out_ += json_quote(name);
   out_ += ": ";
   top.expecting_value = true;
   return *this;
 }
 
-JsonWriter& JsonWriter::begin_object(bool one_line) {
-  before_value();
-  const bool inherited = !stack_.empty() && stack_.back().one_line;
-  stack_.push_back(Level{true, one_line || inherited});
-  out_.push_back('{');
-  return *this;
-}
+JsonWriter& JsonWriter::begin_object(bool one_line) { return open(true, one_line); }
 
-JsonWriter& JsonWriter::begin_array(bool one_line) {
+JsonWriter& JsonWriter::begin_array(bool one_line) { return open(false, one_line); }
+
+JsonWriter& JsonWriter::open(bool is_object, bool one_line) {
   before_value();
+  // A container inside a one-line container is on that line too.
   const bool inherited = !stack_.empty() && stack_.back().one_line;
-  stack_.push_back(Level{false, one_line || inherited});
-  out_.push_back('[');
+  stack_.push_back(Level{is_object, one_line || inherited});
+  out_.push_back(is_object ? '{' : '[');
   return *this;
 }
 

@@ -278,9 +278,7 @@ void draw_profile(SvgDocument& svg, const PlanScene& s, const PlanPictureOptions
     }
   }
   hi = lo + (hi - lo) * 1.08;
-  const double y_step = nice_step(hi - lo, 6);
-  hi = std::ceil(hi / y_step) * y_step;
-  lo = std::floor(lo / y_step) * y_step;
+  const double y_step = round_out(lo, hi, 6);
   const double x_hi = total > 0.0 ? total : 1.0;
   const ChartAxes a{left, top, width, height, 0.0, x_hi, lo, hi};
 
@@ -475,9 +473,7 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   const double bar_h = std::min(220.0, std::max(120.0, t.height_px - 330.0));
   double y = detail::draw_terrain_colour_bar(svg, tl, legend_x, kMapTop + 4.0, bar_h);
   y += 6.0;
-  svg.text_element(
-      "text", {{"x", num(legend_x)}, {"y", num(y)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-      "Map");
+  detail::legend_heading(svg, legend_x, y, "Map");
   y += 18.0;
   if (s.route.size() >= 2) {
     y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, kRouteColour,
@@ -508,10 +504,7 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   }
   if (s.route.size() >= 2) {
     y += 8.0;
-    svg.text_element(
-        "text",
-        {{"x", num(legend_x)}, {"y", num(y)}, {"font-size", "12"}, {"font-weight", "bold"}, {"fill", "#222222"}},
-        "Profile");
+    detail::legend_heading(svg, legend_x, y, "Profile");
     y += 18.0;
     y = detail::legend_entry(svg, legend_x, y, Symbol::kLine, kRouteColour, "route altitude");
     y = detail::legend_entry(svg, legend_x, y, Symbol::kSwatch, "#b08860", "terrain under the route");
