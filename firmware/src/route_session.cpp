@@ -63,6 +63,8 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   check_budget_ = 0;
   position_m_ = planner::Vec3{};
   check_from_segment_ = 0;
+  check_flown_ = false;
+  leg_ = 0;
   failed_why_ = "";
   routes_[0].valid = false;
   routes_[1].valid = false;
@@ -172,6 +174,7 @@ void RouteSession::keep_previous(ActiveRoute& r, std::size_t prev) noexcept {
 }
 
 void RouteSession::activated(std::uint64_t now_ns) noexcept {
+  leg_ = 0;
   sender_->on_new_route();
   next_route_id_ = static_cast<std::uint8_t>(next_route_id_ >= 254U ? 0U : next_route_id_ + 1U);
   no_solution_ = false;
@@ -187,9 +190,8 @@ void RouteSession::new_step(const planner::Vec3& position_m) noexcept {
   // sequences its legs. Unlike the nearest segment it cannot jump to another
   // lap of a route that climbs around over itself. O(1) amortised.
   const ActiveRoute& r = routes_[active_];
-  if (!r.valid || r.route_id != leg_route_id_) {
-    leg_ = 0;
-    leg_route_id_ = r.valid ? r.route_id : leg_route_id_;
+  if (!r.valid) {
+    leg_ = 0;  // activated() starts every new route at its first leg
   }
   while (r.valid && leg_ + 2U < r.route.count) {
     const planner::Vec3& a = r.route.points[leg_];
@@ -279,15 +281,7 @@ double RouteSession::remaining_route_m(const planner::Vec3& position_m) const no
     return 0.0;
   }
   const AppRoute& route = r.route;
-  std::size_t k = 0;
-  double best = segment_distance(position_m, route.points[0], route.points[1]);
-  for (std::size_t i = 1; i + 1 < route.count; ++i) {
-    const double d = segment_distance(position_m, route.points[i], route.points[i + 1]);
-    if (d < best) {
-      best = d;
-      k = i;
-    }
-  }
+  const std::size_t k = leg_ + 1U < route.count ? leg_ : route.count - 2U;
   const planner::Vec3 ab = route.points[k + 1] - route.points[k];
   const double l2 = ab.squaredNorm();
   double t = l2 > 0.0 ? (position_m - route.points[k]).dot(ab) / l2 : 0.0;

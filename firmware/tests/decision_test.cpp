@@ -156,13 +156,18 @@ TEST(Decision, NewGoalDuringAPlanAbortsItAndThePlanGoesToTheNewGoal) {
   EXPECT_GT(g_app.counters().plan_steps, 10U);
 }
 
-TEST(Decision, RouteViolationStartsAReplanEvenBelowTheHysteresis) {
+// A hysteresis so wide that no limits change replans by itself.
+firmware::AppConfig wide_hysteresis_config() {
   firmware::AppConfig cfg = fwtest::paper_config();
-  // A hysteresis so wide that no limits change triggers by itself.
   cfg.hysteresis.theta_rad = 40.0 / kRadToDeg;
   cfg.hysteresis.beta_rad = 40.0 / kRadToDeg;
   cfg.hysteresis.range_fraction = 0.9;
-  fwtest::Rig rig(cfg, g_app);
+  return cfg;
+}
+
+TEST(Decision, RouteViolationStartsAReplanEvenBelowTheHysteresis) {
+  fwtest::Rig rig(wide_hysteresis_config(), g_app);
+  const firmware::AppConfig& cfg = rig.cfg;
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   ASSERT_TRUE(rig.fly_to_first_route());
   rig.run_s(1.0);
@@ -199,12 +204,8 @@ TEST(Decision, RouteViolationStartsAReplanEvenBelowTheHysteresis) {
 // must now be flown and replans from the aircraft; a few metres below (within
 // AppConfig::rejoin_below_m) it keeps the route.
 TEST(Decision, FarBelowAClimbingRouteReplansFromTheAircraft) {
-  firmware::AppConfig cfg = fwtest::paper_config();
   // No limits change replans by itself (the engine is made weaker below).
-  cfg.hysteresis.theta_rad = 40.0 / kRadToDeg;
-  cfg.hysteresis.beta_rad = 40.0 / kRadToDeg;
-  cfg.hysteresis.range_fraction = 0.9;
-  fwtest::Rig rig(cfg, g_app);
+  fwtest::Rig rig(wide_hysteresis_config(), g_app);
   ASSERT_EQ(rig.init(), firmware::InitStatus::kOk);
   ASSERT_TRUE(rig.fly_to_first_route());
   rig.run_s(1.0);

@@ -79,8 +79,8 @@ class RouteSession {
   [[nodiscard]] bool violation_check_running() const noexcept { return check_ == CheckKind::kRemaining; }
 
   // Length of the route in force still to fly from `position_m` (from its
-  // projection on the nearest segment to the last waypoint); 0 without a
-  // valid route. O(waypoints).
+  // projection on the leg being flown, new_step(), to the last waypoint); 0
+  // without a valid route. O(waypoints).
   [[nodiscard]] double remaining_route_m(const planner::Vec3& position_m) const noexcept;
   [[nodiscard]] bool planning() const noexcept { return planning_ || check_ == CheckKind::kNewRoute || check_ == CheckKind::kKept; }
   [[nodiscard]] bool no_solution() const noexcept { return no_solution_; }
@@ -156,7 +156,6 @@ class RouteSession {
   std::size_t check_from_segment_ = 0;
   bool check_flown_ = false;          // the remaining route is checked from the aircraft
   std::size_t leg_ = 0;               // the leg of the route in force being flown (new_step)
-  std::uint8_t leg_route_id_ = 0;     // the route leg_ belongs to
   const char* failed_why_ = "";      // the failed plan waiting for the kept check
 
   // routes: double buffer, routes_[active_] is in force

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -647,7 +646,6 @@ PolicyOutcome fly_engine_aware(const Mission& m, const CampaignOptions& o, Polic
   LockstepOptions lo;
   lo.duration_s = flight_duration_s(m, o);
   lo.sample_period_s = 1.0;
-  if (const char* e = std::getenv("UAV_EXP_APPLOG")) { lo.app_log_path = e; }
   LockstepRunner run(m, lo);
   OutcomeMonitor mon(m);
   bool have_first = false;
