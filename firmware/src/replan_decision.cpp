@@ -71,8 +71,12 @@ std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& ses
       reasons |= r::kLimitsChanged;
     }
     // After a failed attempt the violation is known: retry on a change only.
+    // Below the route the check runs every step (each within the step's
+    // check budget): its verdict then falls on the same nav sample in every
+    // run of the same inputs, so a replay replans where the flight did.
+    const bool below = session.below_route();
     if (!session.no_solution() && session.active().valid && reasons == 0U &&
-        (late_violation || route_violates_now(session, *in.limits, now_ns))) {
+        (late_violation || route_violates_now(session, *in.limits, below, now_ns))) {
       reasons |= r::kRouteViolates;
     }
   }
@@ -92,12 +96,12 @@ std::uint16_t ReplanDecision::decide(const DecisionInputs& in, RouteSession& ses
   return reasons;
 }
 
-bool ReplanDecision::route_violates_now(RouteSession& session, const planner::Limits& limits,
+bool ReplanDecision::route_violates_now(RouteSession& session, const planner::Limits& limits, bool now_check,
                                         std::uint64_t now_ns) noexcept {
   if (session.violation_check_running()) {
     return false;  // its verdict comes from service_violation_check() in a later step
   }
-  if (violation_checked_ && now_ns - last_violation_check_ns_ < cfg_->violation_check_period_ns) {
+  if (!now_check && violation_checked_ && now_ns - last_violation_check_ns_ < cfg_->violation_check_period_ns) {
     return false;
   }
   violation_checked_ = true;

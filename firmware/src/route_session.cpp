@@ -223,20 +223,24 @@ void RouteSession::step(std::uint64_t now_ns) noexcept {
   }
 }
 
-void RouteSession::make_flown(const planner::Limits& limits) noexcept {
-  const AppRoute& route = routes_[active_].route;
-  if (leg_ + 1U >= route.count) {
-    return;
+bool RouteSession::below_route() const noexcept {
+  const ActiveRoute& r = routes_[active_];
+  if (!r.valid || r.emergency || leg_ + 1U >= r.route.count) {
+    return false;
   }
-  const planner::Vec3& a = route.points[leg_];
-  const planner::Vec3& b = route.points[leg_ + 1U];
+  const planner::Vec3& a = r.route.points[leg_];
+  const planner::Vec3& b = r.route.points[leg_ + 1U];
   const double dx = b.x() - a.x();
   const double dy = b.y() - a.y();
   const double h2 = dx * dx + dy * dy;
   double t = h2 > 0.0 ? ((position_m_.x() - a.x()) * dx + (position_m_.y() - a.y()) * dy) / h2 : 0.0;
   t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-  const double below_m = a.z() + (b.z() - a.z()) * t - position_m_.z();
-  if (!(below_m > cfg_->rejoin_below_m)) {
+  return a.z() + (b.z() - a.z()) * t - position_m_.z() > cfg_->rejoin_below_m;
+}
+
+void RouteSession::make_flown(const planner::Limits& limits) noexcept {
+  const AppRoute& route = routes_[active_].route;
+  if (!below_route()) {
     return;
   }
   // The leg's end and the rest of the route, as flown from the aircraft.

@@ -47,7 +47,9 @@ class ReplanDecision {
   [[nodiscard]] bool near_goal() const noexcept { return near_goal_; }
 
  private:
-  [[nodiscard]] bool route_violates_now(RouteSession& session, const planner::Limits& limits,
+  // `now_check`: start a check now, whatever the period (the aircraft is
+  // below the route: RouteSession::below_route()).
+  [[nodiscard]] bool route_violates_now(RouteSession& session, const planner::Limits& limits, bool now_check,
                                         std::uint64_t now_ns) noexcept;
 
   const AppConfig* cfg_ = nullptr;

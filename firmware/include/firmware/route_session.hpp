@@ -77,6 +77,9 @@ class RouteSession {
   // decision); true when it finished now and the route breaks the limits.
   [[nodiscard]] bool service_violation_check(std::uint64_t now_ns) noexcept;
   [[nodiscard]] bool violation_check_running() const noexcept { return check_ == CheckKind::kRemaining; }
+  // The aircraft (this step's position) is more than AppConfig::rejoin_below_m
+  // below the leg it flies of a powered route in force. O(1).
+  [[nodiscard]] bool below_route() const noexcept;
 
   // Length of the route in force still to fly from `position_m` (from its
   // projection on the leg being flown, new_step(), to the last waypoint); 0
