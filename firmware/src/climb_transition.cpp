@@ -3,16 +3,13 @@
 
 #include <cmath>
 
+#include "detmath/detmath.hpp"
 #include "perf_model/atmosphere.hpp"
 #include "planner/det_math.hpp"
 
 namespace firmware {
 
-namespace {
-
-bool finite(double v) noexcept { return v == v && v - v == 0.0; }
-
-}  // namespace
+using detmath::finite;
 
 bool valid(const ClimbTransitionConfig& c) noexcept {
   return finite(c.speed_change_rate_mps2) && c.speed_change_rate_mps2 > 0.0 && finite(c.speed_settle_s) &&
