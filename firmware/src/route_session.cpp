@@ -89,8 +89,7 @@ void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint6
 
   plan_query_ = planner::Query{};
   planner::Vec3 start = in.position_m;
-  const double floor_m =
-      cfg.world.terrain_m(start.x(), start.y()) + cfg.world.clearance_m() + cfg.planner.clearance_margin_m;
+  const double floor_m = clearance_floor_m(start);
   if (start.z() < floor_m) {
     start.z() = floor_m + cfg.start_lift_m;
     ++counters_->start_lifts;
@@ -223,6 +222,10 @@ void RouteSession::step(std::uint64_t now_ns) noexcept {
   }
 }
 
+double RouteSession::clearance_floor_m(const planner::Vec3& p) const noexcept {
+  return cfg_->world.terrain_m(p.x(), p.y()) + cfg_->world.clearance_m() + cfg_->planner.clearance_margin_m;
+}
+
 bool RouteSession::below_route() const noexcept {
   const ActiveRoute& r = routes_[active_];
   if (!r.valid || r.emergency || leg_ + 1U >= r.route.count) {
@@ -243,19 +246,13 @@ void RouteSession::make_flown(const planner::Limits& limits) noexcept {
   if (!below_route()) {
     return;
   }
-  // The leg's end and the rest of the route, as flown from the aircraft.
-  scratch_route_.count = route.count - leg_;
-  scratch_route_.cost_m = 0.0;
-  for (std::size_t i = 0; i < scratch_route_.count; ++i) {
-    scratch_route_.points[i] = route.points[leg_ + i];
-  }
-  check_from_segment_ = leg_;
-  // The first waypoint at least l_min ahead of the aircraft: a nearer one is
-  // passed, not flown to (the autopilot joins the next leg).
-  std::size_t next = 1;
-  for (; next + 1 < scratch_route_.count; ++next) {
-    const double nx = scratch_route_.points[next].x() - position_m_.x();
-    const double ny = scratch_route_.points[next].y() - position_m_.y();
+  // The first waypoint after the leg's start at least l_min ahead of the
+  // aircraft: a nearer one is passed, not flown to (the autopilot joins the
+  // next leg).
+  std::size_t next = leg_ + 1U;
+  for (; next + 1U < route.count; ++next) {
+    const double nx = route.points[next].x() - position_m_.x();
+    const double ny = route.points[next].y() - position_m_.y();
     if (nx * nx + ny * ny >= limits.min_segment_m * limits.min_segment_m) {
       break;
     }
@@ -264,15 +261,16 @@ void RouteSession::make_flown(const planner::Limits& limits) noexcept {
   // lifted start (begin()), so that a start the aircraft is climbing to is
   // not a violation again on every check.
   planner::Vec3 from = position_m_;
-  const double floor_m =
-      cfg_->world.terrain_m(from.x(), from.y()) + cfg_->world.clearance_m() + cfg_->planner.clearance_margin_m;
+  const double floor_m = clearance_floor_m(from);
   if (from.z() < floor_m) {
     from.z() = floor_m + cfg_->start_lift_m;
   }
+  check_from_segment_ = leg_;
+  scratch_route_.cost_m = 0.0;
   scratch_route_.points[0] = from;
   std::size_t out = 1;
-  for (std::size_t i = next; i < scratch_route_.count; ++i) {
-    scratch_route_.points[out++] = scratch_route_.points[i];
+  for (std::size_t i = next; i < route.count; ++i) {
+    scratch_route_.points[out++] = route.points[i];
   }
   scratch_route_.count = out;
   check_flown_ = true;
@@ -375,7 +373,7 @@ bool RouteSession::begin_transition(const AppRoute& direct, std::uint64_t now_ns
   const planner::Vec3 p1(p0.x() + t.length_m * planner::det::cos(h), p0.y() + t.length_m * planner::det::sin(h),
                          p0.z() + t.length_m * t.tan_lead_climb);
   const planner::Box& box = cfg.world.box();
-  const double floor_m = cfg.world.terrain_m(p1.x(), p1.y()) + cfg.world.clearance_m() + cfg.planner.clearance_margin_m;
+  const double floor_m = clearance_floor_m(p1);
   if (!(p1.x() >= box.x_min_m && p1.x() <= box.x_max_m && p1.y() >= box.y_min_m && p1.y() <= box.y_max_m &&
         p1.z() >= box.z_min_m && p1.z() <= box.z_max_m && p1.z() >= floor_m)) {
     return false;  // the lead-in would end outside the box or too low: the direct route

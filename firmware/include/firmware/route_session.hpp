@@ -123,6 +123,10 @@ class RouteSession {
   // scratch_route_ becomes the remaining route as it must now be flown, from
   // the aircraft. O(waypoints) plus one terrain evaluation (O(peaks)).
   void make_flown(const planner::Limits& limits) noexcept;
+  // Terrain + required clearance + the planner's margin under `p`: the lowest
+  // start a plan is made from (begin(), the lead-in's end, make_flown()).
+  // One terrain evaluation (O(peaks)).
+  [[nodiscard]] double clearance_floor_m(const planner::Vec3& p) const noexcept;
   // The verdict of the finished remaining-route check: from the aircraft, the
   // turn and segment-length rules at its own first point do not count (it is
   // not a waypoint the route turns at).
