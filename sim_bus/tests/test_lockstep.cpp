@@ -278,7 +278,7 @@ TEST(Lockstep, ThirtyPercentPowerLossOnAHotDayDropsTheLimitsReplansAndReachesThe
   ASSERT_NE(third, nullptr);
   // Within the second before the replan (the App decides on its nav frames
   // and projects onto the nearest segment, the simulator measures against
-  // the leg it flies: 2 m allowed for the difference; measured -16.3 m).
+  // the leg it flies: 2 m allowed for the difference).
   double lowest_m = 0.0;
   for (const sim_runner::TrackSample& t : r.recorder().track()) {
     const double third_s = static_cast<double>(third->t_ns) * 1e-9;
