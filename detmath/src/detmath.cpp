@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 namespace detmath {
 namespace {
@@ -32,6 +33,22 @@ double pow2(int k) noexcept {
   return std::bit_cast<double>(bits) * 5.421010862427522170037e-20;  // 2^-64
 }
 
+// Horner's scheme: p = c[0], then p = p * x + c[i] for i = 1 .. N-1. The fold
+// writes the steps out (no loop, nothing computed at run time but the steps),
+// so each kernel below does the IEEE operations, in the order, of the chain
+// it replaced (a - b and a + (-b) are the same operation).
+template <std::size_t N, std::size_t... I>
+constexpr double horner_steps(double x, const std::array<double, N>& c, std::index_sequence<I...>) noexcept {
+  double p = c[0];
+  ((p = p * x + c[I + 1U]), ...);
+  return p;
+}
+template <std::size_t N>
+constexpr double horner(double x, const std::array<double, N>& c) noexcept {
+  static_assert(N >= 2, "a polynomial step needs two coefficients");
+  return horner_steps(x, c, std::make_index_sequence<N - 1U>{});
+}
+
 }  // namespace
 
 double exp(double x) noexcept {
@@ -51,20 +68,11 @@ double exp(double x) noexcept {
   const double k = round_to_int(x * kInvLn2);
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;
   // Taylor series to degree 13: truncation < 4e-18 relative on |r| <= 0.347.
-  double p = 1.0 / 6227020800.0;
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  constexpr std::array<double, 14> kExp{1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
+                                        1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,     1.0 / 720.0,
+                                        1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,        0.5,
+                                        1.0,                1.0};
+  const double p = horner(r, kExp);
   const int ki = static_cast<int>(k);
   if (ki > 1023) {
     return (p * pow2(ki - 1)) * 2.0;
@@ -80,28 +88,19 @@ namespace {
 
 // sin and cos on |r| <= pi/4 (Taylor; truncation < 1e-17).
 double sin_kernel(double r) noexcept {
+  constexpr std::array<double, 7> kSin{-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0,
+                                       1.0 / 362880.0,         -1.0 / 5040.0,      1.0 / 120.0,
+                                       -1.0 / 6.0};
   const double r2 = r * r;
-  double p = -1.0 / 1307674368000.0;
-  p = p * r2 + 1.0 / 6227020800.0;
-  p = p * r2 - 1.0 / 39916800.0;
-  p = p * r2 + 1.0 / 362880.0;
-  p = p * r2 - 1.0 / 5040.0;
-  p = p * r2 + 1.0 / 120.0;
-  p = p * r2 - 1.0 / 6.0;
-  return r + r * r2 * p;
+  return r + r * r2 * horner(r2, kSin);
 }
 
 double cos_kernel(double r) noexcept {
+  constexpr std::array<double, 8> kCos{1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0,
+                                       -1.0 / 3628800.0,       1.0 / 40320.0,        -1.0 / 720.0,
+                                       1.0 / 24.0,             -0.5};
   const double r2 = r * r;
-  double p = 1.0 / 20922789888000.0;
-  p = p * r2 - 1.0 / 87178291200.0;
-  p = p * r2 + 1.0 / 479001600.0;
-  p = p * r2 - 1.0 / 3628800.0;
-  p = p * r2 + 1.0 / 40320.0;
-  p = p * r2 - 1.0 / 720.0;
-  p = p * r2 + 1.0 / 24.0;
-  p = p * r2 - 0.5;
-  return 1.0 + r2 * p;
+  return 1.0 + r2 * horner(r2, kCos);
 }
 
 // x = q pi/2 + r, |r| <= pi/4; three-part pi/2 (Cody-Waite) keeps r exact
@@ -157,19 +156,10 @@ namespace {
 // atan on |t| <= tan(pi/8)/(1 + sqrt(1 + tan^2(pi/8))) ~ 0.199 after one
 // half-angle step (below): Taylor to degree 23, truncation < 2e-18.
 double atan_kernel(double t) noexcept {
+  constexpr std::array<double, 11> kAtan{-1.0 / 23.0, 1.0 / 21.0, -1.0 / 19.0, 1.0 / 17.0, -1.0 / 15.0, 1.0 / 13.0,
+                                         -1.0 / 11.0, 1.0 / 9.0,  -1.0 / 7.0,  1.0 / 5.0,  -1.0 / 3.0};
   const double t2 = t * t;
-  double p = -1.0 / 23.0;
-  p = p * t2 + 1.0 / 21.0;
-  p = p * t2 - 1.0 / 19.0;
-  p = p * t2 + 1.0 / 17.0;
-  p = p * t2 - 1.0 / 15.0;
-  p = p * t2 + 1.0 / 13.0;
-  p = p * t2 - 1.0 / 11.0;
-  p = p * t2 + 1.0 / 9.0;
-  p = p * t2 - 1.0 / 7.0;
-  p = p * t2 + 1.0 / 5.0;
-  p = p * t2 - 1.0 / 3.0;
-  return t + t * t2 * p;
+  return t + t * t2 * horner(t2, kAtan);
 }
 
 // atan(a) for 0 <= a <= 1.
