@@ -50,10 +50,12 @@ void set_empty_bands(FlightLimits& out) noexcept {
 }
 
 // Most restrictive value: no climb, no turn, no range. Used for an invalid profile.
+// Starts from FlightLimits{} (every member zero or false, work counters 0)
+// and sets only what differs from it, so a member added later is reset too.
 void make_grounded(FlightLimits& out) noexcept {
+  out = FlightLimits{};
   out.status = LimitsStatus::kInvalidProfile;
-  out.input_fault = InputFault::kNone;
-  out.is_fallback = false;
+  // The condition is unknown, not zero.
   out.pressure_altitude_m = kNaN;
   out.static_pressure_pa = kNaN;
   out.oat_k = kNaN;
@@ -61,38 +63,9 @@ void make_grounded(FlightLimits& out) noexcept {
   out.density_kg_m3 = kNaN;
   out.mass_kg = kNaN;
   out.fuel_kg = kNaN;
-  out.turn_airspeed_mps = 0.0;
-  out.cruise_speed_mps = 0.0;
-  out.climb_speed_mps = 0.0;
-  out.model_power_w = 0.0;
-  out.health_factor = 1.0;
-  out.health_clamped = false;
-  out.available_power_w = 0.0;
-  out.theta_max_rad = 0.0;
-  out.theta_max_exact_rad = 0.0;
-  out.theta_best_rad = 0.0;
-  out.theta_best_speed_mps = 0.0;
-  out.climb_rate_max_mps = 0.0;
-  out.climb_possible = false;
-  out.n_z_max = 0.0;
-  out.n_z_limit = TurnLimit::kNone;
+  out.health_factor = 1.0;  // no measurement: the model's power
   out.r_min_m = kNoTurnRadiusM;
-  out.beta_max_rad = 0.0;
-  out.sustained_turn = false;
-  out.min_segment_m = 0.0;
-  out.range_m = 0.0;
-  out.endurance_s = 0.0;
-  out.endurance_breguet_s = 0.0;
-  out.v_stall_mps = 0.0;
-  out.v_md_mps = 0.0;
-  out.v_mp_mps = 0.0;
-  out.v_max_mps = 0.0;
-  out.level_flight = false;
   set_empty_bands(out);
-  out.band_count = 0;
-  out.band_base_m = 0.0;
-  out.band_step_m = 0.0;
-  out.work = ModelWork{0U, 0U};
 }
 
 // Fallback values; the profile must have passed validate_fields().
