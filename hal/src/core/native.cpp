@@ -4,7 +4,10 @@
 // is written down.
 #include "hal/protocol/native.hpp"
 
+#include <concepts>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include "hal/bits.hpp"
 #include "hal/crc.hpp"
@@ -147,19 +150,6 @@ template <MsgId M>
   }
   return c.decode_values(f, v, info);
 }
-
-[[nodiscard]] constexpr double d(bool b) noexcept { return b ? 1.0 : 0.0; }
-template <typename E>
-[[nodiscard]] constexpr double code(E e) noexcept {
-  return static_cast<double>(static_cast<std::uint8_t>(e));
-}
-template <typename E>
-[[nodiscard]] constexpr E as_enum(double v) noexcept {
-  return static_cast<E>(static_cast<std::uint8_t>(v));
-}
-[[nodiscard]] constexpr bool as_bool(double v) noexcept { return v != 0.0; }
-[[nodiscard]] constexpr std::uint8_t as_u8(double v) noexcept { return static_cast<std::uint8_t>(v); }
-[[nodiscard]] constexpr std::uint16_t as_u16(double v) noexcept { return static_cast<std::uint16_t>(v); }
 
 }  // namespace
 
@@ -328,467 +318,364 @@ DecodeStatus Codec::decode_values(const CanFrame& f, std::span<double> values, D
 }
 
 // ---- typed mappings ---------------------------------------------------------------
-// Each pair below names every data signal of its message once; slot() turns
-// a misspelt name into a compile error.
+// fields() below names every data signal of a message once, with the member of
+// the typed struct it carries; encode and decode both walk that one list, so
+// they cannot disagree. slot() turns a misspelt name into a compile error.
+namespace {
 
-EncodeStatus Codec::encode(const EngFast& in, std::uint8_t counter, CanFrame& out) const noexcept {
+// A message struct, const when it is encoded.
+template <typename S, typename T>
+concept MessageOf = std::same_as<std::remove_const_t<S>, T>;
+
+// What fields() returns: the message id as a type, so that encode_msg and
+// decode_msg size their value array from the same fields() they walk.
+template <MsgId M>
+using Msg = std::integral_constant<MsgId, M>;
+
+constexpr auto fields(MessageOf<EngFast> auto& s, auto&& io) {
   constexpr MsgId M = MsgId::kEngFast;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "EngineSpeed")] = in.engine_speed_rpm;
-    v[slot(M, "ShaftPower")] = in.shaft_power_w;
-    v[slot(M, "Throttle")] = in.throttle_pct;
-    v[slot(M, "EngineState")] = code(in.engine_state);
-    v[slot(M, "PowerSource")] = code(in.power_source);
-    v[slot(M, "GeneralError")] = d(in.general_error);
-    v[slot(M, "Detonation")] = d(in.detonation);
-    v[slot(M, "Misfire")] = d(in.misfire);
-    v[slot(M, "Overheat")] = d(in.overheat);
+  io(slot(M, "EngineSpeed"), s.engine_speed_rpm);
+  io(slot(M, "ShaftPower"), s.shaft_power_w);
+  io(slot(M, "Throttle"), s.throttle_pct);
+  io(slot(M, "EngineState"), s.engine_state);
+  io(slot(M, "PowerSource"), s.power_source);
+  io(slot(M, "GeneralError"), s.general_error);
+  io(slot(M, "Detonation"), s.detonation);
+  io(slot(M, "Misfire"), s.misfire);
+  io(slot(M, "Overheat"), s.overheat);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<EngTemp> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kEngTemp;
+  io(slot(M, "CylHeadTempMax"), s.cht_max_k);
+  io(slot(M, "ExhaustGasTempMax"), s.egt_max_k);
+  io(slot(M, "OilTemp"), s.oil_temp_k);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<EngAux> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kEngAux;
+  io(slot(M, "MaxAvailablePower"), s.max_available_power_w);
+  io(slot(M, "FuelFlow"), s.fuel_flow_cm3pm);
+  io(slot(M, "CoolantTemp"), s.coolant_temp_k);
+  io(slot(M, "OilPressureLow"), s.oil_pressure_low);
+  io(slot(M, "FuelPressureLow"), s.fuel_pressure_low);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<FuelState> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kFuelState;
+  io(slot(M, "FuelRemaining"), s.fuel_remaining_kg);
+  io(slot(M, "FuelSource"), s.fuel_source);
+  io(slot(M, "FuelLow"), s.fuel_low);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<AirData> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kAirData;
+  io(slot(M, "StaticPressure"), s.static_pressure_pa);
+  io(slot(M, "OutsideAirTemp"), s.oat_k);
+  io(slot(M, "OatSource"), s.oat_source);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<AirSpeed> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kAirSpeed;
+  io(slot(M, "TrueAirspeed"), s.tas_mps);
+  io(slot(M, "IndicatedAirspeed"), s.ias_mps);
+  io(slot(M, "WindEast"), s.wind_east_mps);
+  io(slot(M, "WindNorth"), s.wind_north_mps);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<NavPos> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kNavPos;
+  io(slot(M, "PositionEast"), s.east_m);
+  io(slot(M, "PositionNorth"), s.north_m);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<NavAlt> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kNavAlt;
+  io(slot(M, "PositionUp"), s.up_m);
+  io(slot(M, "Heading"), s.heading_deg);
+  io(slot(M, "NavStatus"), s.nav_status);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<NavVel> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kNavVel;
+  io(slot(M, "VelocityEast"), s.vel_east_mps);
+  io(slot(M, "VelocityNorth"), s.vel_north_mps);
+  io(slot(M, "VelocityUp"), s.vel_up_mps);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<MsnGoalH> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kMsnGoalH;
+  io(slot(M, "GoalEast"), s.east_m);
+  io(slot(M, "GoalNorth"), s.north_m);
+  io(slot(M, "GoalId"), s.goal_id);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<MsnGoalV> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kMsnGoalV;
+  io(slot(M, "GoalUp"), s.up_m);
+  io(slot(M, "GoalId"), s.goal_id);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteReq> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteReq;
+  io(slot(M, "RequestedRouteId"), s.requested_route_id);
+  io(slot(M, "RequestType"), s.request_type);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteAck> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteAck;
+  io(slot(M, "RouteId"), s.route_id);
+  io(slot(M, "AckStatus"), s.ack_status);
+  io(slot(M, "WaypointsReceived"), s.waypoints_received);
+  io(slot(M, "ReceivedCrc16"), s.received_crc16);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnLimitsA> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnLimitsA;
+  io(slot(M, "MaxClimbAngle"), s.theta_max_deg);
+  io(slot(M, "MaxTurnAngle"), s.beta_max_deg);
+  io(slot(M, "MinSegmentLength"), s.l_min_m);
+  io(slot(M, "LimitsEpoch"), s.limits_epoch);
+  io(slot(M, "LimitsValid"), s.limits_valid);
+  io(slot(M, "Degraded"), s.degraded);
+  io(slot(M, "LimitsSource"), s.limits_source);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnLimitsB> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnLimitsB;
+  io(slot(M, "RangeRemaining"), s.range_m);
+  io(slot(M, "EnduranceRemaining"), s.endurance_s);
+  io(slot(M, "MaxClimbRate"), s.max_climb_rate_mps);
+  io(slot(M, "PlanningAirspeed"), s.planning_airspeed_mps);
+  io(slot(M, "LimitsEpoch"), s.limits_epoch);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnHeartbeat> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnHeartbeat;
+  io(slot(M, "Uptime"), s.uptime_s);
+  io(slot(M, "PlannerState"), s.planner_state);
+  io(slot(M, "Health"), s.health);
+  io(slot(M, "CanErrorState"), s.can_error_state);
+  io(slot(M, "TxOverflowSeen"), s.tx_overflow_seen);
+  io(slot(M, "RxDropSeen"), s.rx_drop_seen);
+  io(slot(M, "HoldingLastRoute"), s.holding_last_route);
+  io(slot(M, "StaleEngFast"), s.stale_eng_fast);
+  io(slot(M, "StaleEngTemp"), s.stale_eng_temp);
+  io(slot(M, "StaleEngAux"), s.stale_eng_aux);
+  io(slot(M, "StaleFuel"), s.stale_fuel);
+  io(slot(M, "StaleAirData"), s.stale_air_data);
+  io(slot(M, "StaleAirSpeed"), s.stale_air_speed);
+  io(slot(M, "StaleNav"), s.stale_nav);
+  io(slot(M, "StaleGoal"), s.stale_goal);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteHdr> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteHdr;
+  io(slot(M, "RouteId"), s.route_id);
+  io(slot(M, "NumWaypoints"), s.num_waypoints);
+  io(slot(M, "LimitsEpoch"), s.limits_epoch);
+  io(slot(M, "ReplanReason"), s.replan_reason);
+  io(slot(M, "RouteLength"), s.route_length_m);
+  io(slot(M, "PlanTime"), s.plan_time_s);
+  io(slot(M, "CoordFrame"), s.coord_frame);
+  io(slot(M, "EmergencyRoute"), s.emergency);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteOrigin> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteOrigin;
+  io(slot(M, "OriginLatitude"), s.latitude_deg);
+  io(slot(M, "OriginLongitude"), s.longitude_deg);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteWp> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteWp;
+  io(slot(M, "WpIndex"), s.index);
+  io(slot(M, "WpEast"), s.east_m);
+  io(slot(M, "WpNorth"), s.north_m);
+  io(slot(M, "WpUp"), s.up_m);
+  return Msg<M>{};
+}
+constexpr auto fields(MessageOf<PlnRouteEnd> auto& s, auto&& io) {
+  constexpr MsgId M = MsgId::kPlnRouteEnd;
+  io(slot(M, "RouteId"), s.route_id);
+  io(slot(M, "NumWaypoints"), s.num_waypoints);
+  io(slot(M, "RouteCrc16"), s.route_crc16);
+  return Msg<M>{};
+}
+
+// Member -> physical value and back, by the member's type: doubles as they
+// are, flags 0/1, enums by their code, integers exactly (the table's range
+// checks run on the value, in encode_values()/decode_values()).
+template <typename T>
+[[nodiscard]] constexpr double to_value(T m) noexcept {
+  if constexpr (std::is_same_v<T, bool>) {
+    return m ? 1.0 : 0.0;
+  } else if constexpr (std::is_enum_v<T>) {
+    return static_cast<double>(static_cast<std::uint8_t>(m));
+  } else {
+    return static_cast<double>(m);
+  }
+}
+template <typename T>
+[[nodiscard]] constexpr T from_value(double v) noexcept {
+  if constexpr (std::is_same_v<T, bool>) {
+    return v != 0.0;
+  } else if constexpr (std::is_enum_v<T>) {
+    return static_cast<T>(static_cast<std::uint8_t>(v));
+  } else {
+    return static_cast<T>(v);
+  }
+}
+
+struct IgnoreField {
+  template <typename T>
+  constexpr void operator()(std::size_t /*slot*/, T& /*member*/) const noexcept {}
+};
+template <typename S>
+constexpr MsgId kMsgOf = decltype(fields(std::declval<S&>(), IgnoreField{}))::value;
+
+template <typename S>
+[[nodiscard]] EncodeStatus encode_msg(const Codec& c, const S& in, std::uint8_t counter, CanFrame& out) noexcept {
+  constexpr MsgId M = kMsgOf<S>;
+  return encode_typed<M>(c, counter, out, [&](Values<M>& v) {
+    fields(in, [&v](std::size_t i, const auto& member) { v[i] = to_value(member); });
   });
+}
+
+template <typename S>
+[[nodiscard]] DecodeStatus decode_msg(const Codec& c, const CanFrame& f, S& out, DecodeInfo& info) noexcept {
+  constexpr MsgId M = kMsgOf<S>;
+  Values<M> v{};
+  const DecodeStatus s = decode_typed<M>(c, f, v, info);
+  if (is_authentic(s)) {
+    fields(out, [&v]<typename T>(std::size_t i, T& member) { member = from_value<T>(v[i]); });
+  }
+  return s;
+}
+
+}  // namespace
+
+// The typed interface. Route frames carry no counter: encode_typed() ignores
+// the 0 passed for them (their messages are not protected).
+EncodeStatus Codec::encode(const EngFast& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const EngTemp& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const EngAux& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const FuelState& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const AirData& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const AirSpeed& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const NavPos& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const NavAlt& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const NavVel& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const MsnGoalH& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const MsnGoalV& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnRouteReq& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnRouteAck& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnLimitsA& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnLimitsB& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnHeartbeat& in, std::uint8_t counter, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, counter, out);
+}
+EncodeStatus Codec::encode(const PlnRouteHdr& in, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, 0, out);
+}
+EncodeStatus Codec::encode(const PlnRouteOrigin& in, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, 0, out);
+}
+EncodeStatus Codec::encode(const PlnRouteWp& in, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, 0, out);
+}
+EncodeStatus Codec::encode(const PlnRouteEnd& in, CanFrame& out) const noexcept {
+  return encode_msg(*this, in, 0, out);
 }
 DecodeStatus Codec::decode(const CanFrame& f, EngFast& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kEngFast;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.engine_speed_rpm = v[slot(M, "EngineSpeed")];
-    out.shaft_power_w = v[slot(M, "ShaftPower")];
-    out.throttle_pct = v[slot(M, "Throttle")];
-    out.engine_state = as_enum<EngineState>(v[slot(M, "EngineState")]);
-    out.power_source = as_enum<PowerSource>(v[slot(M, "PowerSource")]);
-    out.general_error = as_bool(v[slot(M, "GeneralError")]);
-    out.detonation = as_bool(v[slot(M, "Detonation")]);
-    out.misfire = as_bool(v[slot(M, "Misfire")]);
-    out.overheat = as_bool(v[slot(M, "Overheat")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const EngTemp& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kEngTemp;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "CylHeadTempMax")] = in.cht_max_k;
-    v[slot(M, "ExhaustGasTempMax")] = in.egt_max_k;
-    v[slot(M, "OilTemp")] = in.oil_temp_k;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, EngTemp& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kEngTemp;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.cht_max_k = v[slot(M, "CylHeadTempMax")];
-    out.egt_max_k = v[slot(M, "ExhaustGasTempMax")];
-    out.oil_temp_k = v[slot(M, "OilTemp")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const EngAux& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kEngAux;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "MaxAvailablePower")] = in.max_available_power_w;
-    v[slot(M, "FuelFlow")] = in.fuel_flow_cm3pm;
-    v[slot(M, "CoolantTemp")] = in.coolant_temp_k;
-    v[slot(M, "OilPressureLow")] = d(in.oil_pressure_low);
-    v[slot(M, "FuelPressureLow")] = d(in.fuel_pressure_low);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, EngAux& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kEngAux;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.max_available_power_w = v[slot(M, "MaxAvailablePower")];
-    out.fuel_flow_cm3pm = v[slot(M, "FuelFlow")];
-    out.coolant_temp_k = v[slot(M, "CoolantTemp")];
-    out.oil_pressure_low = as_bool(v[slot(M, "OilPressureLow")]);
-    out.fuel_pressure_low = as_bool(v[slot(M, "FuelPressureLow")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const FuelState& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kFuelState;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "FuelRemaining")] = in.fuel_remaining_kg;
-    v[slot(M, "FuelSource")] = code(in.fuel_source);
-    v[slot(M, "FuelLow")] = d(in.fuel_low);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, FuelState& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kFuelState;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.fuel_remaining_kg = v[slot(M, "FuelRemaining")];
-    out.fuel_source = as_enum<FuelSource>(v[slot(M, "FuelSource")]);
-    out.fuel_low = as_bool(v[slot(M, "FuelLow")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const AirData& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kAirData;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "StaticPressure")] = in.static_pressure_pa;
-    v[slot(M, "OutsideAirTemp")] = in.oat_k;
-    v[slot(M, "OatSource")] = code(in.oat_source);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, AirData& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kAirData;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.static_pressure_pa = v[slot(M, "StaticPressure")];
-    out.oat_k = v[slot(M, "OutsideAirTemp")];
-    out.oat_source = as_enum<OatSource>(v[slot(M, "OatSource")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const AirSpeed& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kAirSpeed;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "TrueAirspeed")] = in.tas_mps;
-    v[slot(M, "IndicatedAirspeed")] = in.ias_mps;
-    v[slot(M, "WindEast")] = in.wind_east_mps;
-    v[slot(M, "WindNorth")] = in.wind_north_mps;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, AirSpeed& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kAirSpeed;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.tas_mps = v[slot(M, "TrueAirspeed")];
-    out.ias_mps = v[slot(M, "IndicatedAirspeed")];
-    out.wind_east_mps = v[slot(M, "WindEast")];
-    out.wind_north_mps = v[slot(M, "WindNorth")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const NavPos& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kNavPos;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "PositionEast")] = in.east_m;
-    v[slot(M, "PositionNorth")] = in.north_m;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, NavPos& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kNavPos;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.east_m = v[slot(M, "PositionEast")];
-    out.north_m = v[slot(M, "PositionNorth")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const NavAlt& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kNavAlt;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "PositionUp")] = in.up_m;
-    v[slot(M, "Heading")] = in.heading_deg;
-    v[slot(M, "NavStatus")] = code(in.nav_status);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, NavAlt& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kNavAlt;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.up_m = v[slot(M, "PositionUp")];
-    out.heading_deg = v[slot(M, "Heading")];
-    out.nav_status = as_enum<NavStatus>(v[slot(M, "NavStatus")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const NavVel& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kNavVel;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "VelocityEast")] = in.vel_east_mps;
-    v[slot(M, "VelocityNorth")] = in.vel_north_mps;
-    v[slot(M, "VelocityUp")] = in.vel_up_mps;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, NavVel& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kNavVel;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.vel_east_mps = v[slot(M, "VelocityEast")];
-    out.vel_north_mps = v[slot(M, "VelocityNorth")];
-    out.vel_up_mps = v[slot(M, "VelocityUp")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const MsnGoalH& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kMsnGoalH;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "GoalEast")] = in.east_m;
-    v[slot(M, "GoalNorth")] = in.north_m;
-    v[slot(M, "GoalId")] = static_cast<double>(in.goal_id);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, MsnGoalH& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kMsnGoalH;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.east_m = v[slot(M, "GoalEast")];
-    out.north_m = v[slot(M, "GoalNorth")];
-    out.goal_id = as_u8(v[slot(M, "GoalId")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const MsnGoalV& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kMsnGoalV;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "GoalUp")] = in.up_m;
-    v[slot(M, "GoalId")] = static_cast<double>(in.goal_id);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, MsnGoalV& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kMsnGoalV;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.up_m = v[slot(M, "GoalUp")];
-    out.goal_id = as_u8(v[slot(M, "GoalId")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteReq& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteReq;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "RequestedRouteId")] = static_cast<double>(in.requested_route_id);
-    v[slot(M, "RequestType")] = code(in.request_type);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteReq& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteReq;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.requested_route_id = as_u8(v[slot(M, "RequestedRouteId")]);
-    out.request_type = as_enum<RouteRequestType>(v[slot(M, "RequestType")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteAck& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteAck;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "RouteId")] = static_cast<double>(in.route_id);
-    v[slot(M, "AckStatus")] = code(in.ack_status);
-    v[slot(M, "WaypointsReceived")] = static_cast<double>(in.waypoints_received);
-    v[slot(M, "ReceivedCrc16")] = static_cast<double>(in.received_crc16);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteAck& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteAck;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.route_id = as_u8(v[slot(M, "RouteId")]);
-    out.ack_status = as_enum<RouteAckStatus>(v[slot(M, "AckStatus")]);
-    out.waypoints_received = as_u8(v[slot(M, "WaypointsReceived")]);
-    out.received_crc16 = as_u16(v[slot(M, "ReceivedCrc16")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnLimitsA& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnLimitsA;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "MaxClimbAngle")] = in.theta_max_deg;
-    v[slot(M, "MaxTurnAngle")] = in.beta_max_deg;
-    v[slot(M, "MinSegmentLength")] = in.l_min_m;
-    v[slot(M, "LimitsEpoch")] = static_cast<double>(in.limits_epoch);
-    v[slot(M, "LimitsValid")] = d(in.limits_valid);
-    v[slot(M, "Degraded")] = d(in.degraded);
-    v[slot(M, "LimitsSource")] = code(in.limits_source);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnLimitsA& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnLimitsA;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.theta_max_deg = v[slot(M, "MaxClimbAngle")];
-    out.beta_max_deg = v[slot(M, "MaxTurnAngle")];
-    out.l_min_m = v[slot(M, "MinSegmentLength")];
-    out.limits_epoch = as_u8(v[slot(M, "LimitsEpoch")]);
-    out.limits_valid = as_bool(v[slot(M, "LimitsValid")]);
-    out.degraded = as_bool(v[slot(M, "Degraded")]);
-    out.limits_source = as_enum<LimitsSource>(v[slot(M, "LimitsSource")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnLimitsB& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnLimitsB;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "RangeRemaining")] = in.range_m;
-    v[slot(M, "EnduranceRemaining")] = in.endurance_s;
-    v[slot(M, "MaxClimbRate")] = in.max_climb_rate_mps;
-    v[slot(M, "PlanningAirspeed")] = in.planning_airspeed_mps;
-    v[slot(M, "LimitsEpoch")] = static_cast<double>(in.limits_epoch);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnLimitsB& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnLimitsB;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.range_m = v[slot(M, "RangeRemaining")];
-    out.endurance_s = v[slot(M, "EnduranceRemaining")];
-    out.max_climb_rate_mps = v[slot(M, "MaxClimbRate")];
-    out.planning_airspeed_mps = v[slot(M, "PlanningAirspeed")];
-    out.limits_epoch = as_u8(v[slot(M, "LimitsEpoch")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnHeartbeat& in, std::uint8_t counter, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnHeartbeat;
-  return encode_typed<M>(*this, counter, out, [&](Values<M>& v) {
-    v[slot(M, "Uptime")] = in.uptime_s;
-    v[slot(M, "PlannerState")] = code(in.planner_state);
-    v[slot(M, "Health")] = code(in.health);
-    v[slot(M, "CanErrorState")] = code(in.can_error_state);
-    v[slot(M, "TxOverflowSeen")] = d(in.tx_overflow_seen);
-    v[slot(M, "RxDropSeen")] = d(in.rx_drop_seen);
-    v[slot(M, "HoldingLastRoute")] = d(in.holding_last_route);
-    v[slot(M, "StaleEngFast")] = d(in.stale_eng_fast);
-    v[slot(M, "StaleEngTemp")] = d(in.stale_eng_temp);
-    v[slot(M, "StaleEngAux")] = d(in.stale_eng_aux);
-    v[slot(M, "StaleFuel")] = d(in.stale_fuel);
-    v[slot(M, "StaleAirData")] = d(in.stale_air_data);
-    v[slot(M, "StaleAirSpeed")] = d(in.stale_air_speed);
-    v[slot(M, "StaleNav")] = d(in.stale_nav);
-    v[slot(M, "StaleGoal")] = d(in.stale_goal);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnHeartbeat& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnHeartbeat;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.uptime_s = v[slot(M, "Uptime")];
-    out.planner_state = as_enum<PlannerState>(v[slot(M, "PlannerState")]);
-    out.health = as_enum<NodeHealth>(v[slot(M, "Health")]);
-    out.can_error_state = as_enum<CanErrorState>(v[slot(M, "CanErrorState")]);
-    out.tx_overflow_seen = as_bool(v[slot(M, "TxOverflowSeen")]);
-    out.rx_drop_seen = as_bool(v[slot(M, "RxDropSeen")]);
-    out.holding_last_route = as_bool(v[slot(M, "HoldingLastRoute")]);
-    out.stale_eng_fast = as_bool(v[slot(M, "StaleEngFast")]);
-    out.stale_eng_temp = as_bool(v[slot(M, "StaleEngTemp")]);
-    out.stale_eng_aux = as_bool(v[slot(M, "StaleEngAux")]);
-    out.stale_fuel = as_bool(v[slot(M, "StaleFuel")]);
-    out.stale_air_data = as_bool(v[slot(M, "StaleAirData")]);
-    out.stale_air_speed = as_bool(v[slot(M, "StaleAirSpeed")]);
-    out.stale_nav = as_bool(v[slot(M, "StaleNav")]);
-    out.stale_goal = as_bool(v[slot(M, "StaleGoal")]);
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteHdr& in, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteHdr;
-  return encode_typed<M>(*this, 0, out, [&](Values<M>& v) {
-    v[slot(M, "RouteId")] = static_cast<double>(in.route_id);
-    v[slot(M, "NumWaypoints")] = static_cast<double>(in.num_waypoints);
-    v[slot(M, "LimitsEpoch")] = static_cast<double>(in.limits_epoch);
-    v[slot(M, "ReplanReason")] = code(in.replan_reason);
-    v[slot(M, "RouteLength")] = in.route_length_m;
-    v[slot(M, "PlanTime")] = in.plan_time_s;
-    v[slot(M, "CoordFrame")] = code(in.coord_frame);
-    v[slot(M, "EmergencyRoute")] = in.emergency ? 1.0 : 0.0;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteHdr& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteHdr;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.route_id = as_u8(v[slot(M, "RouteId")]);
-    out.num_waypoints = as_u8(v[slot(M, "NumWaypoints")]);
-    out.limits_epoch = as_u8(v[slot(M, "LimitsEpoch")]);
-    out.replan_reason = as_enum<ReplanReason>(v[slot(M, "ReplanReason")]);
-    out.route_length_m = v[slot(M, "RouteLength")];
-    out.plan_time_s = v[slot(M, "PlanTime")];
-    out.coord_frame = as_enum<CoordFrame>(v[slot(M, "CoordFrame")]);
-    out.emergency = v[slot(M, "EmergencyRoute")] != 0.0;
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteOrigin& in, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteOrigin;
-  return encode_typed<M>(*this, 0, out, [&](Values<M>& v) {
-    v[slot(M, "OriginLatitude")] = in.latitude_deg;
-    v[slot(M, "OriginLongitude")] = in.longitude_deg;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteOrigin& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteOrigin;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.latitude_deg = v[slot(M, "OriginLatitude")];
-    out.longitude_deg = v[slot(M, "OriginLongitude")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteWp& in, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteWp;
-  return encode_typed<M>(*this, 0, out, [&](Values<M>& v) {
-    v[slot(M, "WpIndex")] = static_cast<double>(in.index);
-    v[slot(M, "WpEast")] = in.east_m;
-    v[slot(M, "WpNorth")] = in.north_m;
-    v[slot(M, "WpUp")] = in.up_m;
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteWp& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteWp;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.index = as_u8(v[slot(M, "WpIndex")]);
-    out.east_m = v[slot(M, "WpEast")];
-    out.north_m = v[slot(M, "WpNorth")];
-    out.up_m = v[slot(M, "WpUp")];
-  }
-  return s;
-}
-
-EncodeStatus Codec::encode(const PlnRouteEnd& in, CanFrame& out) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteEnd;
-  return encode_typed<M>(*this, 0, out, [&](Values<M>& v) {
-    v[slot(M, "RouteId")] = static_cast<double>(in.route_id);
-    v[slot(M, "NumWaypoints")] = static_cast<double>(in.num_waypoints);
-    v[slot(M, "RouteCrc16")] = static_cast<double>(in.route_crc16);
-  });
+  return decode_msg(*this, f, out, info);
 }
 DecodeStatus Codec::decode(const CanFrame& f, PlnRouteEnd& out, DecodeInfo& info) const noexcept {
-  constexpr MsgId M = MsgId::kPlnRouteEnd;
-  Values<M> v{};
-  const DecodeStatus s = decode_typed<M>(*this, f, v, info);
-  if (is_authentic(s)) {
-    out.route_id = as_u8(v[slot(M, "RouteId")]);
-    out.num_waypoints = as_u8(v[slot(M, "NumWaypoints")]);
-    out.route_crc16 = as_u16(v[slot(M, "RouteCrc16")]);
-  }
-  return s;
+  return decode_msg(*this, f, out, info);
 }
 
 }  // namespace hal::native
