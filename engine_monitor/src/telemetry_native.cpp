@@ -127,6 +127,195 @@ void TelemetryMonitor::offer_goal(std::uint64_t now_ns) noexcept {
               v.size(), false, h_older ? goal_.h_ns : goal_.v_ns);
 }
 
+void TelemetryMonitor::offer_in_range(Quantity q, TelemetryMessage m, const NativeInfo& info, std::uint32_t bit,
+                                      double value, std::uint64_t now_ns) noexcept {
+  if (in_range(m, info, bit)) {
+    offer_or_na(q, m, value, false, now_ns);
+  }
+}
+
+bool TelemetryMonitor::stage_half(bool in_range_ok, bool given, bool& valid, std::uint64_t& stamp_ns, Quantity q,
+                                  TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  valid = in_range_ok && given;
+  if (valid) {
+    stamp_ns = now_ns;
+  } else if (in_range_ok) {
+    offer_not_available(q, m, now_ns);  // the sender said NA (out of range was counted by in_range())
+  }
+  return valid;
+}
+
+template <typename Msg>
+FrameStatus TelemetryMonitor::decode_native(const hal::CanFrame& f, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  Msg v;
+  NativeInfo info;
+  const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
+  if (g == FrameStatus::kAccepted) {
+    take_native(v, m, info, now_ns);
+  }
+  return g;
+}
+
+// ---- the mapping of each accepted input message into the state
+
+void TelemetryMonitor::take_native(const hal::native::EngFast& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  offer_in_range(Quantity::kEngineSpeed, m, info, kEfSpeed, v.engine_speed_rpm, now_ns);
+  if (in_range(m, info, kEfPower) && in_range(m, info, kEfPowerSource)) {
+    if (v.power_source == hal::native::PowerSource::kNotAvailable) {
+      offer_not_available(Quantity::kShaftPower, m, now_ns);
+    } else {
+      offer_or_na(Quantity::kShaftPower, m, v.shaft_power_w,
+                  v.power_source != hal::native::PowerSource::kMeasured, now_ns);
+    }
+  }
+  offer_in_range(Quantity::kThrottle, m, info, kEfThrottle, v.throttle_pct / 100.0, now_ns);
+  if (in_range(m, info, kEfState)) {
+    (void)offer(Quantity::kEngineState, m, static_cast<double>(v.engine_state), false, now_ns);
+  }
+  const unsigned faults = (v.general_error ? engine_fault::kGeneralError : 0U) |
+                          (v.detonation ? engine_fault::kDetonation : 0U) |
+                          (v.misfire ? engine_fault::kMisfire : 0U) | (v.overheat ? engine_fault::kOverheat : 0U);
+  (void)offer(Quantity::kEngineFaults, m, static_cast<double>(faults), false, now_ns);
+}
+
+void TelemetryMonitor::take_native(const hal::native::EngTemp& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  offer_in_range(Quantity::kChtMax, m, info, kEtCht, v.cht_max_k, now_ns);
+  offer_in_range(Quantity::kEgtMax, m, info, kEtEgt, v.egt_max_k, now_ns);
+  offer_in_range(Quantity::kOilTemp, m, info, kEtOil, v.oil_temp_k, now_ns);
+}
+
+void TelemetryMonitor::take_native(const hal::native::EngAux& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  offer_in_range(Quantity::kAvailablePower, m, info, kEaPower, v.max_available_power_w, now_ns);
+  offer_in_range(Quantity::kFuelFlow, m, info, kEaFuelFlow, v.fuel_flow_cm3pm, now_ns);
+  offer_in_range(Quantity::kCoolantTemp, m, info, kEaCoolant, v.coolant_temp_k, now_ns);
+  const unsigned warnings = (v.oil_pressure_low ? engine_warning::kOilPressureLow : 0U) |
+                            (v.fuel_pressure_low ? engine_warning::kFuelPressureLow : 0U);
+  (void)offer(Quantity::kEngineWarnings, m, static_cast<double>(warnings), false, now_ns);
+}
+
+void TelemetryMonitor::take_native(const hal::native::FuelState& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  if (in_range(m, info, kFsRemaining) && in_range(m, info, kFsSource)) {
+    if (v.fuel_source == hal::native::FuelSource::kNotAvailable || std::isnan(v.fuel_remaining_kg)) {
+      offer_not_available(Quantity::kFuelRemaining, m, now_ns);
+    } else {
+      const std::array<double, 2> fv{v.fuel_remaining_kg, v.fuel_low ? 1.0 : 0.0};
+      (void)offer(Quantity::kFuelRemaining, m, fv.data(), fv.size(),
+                  v.fuel_source != hal::native::FuelSource::kGauged, now_ns);
+    }
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::AirData& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  offer_in_range(Quantity::kStaticPressure, m, info, kAdPressure, v.static_pressure_pa, now_ns);
+  if (in_range(m, info, kAdOat) && in_range(m, info, kAdOatSource)) {
+    switch (v.oat_source) {
+      case hal::native::OatSource::kExternalProbe:
+        offer_or_na(Quantity::kOat, m, v.oat_k, false, now_ns);
+        break;
+      case hal::native::OatSource::kSensorDie:  // measured, but biased by the sensor's own heat
+        offer_or_na(Quantity::kOat, m, v.oat_k, true, now_ns);
+        break;
+      case hal::native::OatSource::kIsaAssumed:
+        if (cfg_.native.accept_isa_assumed_oat) {
+          offer_or_na(Quantity::kOat, m, v.oat_k, true, now_ns);
+        } else {
+          offer_not_available(Quantity::kOat, m, now_ns);
+        }
+        break;
+      case hal::native::OatSource::kNotAvailable: offer_not_available(Quantity::kOat, m, now_ns); break;
+    }
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::AirSpeed& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  offer_in_range(Quantity::kTas, m, info, kAsTas, v.tas_mps, now_ns);
+  offer_in_range(Quantity::kIas, m, info, kAsIas, v.ias_mps, now_ns);
+  // Wind: both components or none (a receiver from before the wind
+  // signals sees reserved bits; NA from a sender without an estimate).
+  if (in_range(m, info, kAsWindE) && in_range(m, info, kAsWindN)) {
+    if (std::isnan(v.wind_east_mps) || std::isnan(v.wind_north_mps)) {
+      offer_not_available(Quantity::kWind, m, now_ns);
+    } else {
+      const double w[2] = {v.wind_east_mps, v.wind_north_mps};
+      (void)offer(Quantity::kWind, m, w, 2U, false, now_ns);
+    }
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::NavPos& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  const bool ok = in_range(m, info, kNpEast) && in_range(m, info, kNpNorth);
+  const bool given = !std::isnan(v.east_m) && !std::isnan(v.north_m);
+  if (stage_half(ok, given, nav_.pos_valid, nav_.pos_ns, Quantity::kPosition, m, now_ns)) {
+    nav_.east_m = v.east_m;
+    nav_.north_m = v.north_m;
+    offer_position(now_ns);
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::NavAlt& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  // An unknown status code counts as INVALID: never fly on a solution of unknown quality.
+  const bool status_ok = in_range(m, info, kNaStatus);
+  nav_.nav_invalid = !status_ok || v.nav_status == hal::native::NavStatus::kInvalid;
+  nav_.nav_degraded = status_ok && v.nav_status == hal::native::NavStatus::kDegraded;
+  if (nav_.nav_invalid) {
+    offer_not_available(Quantity::kHeading, m, now_ns);
+  } else if (in_range(m, info, kNaHeading)) {
+    offer_or_na(Quantity::kHeading, m, v.heading_deg * kDegToRad, nav_.nav_degraded, now_ns);
+  }
+  if (stage_half(in_range(m, info, kNaUp), !std::isnan(v.up_m), nav_.alt_valid, nav_.alt_ns, Quantity::kPosition, m,
+                 now_ns)) {
+    nav_.up_m = v.up_m;
+  }
+  offer_position(now_ns);
+}
+
+void TelemetryMonitor::take_native(const hal::native::NavVel& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  const bool ok = in_range(m, info, kNvEast) && in_range(m, info, kNvNorth) && in_range(m, info, kNvUp);
+  if (!ok) {
+    return;
+  }
+  const MessageSlot& ma = messages_[to_index(TelemetryMessage::kNativeNavAlt)];
+  const bool status_fresh = ma.ever && elapsed(now_ns, ma.last_accept_ns) <= ma.stale_ns;
+  if (std::isnan(v.vel_east_mps) || std::isnan(v.vel_north_mps) || std::isnan(v.vel_up_mps) ||
+      (status_fresh && nav_.nav_invalid)) {
+    offer_not_available(Quantity::kVelocity, m, now_ns);
+  } else {
+    const std::array<double, 3> vel{v.vel_east_mps, v.vel_north_mps, v.vel_up_mps};
+    (void)offer(Quantity::kVelocity, m, vel.data(), vel.size(), status_fresh && nav_.nav_degraded, now_ns);
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::MsnGoalH& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  const bool ok = in_range(m, info, kGhEast) && in_range(m, info, kGhNorth) && in_range(m, info, kGhId);
+  const bool given = !std::isnan(v.east_m) && !std::isnan(v.north_m);
+  if (stage_half(ok, given, goal_.h_valid, goal_.h_ns, Quantity::kGoal, m, now_ns)) {
+    goal_.east_m = v.east_m;
+    goal_.north_m = v.north_m;
+    goal_.h_id = v.goal_id;
+    offer_goal(now_ns);
+  }
+}
+
+void TelemetryMonitor::take_native(const hal::native::MsnGoalV& v, TelemetryMessage m, const NativeInfo& info,
+                                   std::uint64_t now_ns) noexcept {
+  const bool ok = in_range(m, info, kGvUp) && in_range(m, info, kGvId);
+  if (stage_half(ok, !std::isnan(v.up_m), goal_.v_valid, goal_.v_ns, Quantity::kGoal, m, now_ns)) {
+    goal_.up_m = v.up_m;
+    goal_.v_id = v.goal_id;
+    offer_goal(now_ns);
+  }
+}
+
 FrameStatus TelemetryMonitor::handle_native(const hal::CanFrame& f, std::uint64_t now_ns) noexcept {
   MsgId id = MsgId::kPlnLimitsA;
   if (codec_.identify(f, id) != hal::native::DecodeStatus::kOk) {
@@ -136,258 +325,18 @@ FrameStatus TelemetryMonitor::handle_native(const hal::CanFrame& f, std::uint64_
   if (!native_input::to_telemetry(id, m)) {
     return FrameStatus::kForeign;  // planner outputs and route commands are not telemetry
   }
-  hal::native::DecodeInfo info;
   switch (id) {
-    case MsgId::kEngFast: {
-      hal::native::EngFast v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kEfSpeed)) {
-        offer_or_na(Quantity::kEngineSpeed, m, v.engine_speed_rpm, false, now_ns);
-      }
-      if (in_range(m, info, kEfPower) && in_range(m, info, kEfPowerSource)) {
-        if (v.power_source == hal::native::PowerSource::kNotAvailable) {
-          offer_not_available(Quantity::kShaftPower, m, now_ns);
-        } else {
-          offer_or_na(Quantity::kShaftPower, m, v.shaft_power_w,
-                      v.power_source != hal::native::PowerSource::kMeasured, now_ns);
-        }
-      }
-      if (in_range(m, info, kEfThrottle)) {
-        offer_or_na(Quantity::kThrottle, m, v.throttle_pct / 100.0, false, now_ns);
-      }
-      if (in_range(m, info, kEfState)) {
-        (void)offer(Quantity::kEngineState, m, static_cast<double>(v.engine_state), false, now_ns);
-      }
-      const unsigned faults = (v.general_error ? engine_fault::kGeneralError : 0U) |
-                              (v.detonation ? engine_fault::kDetonation : 0U) |
-                              (v.misfire ? engine_fault::kMisfire : 0U) | (v.overheat ? engine_fault::kOverheat : 0U);
-      (void)offer(Quantity::kEngineFaults, m, static_cast<double>(faults), false, now_ns);
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kEngTemp: {
-      hal::native::EngTemp v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kEtCht)) {
-        offer_or_na(Quantity::kChtMax, m, v.cht_max_k, false, now_ns);
-      }
-      if (in_range(m, info, kEtEgt)) {
-        offer_or_na(Quantity::kEgtMax, m, v.egt_max_k, false, now_ns);
-      }
-      if (in_range(m, info, kEtOil)) {
-        offer_or_na(Quantity::kOilTemp, m, v.oil_temp_k, false, now_ns);
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kEngAux: {
-      hal::native::EngAux v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kEaPower)) {
-        offer_or_na(Quantity::kAvailablePower, m, v.max_available_power_w, false, now_ns);
-      }
-      if (in_range(m, info, kEaFuelFlow)) {
-        offer_or_na(Quantity::kFuelFlow, m, v.fuel_flow_cm3pm, false, now_ns);
-      }
-      if (in_range(m, info, kEaCoolant)) {
-        offer_or_na(Quantity::kCoolantTemp, m, v.coolant_temp_k, false, now_ns);
-      }
-      const unsigned warnings = (v.oil_pressure_low ? engine_warning::kOilPressureLow : 0U) |
-                                (v.fuel_pressure_low ? engine_warning::kFuelPressureLow : 0U);
-      (void)offer(Quantity::kEngineWarnings, m, static_cast<double>(warnings), false, now_ns);
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kFuelState: {
-      hal::native::FuelState v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kFsRemaining) && in_range(m, info, kFsSource)) {
-        if (v.fuel_source == hal::native::FuelSource::kNotAvailable || std::isnan(v.fuel_remaining_kg)) {
-          offer_not_available(Quantity::kFuelRemaining, m, now_ns);
-        } else {
-          const std::array<double, 2> fv{v.fuel_remaining_kg, v.fuel_low ? 1.0 : 0.0};
-          (void)offer(Quantity::kFuelRemaining, m, fv.data(), fv.size(),
-                      v.fuel_source != hal::native::FuelSource::kGauged, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kAirData: {
-      hal::native::AirData v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kAdPressure)) {
-        offer_or_na(Quantity::kStaticPressure, m, v.static_pressure_pa, false, now_ns);
-      }
-      if (in_range(m, info, kAdOat) && in_range(m, info, kAdOatSource)) {
-        switch (v.oat_source) {
-          case hal::native::OatSource::kExternalProbe:
-            offer_or_na(Quantity::kOat, m, v.oat_k, false, now_ns);
-            break;
-          case hal::native::OatSource::kSensorDie:  // measured, but biased by the sensor's own heat
-            offer_or_na(Quantity::kOat, m, v.oat_k, true, now_ns);
-            break;
-          case hal::native::OatSource::kIsaAssumed:
-            if (cfg_.native.accept_isa_assumed_oat) {
-              offer_or_na(Quantity::kOat, m, v.oat_k, true, now_ns);
-            } else {
-              offer_not_available(Quantity::kOat, m, now_ns);
-            }
-            break;
-          case hal::native::OatSource::kNotAvailable: offer_not_available(Quantity::kOat, m, now_ns); break;
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kAirSpeed: {
-      hal::native::AirSpeed v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      if (in_range(m, info, kAsTas)) {
-        offer_or_na(Quantity::kTas, m, v.tas_mps, false, now_ns);
-      }
-      if (in_range(m, info, kAsIas)) {
-        offer_or_na(Quantity::kIas, m, v.ias_mps, false, now_ns);
-      }
-      // Wind: both components or none (a receiver from before the wind
-      // signals sees reserved bits; NA from a sender without an estimate).
-      if (in_range(m, info, kAsWindE) && in_range(m, info, kAsWindN)) {
-        if (std::isnan(v.wind_east_mps) || std::isnan(v.wind_north_mps)) {
-          offer_not_available(Quantity::kWind, m, now_ns);
-        } else {
-          const double w[2] = {v.wind_east_mps, v.wind_north_mps};
-          (void)offer(Quantity::kWind, m, w, 2U, false, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kNavPos: {
-      hal::native::NavPos v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      const bool ok = in_range(m, info, kNpEast) && in_range(m, info, kNpNorth);
-      if (ok && !std::isnan(v.east_m) && !std::isnan(v.north_m)) {
-        nav_.pos_valid = true;
-        nav_.east_m = v.east_m;
-        nav_.north_m = v.north_m;
-        nav_.pos_ns = now_ns;
-        offer_position(now_ns);
-      } else {
-        nav_.pos_valid = false;
-        if (ok) {
-          offer_not_available(Quantity::kPosition, m, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kNavAlt: {
-      hal::native::NavAlt v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      // An unknown status code counts as INVALID: never fly on a solution of unknown quality.
-      const bool status_ok = in_range(m, info, kNaStatus);
-      nav_.nav_invalid = !status_ok || v.nav_status == hal::native::NavStatus::kInvalid;
-      nav_.nav_degraded = status_ok && v.nav_status == hal::native::NavStatus::kDegraded;
-      if (nav_.nav_invalid) {
-        offer_not_available(Quantity::kHeading, m, now_ns);
-      } else if (in_range(m, info, kNaHeading)) {
-        offer_or_na(Quantity::kHeading, m, v.heading_deg * kDegToRad, nav_.nav_degraded, now_ns);
-      }
-      const bool up_ok = in_range(m, info, kNaUp);
-      if (up_ok && !std::isnan(v.up_m)) {
-        nav_.alt_valid = true;
-        nav_.up_m = v.up_m;
-        nav_.alt_ns = now_ns;
-      } else {
-        nav_.alt_valid = false;
-        if (up_ok) {
-          offer_not_available(Quantity::kPosition, m, now_ns);
-        }
-      }
-      offer_position(now_ns);
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kNavVel: {
-      hal::native::NavVel v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      const bool ok = in_range(m, info, kNvEast) && in_range(m, info, kNvNorth) && in_range(m, info, kNvUp);
-      if (!ok) {
-        return FrameStatus::kAccepted;
-      }
-      const MessageSlot& ma = messages_[to_index(TelemetryMessage::kNativeNavAlt)];
-      const bool status_fresh = ma.ever && elapsed(now_ns, ma.last_accept_ns) <= ma.stale_ns;
-      if (std::isnan(v.vel_east_mps) || std::isnan(v.vel_north_mps) || std::isnan(v.vel_up_mps) ||
-          (status_fresh && nav_.nav_invalid)) {
-        offer_not_available(Quantity::kVelocity, m, now_ns);
-      } else {
-        const std::array<double, 3> vel{v.vel_east_mps, v.vel_north_mps, v.vel_up_mps};
-        (void)offer(Quantity::kVelocity, m, vel.data(), vel.size(), status_fresh && nav_.nav_degraded, now_ns);
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kMsnGoalH: {
-      hal::native::MsnGoalH v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      const bool ok = in_range(m, info, kGhEast) && in_range(m, info, kGhNorth) && in_range(m, info, kGhId);
-      if (ok && !std::isnan(v.east_m) && !std::isnan(v.north_m)) {
-        goal_.h_valid = true;
-        goal_.east_m = v.east_m;
-        goal_.north_m = v.north_m;
-        goal_.h_id = v.goal_id;
-        goal_.h_ns = now_ns;
-        offer_goal(now_ns);
-      } else {
-        goal_.h_valid = false;
-        if (ok) {
-          offer_not_available(Quantity::kGoal, m, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case MsgId::kMsnGoalV: {
-      hal::native::MsnGoalV v;
-      const FrameStatus g = native_gate(m, codec_.decode(f, v, info), info, now_ns);
-      if (g != FrameStatus::kAccepted) {
-        return g;
-      }
-      const bool ok = in_range(m, info, kGvUp) && in_range(m, info, kGvId);
-      if (ok && !std::isnan(v.up_m)) {
-        goal_.v_valid = true;
-        goal_.up_m = v.up_m;
-        goal_.v_id = v.goal_id;
-        goal_.v_ns = now_ns;
-        offer_goal(now_ns);
-      } else {
-        goal_.v_valid = false;
-        if (ok) {
-          offer_not_available(Quantity::kGoal, m, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
+    case MsgId::kEngFast: return decode_native<hal::native::EngFast>(f, m, now_ns);
+    case MsgId::kEngTemp: return decode_native<hal::native::EngTemp>(f, m, now_ns);
+    case MsgId::kEngAux: return decode_native<hal::native::EngAux>(f, m, now_ns);
+    case MsgId::kFuelState: return decode_native<hal::native::FuelState>(f, m, now_ns);
+    case MsgId::kAirData: return decode_native<hal::native::AirData>(f, m, now_ns);
+    case MsgId::kAirSpeed: return decode_native<hal::native::AirSpeed>(f, m, now_ns);
+    case MsgId::kNavPos: return decode_native<hal::native::NavPos>(f, m, now_ns);
+    case MsgId::kNavAlt: return decode_native<hal::native::NavAlt>(f, m, now_ns);
+    case MsgId::kNavVel: return decode_native<hal::native::NavVel>(f, m, now_ns);
+    case MsgId::kMsnGoalH: return decode_native<hal::native::MsnGoalH>(f, m, now_ns);
+    case MsgId::kMsnGoalV: return decode_native<hal::native::MsnGoalV>(f, m, now_ns);
     default: return FrameStatus::kForeign;
   }
 }

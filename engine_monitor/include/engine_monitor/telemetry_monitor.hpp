@@ -257,6 +257,25 @@ class TelemetryMonitor {
                           std::uint64_t now_ns) noexcept;
   // False (and counted) when the codec flagged signal `bit` out of its range.
   bool in_range(TelemetryMessage m, const hal::native::DecodeInfo& info, std::uint32_t bit) noexcept;
+  using NativeInfo = hal::native::DecodeInfo;
+  // offer_or_na(q, m, value) (not estimated) when in_range(m, info, bit).
+  void offer_in_range(Quantity q, TelemetryMessage m, const NativeInfo& info, std::uint32_t bit, double value,
+                      std::uint64_t now_ns) noexcept;
+  // Decodes one native input message `Msg` and, when native_gate() accepts
+  // it, maps it into the state by the take_native() overload of that message.
+  template <typename Msg>
+  FrameStatus decode_native(const hal::CanFrame& f, TelemetryMessage m, std::uint64_t now_ns) noexcept;
+  void take_native(const hal::native::EngFast&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::EngTemp&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::EngAux&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::FuelState&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::AirData&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::AirSpeed&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::NavPos&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::NavAlt&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::NavVel&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::MsnGoalH&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
+  void take_native(const hal::native::MsnGoalV&, TelemetryMessage, const NativeInfo&, std::uint64_t) noexcept;
   // Native messages whose quantity spans two frames (NAV_POS + NAV_ALT,
   // MSN_GOAL_H + MSN_GOAL_V) are staged here and offered as one value,
   // stamped with the older part, when both parts are fresh.
@@ -282,6 +301,11 @@ class TelemetryMonitor {
     std::uint8_t v_id = 0;
     std::uint64_t v_ns = 0;
   };
+  // One half of a two-frame quantity: staged (valid, stamped now_ns, true
+  // returned: the caller copies its values) when its signals are in range and
+  // `given` (not NA); else invalid, and q "not available" when only NA failed.
+  bool stage_half(bool in_range_ok, bool given, bool& valid, std::uint64_t& stamp_ns, Quantity q, TelemetryMessage m,
+                  std::uint64_t now_ns) noexcept;
   void offer_position(std::uint64_t now_ns) noexcept;
   void offer_goal(std::uint64_t now_ns) noexcept;
   [[nodiscard]] std::size_t checked_components(Quantity q) const noexcept;
