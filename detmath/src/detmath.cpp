@@ -68,10 +68,10 @@ double exp(double x) noexcept {
   const double k = round_to_int(x * kInvLn2);
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;
   // Taylor series to degree 13: truncation < 4e-18 relative on |r| <= 0.347.
-  constexpr std::array<double, 14> kExp{1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
-                                        1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,     1.0 / 720.0,
-                                        1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,        0.5,
-                                        1.0,                1.0};
+  static constexpr std::array<double, 14> kExp{
+      1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
+      1.0 / 40320.0,      1.0 / 5040.0,      1.0 / 720.0,      1.0 / 120.0,     1.0 / 24.0,
+      1.0 / 6.0,          0.5,               1.0,              1.0};
   const double p = horner(r, kExp);
   const int ki = static_cast<int>(k);
   if (ki > 1023) {
@@ -86,19 +86,22 @@ double exp(double x) noexcept {
 
 namespace {
 
-// sin and cos on |r| <= pi/4 (Taylor; truncation < 1e-17).
-double sin_kernel(double r) noexcept {
-  constexpr std::array<double, 7> kSin{-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0,
-                                       1.0 / 362880.0,         -1.0 / 5040.0,      1.0 / 120.0,
-                                       -1.0 / 6.0};
+// sin and cos on |r| <= pi/4 (Taylor; truncation < 1e-17). `inline` and the
+// static coefficient tables keep GCC's inlining of the kernels into sin, cos
+// and atan2 as it was with the hand-written chains (the Cortex-M7 code is the
+// same instructions; without them the kernels were calls there).
+inline double sin_kernel(double r) noexcept {
+  static constexpr std::array<double, 7> kSin{-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0,
+                                              1.0 / 362880.0,         -1.0 / 5040.0,      1.0 / 120.0,
+                                              -1.0 / 6.0};
   const double r2 = r * r;
   return r + r * r2 * horner(r2, kSin);
 }
 
-double cos_kernel(double r) noexcept {
-  constexpr std::array<double, 8> kCos{1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0,
-                                       -1.0 / 3628800.0,       1.0 / 40320.0,        -1.0 / 720.0,
-                                       1.0 / 24.0,             -0.5};
+inline double cos_kernel(double r) noexcept {
+  static constexpr std::array<double, 8> kCos{1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0,
+                                              -1.0 / 3628800.0,       1.0 / 40320.0,        -1.0 / 720.0,
+                                              1.0 / 24.0,             -0.5};
   const double r2 = r * r;
   return 1.0 + r2 * horner(r2, kCos);
 }
@@ -155,9 +158,10 @@ namespace {
 
 // atan on |t| <= tan(pi/8)/(1 + sqrt(1 + tan^2(pi/8))) ~ 0.199 after one
 // half-angle step (below): Taylor to degree 23, truncation < 2e-18.
-double atan_kernel(double t) noexcept {
-  constexpr std::array<double, 11> kAtan{-1.0 / 23.0, 1.0 / 21.0, -1.0 / 19.0, 1.0 / 17.0, -1.0 / 15.0, 1.0 / 13.0,
-                                         -1.0 / 11.0, 1.0 / 9.0,  -1.0 / 7.0,  1.0 / 5.0,  -1.0 / 3.0};
+inline double atan_kernel(double t) noexcept {
+  static constexpr std::array<double, 11> kAtan{-1.0 / 23.0, 1.0 / 21.0, -1.0 / 19.0, 1.0 / 17.0,
+                                                -1.0 / 15.0, 1.0 / 13.0, -1.0 / 11.0, 1.0 / 9.0,
+                                                -1.0 / 7.0,  1.0 / 5.0,  -1.0 / 3.0};
   const double t2 = t * t;
   return t + t * t2 * horner(t2, kAtan);
 }
