@@ -28,68 +28,57 @@ inline constexpr std::uint16_t kDefaultIdBase = 0x300U;
 
 namespace table_detail {
 
+// The parts laid end to end (items) and where each begins in it: part i is
+// items[begin[i]] .. items[begin[i + 1] - 1]. One list of the parts gives both.
+template <typename T, std::size_t N, std::size_t P>
+struct Flat {
+  std::array<T, N> items;
+  std::array<std::uint16_t, P + 1> begin;
+};
 template <typename T, std::size_t... Ns>
-constexpr auto concat(const std::array<T, Ns>&... parts) {
-  std::array<T, (Ns + ...)> out{};
+constexpr Flat<T, (Ns + ...), sizeof...(Ns)> flatten(const std::array<T, Ns>&... parts) {
+  Flat<T, (Ns + ...), sizeof...(Ns)> out{};
   std::size_t at = 0;
-  ((std::copy(parts.begin(), parts.end(), out.begin() + static_cast<std::ptrdiff_t>(at)), at += Ns), ...);
+  std::size_t k = 0;
+  ((std::copy(parts.begin(), parts.end(), out.items.begin() + static_cast<std::ptrdiff_t>(at)), at += Ns,
+    out.begin[++k] = static_cast<std::uint16_t>(at)),
+   ...);
   return out;
 }
 
-template <std::size_t N>
-constexpr std::array<std::uint16_t, N + 1> prefix_sums(const std::array<std::size_t, N>& sizes) {
-  std::array<std::uint16_t, N + 1> out{};
-  for (std::size_t i = 0; i < N; ++i) {
-    out[i + 1] = static_cast<std::uint16_t>(out[i] + sizes[i]);
-  }
-  return out;
+// A value table whose raw codes are 0, 1, 2, ... in the order given, as every
+// table here is numbered (and its enum in native.hpp).
+template <typename... Names>
+constexpr std::array<ValueName, sizeof...(Names)> numbered(const Names&... names) {
+  std::int32_t raw = 0;
+  return {{ValueName{raw++, names}...}};
 }
 
 // ---- value tables (DBC VAL_) -------------------------------------------------
-inline constexpr std::array<ValueName, 3> kVtLimitsSource{{{0, "LIVE"}, {1, "FALLBACK_TABLE"}, {2, "OVERRIDE"}}};
-inline constexpr std::array<ValueName, 2> kVtRequestType{{{0, "RESEND"}, {1, "REPLAN_NOW"}}};
-inline constexpr std::array<ValueName, 8> kVtAckStatus{{{0, "ACCEPTED"},
-                                                        {1, "CRC_ERROR"},
-                                                        {2, "INCOMPLETE_TIMEOUT"},
-                                                        {3, "SEQUENCE_ERROR"},
-                                                        {4, "REJECTED_LIMITS"},
-                                                        {5, "REJECTED_FORMAT"},
-                                                        {6, "REJECTED_CAPACITY"},
-                                                        {7, "REJECTED_OTHER"}}};
-inline constexpr std::array<ValueName, 4> kVtEngineState{{{0, "STOPPED"}, {1, "STARTING"}, {2, "RUNNING"}, {3, "FAULT"}}};
-inline constexpr std::array<ValueName, 4> kVtPowerSource{
-    {{0, "MEASURED"}, {1, "ECU_MODEL"}, {2, "ESTIMATED"}, {3, "NOT_AVAILABLE"}}};
-inline constexpr std::array<ValueName, 4> kVtFuelSource{
-    {{0, "GAUGED"}, {1, "FLOW_INTEGRATED"}, {2, "ESTIMATED"}, {3, "NOT_AVAILABLE"}}};
-inline constexpr std::array<ValueName, 4> kVtOatSource{
-    {{0, "EXTERNAL_PROBE"}, {1, "SENSOR_DIE"}, {2, "ISA_ASSUMED"}, {3, "NOT_AVAILABLE"}}};
-inline constexpr std::array<ValueName, 3> kVtNavStatus{{{0, "INVALID"}, {1, "DEGRADED"}, {2, "VALID"}}};
-inline constexpr std::array<ValueName, 7> kVtReplanReason{{{0, "START_OF_FLIGHT"},
-                                                           {1, "LIMITS_CHANGED"},
-                                                           {2, "ROUTE_VIOLATES_LIMITS"},
-                                                           {3, "NEW_GOAL"},
-                                                           {4, "FALLBACK_ENTERED"},
-                                                           {5, "OPERATOR_REQUEST"},
-                                                           {6, "ENGINE_OUT"}}};
-inline constexpr std::array<ValueName, 2> kVtCoordFrame{{{0, "SCENARIO_LOCAL"}, {1, "ENU_FROM_ORIGIN"}}};
-inline constexpr std::array<ValueName, 7> kVtPlannerState{{{0, "INIT"},
-                                                           {1, "NOMINAL"},
-                                                           {2, "REPLANNING"},
-                                                           {3, "DEGRADED"},
-                                                           {4, "NO_SOLUTION"},
-                                                           {5, "FAULT"},
-                                                           {6, "ENGINE_OUT"}}};
-inline constexpr std::array<ValueName, 4> kVtHealth{{{0, "OK"}, {1, "WARNING"}, {2, "ERROR"}, {3, "CRITICAL"}}};
-inline constexpr std::array<ValueName, 5> kVtCanErrorState{
-    {{0, "ERROR_ACTIVE"}, {1, "ERROR_WARNING"}, {2, "ERROR_PASSIVE"}, {3, "BUS_OFF"}, {4, "LINK_DOWN"}}};
+inline constexpr auto kVtLimitsSource = numbered("LIVE", "FALLBACK_TABLE", "OVERRIDE");
+inline constexpr auto kVtRequestType = numbered("RESEND", "REPLAN_NOW");
+inline constexpr auto kVtAckStatus = numbered("ACCEPTED", "CRC_ERROR", "INCOMPLETE_TIMEOUT", "SEQUENCE_ERROR",
+    "REJECTED_LIMITS", "REJECTED_FORMAT", "REJECTED_CAPACITY", "REJECTED_OTHER");
+inline constexpr auto kVtEngineState = numbered("STOPPED", "STARTING", "RUNNING", "FAULT");
+inline constexpr auto kVtPowerSource = numbered("MEASURED", "ECU_MODEL", "ESTIMATED", "NOT_AVAILABLE");
+inline constexpr auto kVtFuelSource = numbered("GAUGED", "FLOW_INTEGRATED", "ESTIMATED", "NOT_AVAILABLE");
+inline constexpr auto kVtOatSource = numbered("EXTERNAL_PROBE", "SENSOR_DIE", "ISA_ASSUMED", "NOT_AVAILABLE");
+inline constexpr auto kVtNavStatus = numbered("INVALID", "DEGRADED", "VALID");
+inline constexpr auto kVtReplanReason = numbered("START_OF_FLIGHT", "LIMITS_CHANGED", "ROUTE_VIOLATES_LIMITS",
+    "NEW_GOAL", "FALLBACK_ENTERED", "OPERATOR_REQUEST", "ENGINE_OUT");
+inline constexpr auto kVtCoordFrame = numbered("SCENARIO_LOCAL", "ENU_FROM_ORIGIN");
+inline constexpr auto kVtPlannerState = numbered("INIT", "NOMINAL", "REPLANNING", "DEGRADED", "NO_SOLUTION", "FAULT",
+    "ENGINE_OUT");
+inline constexpr auto kVtHealth = numbered("OK", "WARNING", "ERROR", "CRITICAL");
+inline constexpr auto kVtCanErrorState = numbered("ERROR_ACTIVE", "ERROR_WARNING", "ERROR_PASSIVE", "BUS_OFF",
+    "LINK_DOWN");
 
-inline constexpr auto kValueNames =
-    concat(kVtLimitsSource, kVtRequestType, kVtAckStatus, kVtEngineState, kVtPowerSource, kVtFuelSource, kVtOatSource,
-           kVtNavStatus, kVtReplanReason, kVtCoordFrame, kVtPlannerState, kVtHealth, kVtCanErrorState);
-inline constexpr auto kVtBegin = prefix_sums(std::array<std::size_t, 13>{
-    kVtLimitsSource.size(), kVtRequestType.size(), kVtAckStatus.size(), kVtEngineState.size(), kVtPowerSource.size(),
-    kVtFuelSource.size(), kVtOatSource.size(), kVtNavStatus.size(), kVtReplanReason.size(), kVtCoordFrame.size(),
-    kVtPlannerState.size(), kVtHealth.size(), kVtCanErrorState.size()});
+// In the order of enum Vt below.
+inline constexpr auto kVt =
+    flatten(kVtLimitsSource, kVtRequestType, kVtAckStatus, kVtEngineState, kVtPowerSource, kVtFuelSource, kVtOatSource,
+            kVtNavStatus, kVtReplanReason, kVtCoordFrame, kVtPlannerState, kVtHealth, kVtCanErrorState);
+inline constexpr const auto& kValueNames = kVt.items;
+inline constexpr const auto& kVtBegin = kVt.begin;
 enum Vt : std::size_t {
   kLimitsSourceVt,
   kRequestTypeVt,
@@ -105,6 +94,7 @@ enum Vt : std::size_t {
   kHealthVt,
   kCanErrorStateVt,
 };
+static_assert(kVtBegin.size() == kCanErrorStateVt + 2U, "one value table per Vt");
 
 // ---- signal builders (keep the table rows short) -----------------------------
 constexpr SignalDef value(const char* name, unsigned start, unsigned len, bool is_signed, double factor,
@@ -316,16 +306,13 @@ inline constexpr std::array<SignalDef, 17> kSigPlnHeartbeat{{
     crc8(kToAp),
 }};
 
-inline constexpr auto kSignals =
-    concat(kSigPlnLimitsA, kSigPlnLimitsB, kSigPlnRouteReq, kSigPlnRouteAck, kSigEngFast, kSigEngTemp, kSigEngAux,
-           kSigFuelState, kSigAirData, kSigAirSpeed, kSigNavPos, kSigNavAlt, kSigNavVel, kSigMsnGoalH, kSigMsnGoalV,
-           kSigPlnRouteHdr, kSigPlnRouteOrigin, kSigPlnRouteWp, kSigPlnRouteEnd, kSigPlnHeartbeat);
-inline constexpr auto kSigBegin = prefix_sums(std::array<std::size_t, 20>{
-    kSigPlnLimitsA.size(), kSigPlnLimitsB.size(), kSigPlnRouteReq.size(), kSigPlnRouteAck.size(), kSigEngFast.size(),
-    kSigEngTemp.size(), kSigEngAux.size(), kSigFuelState.size(), kSigAirData.size(), kSigAirSpeed.size(),
-    kSigNavPos.size(), kSigNavAlt.size(), kSigNavVel.size(), kSigMsnGoalH.size(), kSigMsnGoalV.size(),
-    kSigPlnRouteHdr.size(), kSigPlnRouteOrigin.size(), kSigPlnRouteWp.size(), kSigPlnRouteEnd.size(),
-    kSigPlnHeartbeat.size()});
+// In message (MsgId) order.
+inline constexpr auto kSig =
+    flatten(kSigPlnLimitsA, kSigPlnLimitsB, kSigPlnRouteReq, kSigPlnRouteAck, kSigEngFast, kSigEngTemp, kSigEngAux,
+            kSigFuelState, kSigAirData, kSigAirSpeed, kSigNavPos, kSigNavAlt, kSigNavVel, kSigMsnGoalH, kSigMsnGoalV,
+            kSigPlnRouteHdr, kSigPlnRouteOrigin, kSigPlnRouteWp, kSigPlnRouteEnd, kSigPlnHeartbeat);
+inline constexpr const auto& kSignals = kSig.items;
+inline constexpr const auto& kSigBegin = kSig.begin;
 
 constexpr MessageDef message(std::size_t i, const char* name, unsigned offset, unsigned dlc, Direction dir,
                              const char* tx, unsigned period_ms, bool e2e, const char* comment) {
