@@ -305,6 +305,11 @@ class LabelStore {
     }
     return la.g > lb.g || (la.g == lb.g && a < b);
   }
+  // Heap slot k holds label v; the label's state records the slot.
+  void put(std::size_t k, std::uint16_t v) noexcept {
+    heap_[k] = v;
+    labels_[v].state = static_cast<std::uint16_t>(k);
+  }
   void sift_up(std::size_t k) noexcept {
     const std::uint16_t v = heap_[k];
     for (std::size_t guard = 0; guard < 32 && k > 0; ++guard) {
@@ -312,12 +317,10 @@ class LabelStore {
       if (!less(v, heap_[p])) {
         break;
       }
-      heap_[k] = heap_[p];
-      labels_[heap_[k]].state = static_cast<std::uint16_t>(k);
+      put(k, heap_[p]);
       k = p;
     }
-    heap_[k] = v;
-    labels_[v].state = static_cast<std::uint16_t>(k);
+    put(k, v);
   }
   void sift_down(std::size_t k) noexcept {
     const std::uint16_t v = heap_[k];
@@ -333,12 +336,10 @@ class LabelStore {
       if (!less(heap_[m], v)) {
         break;
       }
-      heap_[k] = heap_[m];
-      labels_[heap_[k]].state = static_cast<std::uint16_t>(k);
+      put(k, heap_[m]);
       k = m;
     }
-    heap_[k] = v;
-    labels_[v].state = static_cast<std::uint16_t>(k);
+    put(k, v);
   }
   void heapify() noexcept {
     for (std::size_t k = 0; k < heap_size_; ++k) {

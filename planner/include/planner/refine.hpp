@@ -121,6 +121,35 @@ class Refiner {
     ++rules_->work().ops;
   }
 
+  // The two turns where a change of the route between waypoints ia and ib
+  // meets the rest of it: at wp_[ia] into `first` (the change's first point
+  // after wp_[ia]; at ia == 0 the start heading) and at wp_[ib] coming from
+  // `last` (its last point before wp_[ib]), when the route goes on past ib.
+  // Evaluated in that order, each only if the one before holds (the work
+  // counters see the same calls as the two checks written out).
+  bool ends_turn_ok(std::size_t ia, const Vec3& first, const Vec3& last, std::size_t ib) noexcept {
+    if (ia == 0 ? !rules_->start_turn_ok(first) : !rules_->turn_ok(wp_[ia - 1], wp_[ia], first)) {
+      return false;
+    }
+    return ib + 1 >= wp_count_ || rules_->turn_ok(last, wp_[ib], wp_[ib + 1]);
+  }
+
+  // Two new points p1, p2 in place of the waypoints between wp_[ia] and
+  // wp_[ib]: every turn of wp_[ia] -> p1 -> p2 -> wp_[ib] and where it joins
+  // the route, then (counted as a certification) the clearance slack s1, s2
+  // at the points, both non-negative, and neither point in a no-fly zone.
+  // The segments themselves are the caller's (their probes differ).
+  bool pair_ok(std::size_t ia, const Vec3& p1, const Vec3& p2, std::size_t ib, double& s1, double& s2) noexcept {
+    if (!rules_->turn_ok(wp_[ia], p1, p2) || !rules_->turn_ok(p1, p2, wp_[ib]) || !ends_turn_ok(ia, p1, p2, ib)) {
+      return false;
+    }
+    ++rules_->work().refine_certified;
+    s1 = rules_->slack_at(p1);
+    s2 = rules_->slack_at(p2);
+    return s1 >= 0.0 && s2 >= 0.0 && !rules_->world().in_no_fly(p1, cfg_->clearance_margin_m) &&
+           !rules_->world().in_no_fly(p2, cfg_->clearance_margin_m);
+  }
+
   // Can waypoints i..j be joined by one segment (dropping those between),
   // making the route strictly shorter?
   bool try_join(std::size_t i, std::size_t j) noexcept {
@@ -137,10 +166,7 @@ class Refiner {
     if (!rules_->segment_limits_ok(a, b, len)) {
       return false;
     }
-    if (i == 0 ? !rules_->start_turn_ok(b) : !rules_->turn_ok(wp_[i - 1], a, b)) {
-      return false;
-    }
-    if (j + 1 < wp_count_ && !rules_->turn_ok(a, b, wp_[j + 1])) {
+    if (!ends_turn_ok(i, b, a, j)) {
       return false;
     }
     ++rules_->work().refine_certified;
@@ -262,10 +288,7 @@ class Refiner {
     if (!rules_->turn_ok(a, q, b)) {
       return false;
     }
-    if (i == 1 ? !rules_->start_turn_ok(q) : !rules_->turn_ok(wp_[i - 2], a, q)) {
-      return false;
-    }
-    if (i + 2 < wp_count_ && !rules_->turn_ok(q, b, wp_[i + 2])) {
+    if (!ends_turn_ok(i - 1, q, q, i + 1)) {
       return false;
     }
     ++rules_->work().refine_certified;
@@ -312,20 +335,9 @@ class Refiner {
     if (!rules_->segment_limits_ok(q1, q2, seglen_[i])) {
       return false;
     }
-    if (!rules_->turn_ok(a, q1, q2) || !rules_->turn_ok(q1, q2, b)) {
-      return false;
-    }
-    if (i == 1 ? !rules_->start_turn_ok(q1) : !rules_->turn_ok(wp_[i - 2], a, q1)) {
-      return false;
-    }
-    if (i + 3 < wp_count_ && !rules_->turn_ok(q2, b, wp_[i + 3])) {
-      return false;
-    }
-    ++rules_->work().refine_certified;
-    const double s1 = rules_->slack_at(q1);
-    const double s2 = rules_->slack_at(q2);
-    if (!(s1 >= 0.0 && s2 >= 0.0) || rules_->world().in_no_fly(q1, cfg_->clearance_margin_m) ||
-        rules_->world().in_no_fly(q2, cfg_->clearance_margin_m)) {
+    double s1 = 0.0;
+    double s2 = 0.0;
+    if (!pair_ok(i - 1, q1, q2, i + 2, s1, s2)) {
       return false;
     }
     if (rules_->certify(a, q1, wslack_[i - 1], s1, &probe_[i - 1]) != SegmentVerdict::kClear ||
@@ -381,20 +393,9 @@ class Refiner {
     if (!(total_m_ - seglen_[i - 1] - seglen_[i] + l1 + l2 + l3 <= rules_->search_range_m())) {
       return false;  // an outward split lengthens the route
     }
-    if (!rules_->turn_ok(a, p1, p2) || !rules_->turn_ok(p1, p2, b)) {
-      return false;
-    }
-    if (i == 1 ? !rules_->start_turn_ok(p1) : !rules_->turn_ok(wp_[i - 2], a, p1)) {
-      return false;
-    }
-    if (i + 2 < wp_count_ && !rules_->turn_ok(p2, b, wp_[i + 2])) {
-      return false;
-    }
-    ++rules_->work().refine_certified;
-    const double s1 = rules_->slack_at(p1);
-    const double s2 = rules_->slack_at(p2);
-    if (!(s1 >= 0.0 && s2 >= 0.0) || rules_->world().in_no_fly(p1, cfg_->clearance_margin_m) ||
-        rules_->world().in_no_fly(p2, cfg_->clearance_margin_m)) {
+    double s1 = 0.0;
+    double s2 = 0.0;
+    if (!pair_ok(i - 1, p1, p2, i + 1, s1, s2)) {
       return false;
     }
     if (rules_->certify(p1, p2, s1, s2) != SegmentVerdict::kClear || rules_->certify(a, p1, wslack_[i - 1], s1) != SegmentVerdict::kClear ||
