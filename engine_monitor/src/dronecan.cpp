@@ -179,30 +179,36 @@ PayloadStatus decode_ice_status(std::span<const std::uint8_t> payload, IceStatus
   return PayloadStatus::kOk;
 }
 
-PayloadStatus decode_static_pressure(std::span<const std::uint8_t> payload, StaticPressure& out) noexcept {
-  if (payload.size() < kStaticPressureBytes) {
+namespace {
+
+// The single-frame air-data types: a value (float32 or float16) then its
+// float16 variance, the payload exactly `bytes` long; `out` is written only
+// when the payload is valid.
+template <typename T>
+PayloadStatus decode_value_and_variance(std::span<const std::uint8_t> payload, std::size_t bytes, bool value_float32,
+                                        float T::*value, float T::*variance, T& out) noexcept {
+  if (payload.size() < bytes) {
     return PayloadStatus::kTooShort;
   }
-  if (payload.size() != kStaticPressureBytes) {
+  if (payload.size() != bytes) {
     return PayloadStatus::kBadLength;
   }
   BitReader r(payload);
-  out.static_pressure_pa = r.read_float32();
-  out.static_pressure_variance_pa2 = r.read_float16();
+  out.*value = value_float32 ? r.read_float32() : r.read_float16();
+  out.*variance = r.read_float16();
   return PayloadStatus::kOk;
 }
 
+}  // namespace
+
+PayloadStatus decode_static_pressure(std::span<const std::uint8_t> payload, StaticPressure& out) noexcept {
+  return decode_value_and_variance(payload, kStaticPressureBytes, true, &StaticPressure::static_pressure_pa,
+                                   &StaticPressure::static_pressure_variance_pa2, out);
+}
+
 PayloadStatus decode_static_temperature(std::span<const std::uint8_t> payload, StaticTemperature& out) noexcept {
-  if (payload.size() < kStaticTemperatureBytes) {
-    return PayloadStatus::kTooShort;
-  }
-  if (payload.size() != kStaticTemperatureBytes) {
-    return PayloadStatus::kBadLength;
-  }
-  BitReader r(payload);
-  out.static_temperature_k = r.read_float16();
-  out.static_temperature_variance_k2 = r.read_float16();
-  return PayloadStatus::kOk;
+  return decode_value_and_variance(payload, kStaticTemperatureBytes, false, &StaticTemperature::static_temperature_k,
+                                   &StaticTemperature::static_temperature_variance_k2, out);
 }
 
 // --------------------------------------------------------------- Reassembler

@@ -382,41 +382,50 @@ FrameStatus TelemetryMonitor::handle_dronecan(std::uint8_t port, const hal::CanF
   switch (m) {
     case TelemetryMessage::kDroneCanIceStatus: {
       dronecan::IceStatus s;
-      if (dronecan::decode_ice_status(t.payload, s) != dronecan::PayloadStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      if (cfg_.dronecan.ecu_index != DroneCanConfig::kAnyEcu && s.ecu_index != cfg_.dronecan.ecu_index) {
+      const dronecan::PayloadStatus ps = dronecan::decode_ice_status(t.payload, s);
+      if (ps == dronecan::PayloadStatus::kOk && cfg_.dronecan.ecu_index != DroneCanConfig::kAnyEcu &&
+          s.ecu_index != cfg_.dronecan.ecu_index) {
         return FrameStatus::kForeign;  // another engine's ECU
       }
-      ms.counters.lost += t.skipped_transfer_ids;
-      note_accepted(m, now_ns);
+      if (!accept_dronecan(ps, m, t, now_ns)) {
+        return FrameStatus::kMalformed;
+      }
       map_ice_status(s, now_ns);
       return FrameStatus::kAccepted;
     }
     case TelemetryMessage::kDroneCanStaticPressure: {
       dronecan::StaticPressure s;
-      if (dronecan::decode_static_pressure(t.payload, s) != dronecan::PayloadStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      ms.counters.lost += t.skipped_transfer_ids;
-      note_accepted(m, now_ns);
-      offer_or_na(Quantity::kStaticPressure, m, static_cast<double>(s.static_pressure_pa), false, now_ns);
-      return FrameStatus::kAccepted;
+      const dronecan::PayloadStatus ps = dronecan::decode_static_pressure(t.payload, s);
+      return offer_dronecan(ps, m, t, Quantity::kStaticPressure, s.static_pressure_pa, now_ns);
     }
     default: {
       dronecan::StaticTemperature s;
-      if (dronecan::decode_static_temperature(t.payload, s) != dronecan::PayloadStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      ms.counters.lost += t.skipped_transfer_ids;
-      note_accepted(m, now_ns);
-      offer_or_na(Quantity::kOat, m, static_cast<double>(s.static_temperature_k), false, now_ns);
-      return FrameStatus::kAccepted;
+      const dronecan::PayloadStatus ps = dronecan::decode_static_temperature(t.payload, s);
+      return offer_dronecan(ps, m, t, Quantity::kOat, s.static_temperature_k, now_ns);
     }
   }
+}
+
+bool TelemetryMonitor::accept_dronecan(dronecan::PayloadStatus ps, TelemetryMessage m, const dronecan::Transfer& t,
+                                       std::uint64_t now_ns) noexcept {
+  MessageSlot& ms = messages_[to_index(m)];
+  if (ps != dronecan::PayloadStatus::kOk) {
+    ++ms.counters.decode_errors;
+    return false;
+  }
+  ms.counters.lost += t.skipped_transfer_ids;
+  note_accepted(m, now_ns);
+  return true;
+}
+
+FrameStatus TelemetryMonitor::offer_dronecan(dronecan::PayloadStatus ps, TelemetryMessage m,
+                                             const dronecan::Transfer& t, Quantity q, float value,
+                                             std::uint64_t now_ns) noexcept {
+  if (!accept_dronecan(ps, m, t, now_ns)) {
+    return FrameStatus::kMalformed;
+  }
+  offer_or_na(q, m, static_cast<double>(value), false, now_ns);
+  return FrameStatus::kAccepted;
 }
 
 void TelemetryMonitor::map_ice_status(const dronecan::IceStatus& s, std::uint64_t now_ns) noexcept {

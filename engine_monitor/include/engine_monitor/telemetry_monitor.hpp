@@ -250,6 +250,14 @@ class TelemetryMonitor {
 
   FrameStatus handle_error_frame(PortCounters& pc, const hal::CanFrame& f) noexcept;
   FrameStatus handle_dronecan(std::uint8_t port, const hal::CanFrame& f, std::uint64_t now_ns) noexcept;
+  // A decoded DroneCAN payload: false (a decode error, counted) unless ps is
+  // kOk; else the transfer ids skipped since the last one count as lost and
+  // m is accepted.
+  bool accept_dronecan(dronecan::PayloadStatus ps, TelemetryMessage m, const dronecan::Transfer& t,
+                       std::uint64_t now_ns) noexcept;
+  // accept_dronecan(), then the payload's one value offered as q (NaN: not available).
+  FrameStatus offer_dronecan(dronecan::PayloadStatus ps, TelemetryMessage m, const dronecan::Transfer& t, Quantity q,
+                             float value, std::uint64_t now_ns) noexcept;
   FrameStatus handle_j1939(const hal::CanFrame& f, std::uint64_t now_ns) noexcept;
   FrameStatus handle_native(const hal::CanFrame& f, std::uint64_t now_ns) noexcept;
   // DLC, CRC and counter verdict for a decoded native frame; kAccepted = use it.
