@@ -48,6 +48,20 @@ void sweep(double lo, double hi, int n, F&& check) {
   }
 }
 
+// Largest error(draw) over n calls, where draw() is the next of a fixed
+// sequence of uniform doubles from [lo, hi] (seeded: the same every run).
+template <typename E>
+double worst_over_random(std::uint64_t seed, double lo, double hi, int n, E&& error) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  const auto draw = [&] { return u(rng); };
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    worst = std::fmax(worst, error(draw));
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST(DetMath, ConstantsMatchNumbers) {
@@ -65,13 +79,10 @@ TEST(DetMath, FiniteMatchesIsfinite) {
 }
 
 TEST(DetMath, ExpWithinTwoUlpOfLibmOverTheNormalRange) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-708.3, 709.78);
-  double worst = 0.0;
-  for (int i = 0; i < 200000; ++i) {
-    const double x = u(rng);
-    worst = std::fmax(worst, ulp_error(dm::exp(x), std::exp(x)));
-  }
+  const double worst = worst_over_random(42, -708.3, 709.78, 200000, [](auto& draw) {
+    const double x = draw();
+    return ulp_error(dm::exp(x), std::exp(x));
+  });
   EXPECT_LE(worst, 2.0);
   sweep(-700.0, 700.0, 20011, [](double x) { EXPECT_LE(ulp_distance(dm::exp(x), std::exp(x)), 2) << x; });
   // The ranges the terrain ([-50, 0]) and the atmosphere use.
@@ -175,14 +186,10 @@ TEST(DetMath, AsinWithinFourUlpOfLibm) {
 }
 
 TEST(DetMath, TrigMatchesLibm) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-20.0, 20.0);
-  double worst_abs = 0.0;
-  for (int i = 0; i < 200000; ++i) {
-    const double x = u(rng);
-    worst_abs = std::fmax(worst_abs, std::fabs(dm::sin(x) - std::sin(x)));
-    worst_abs = std::fmax(worst_abs, std::fabs(dm::cos(x) - std::cos(x)));
-  }
+  const double worst_abs = worst_over_random(7, -20.0, 20.0, 200000, [](auto& draw) {
+    const double x = draw();
+    return std::fmax(std::fabs(dm::sin(x) - std::sin(x)), std::fabs(dm::cos(x) - std::cos(x)));
+  });
   EXPECT_LE(worst_abs, 4e-16);
   // Angles the limits use (0..180 deg): cos absolutely, tan in ulp.
   for (int i = 1; i < 1800; ++i) {
@@ -204,14 +211,11 @@ TEST(DetMath, TrigMatchesLibm) {
 }
 
 TEST(DetMath, Atan2MatchesLibm) {
-  std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-1e3, 1e3);
-  double worst_ulp = 0.0;
-  for (int i = 0; i < 200000; ++i) {
-    const double y = u(rng);
-    const double x = u(rng);
-    worst_ulp = std::fmax(worst_ulp, ulp_error(dm::atan2(y, x), std::atan2(y, x)));
-  }
+  const double worst_ulp = worst_over_random(13, -1e3, 1e3, 200000, [](auto& draw) {
+    const double y = draw();
+    const double x = draw();
+    return ulp_error(dm::atan2(y, x), std::atan2(y, x));
+  });
   EXPECT_LE(worst_ulp, 4.0);
   // Quadrants, axes and special values as libm defines them.
   for (const auto& [y, x] : {std::pair{0.0, 1.0}, std::pair{1.0, 0.0}, std::pair{0.0, -1.0}, std::pair{-1.0, 0.0},

@@ -10,6 +10,7 @@
 #include "engine_monitor/telemetry_limits.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "hal/clock.hpp"
+#include "monitor_fixture.hpp"
 #include "telemetry_test_support.hpp"
 #include "uavcfg/profile_loader.hpp"
 
@@ -24,22 +25,14 @@ using telemetry_test::kS;
 
 namespace {
 
-class LimitsTest : public ::testing::Test {
+class LimitsTest : public telemetry_test::MonitorFixture {
  protected:
-  void SetUp() override { ASSERT_EQ(mon.init(telemetry_test::two_bus_config()), ConfigStatus::kOk); }
   template <typename M>
   hal::CanFrame make(const M& m, MsgId id) {
     hal::CanFrame f;
     EXPECT_EQ(codec.encode(m, counters.next(id), f), hal::native::EncodeStatus::kOk);
     return f;
   }
-  FrameStatus feed(const hal::CanFrame& f) { return mon.on_frame(0, f, clock.now_ns()); }
-  void update() { mon.update(clock.now_ns()); }
-
-  TelemetryMonitor mon;
-  hal::ManualClock clock{10 * kS};
-  hal::native::Codec codec;
-  hal::native::TxCounters counters;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "engine_monitor/telemetry_limits.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "hal/clock.hpp"
+#include "monitor_fixture.hpp"
 #include "telemetry_test_support.hpp"
 
 using namespace engine_monitor;
@@ -80,10 +81,8 @@ hal::CanFrame j1939_amb(std::uint16_t ambient_raw, std::uint8_t baro_raw = 0xFF)
   return f;
 }
 
-class MonitorTest : public ::testing::Test {
+class MonitorTest : public telemetry_test::MonitorFixture {
  protected:
-  void SetUp() override { ASSERT_EQ(mon.init(two_bus_config()), ConfigStatus::kOk); }
-
   template <typename M>
   hal::CanFrame make(const M& m, MsgId id) {
     hal::CanFrame f;
@@ -97,8 +96,6 @@ class MonitorTest : public ::testing::Test {
     EXPECT_EQ(codec.encode(m, counter, f), hal::native::EncodeStatus::kOk);
     return f;
   }
-  FrameStatus feed(const hal::CanFrame& f, std::uint8_t port = 0) { return mon.on_frame(port, f, clock.now_ns()); }
-  void update() { mon.update(clock.now_ns()); }
   // The inputs the limits need, fresh.
   void feed_nominal() {
     EXPECT_EQ(feed(make(eng_fast(), MsgId::kEngFast)), FrameStatus::kAccepted);
@@ -106,11 +103,6 @@ class MonitorTest : public ::testing::Test {
     EXPECT_EQ(feed(make(air_data(), MsgId::kAirData)), FrameStatus::kAccepted);
   }
   const MessageCounters& c(TelemetryMessage m) const { return mon.counters(m); }
-
-  TelemetryMonitor mon;
-  hal::ManualClock clock{10 * kS};
-  hal::native::Codec codec;
-  hal::native::TxCounters counters;
 };
 
 }  // namespace

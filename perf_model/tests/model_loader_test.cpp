@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 #include <unistd.h>
 
@@ -91,6 +92,14 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
+// Loads `text`: the ConfigError message must contain every one of `parts`.
+void expect_error_names(const std::string& text, std::initializer_list<const char*> parts) {
+  const std::string msg = error_of(text);
+  for (const char* part : parts) {
+    EXPECT_NE(msg.find(part), std::string::npos) << msg;
+  }
+}
+
 }  // namespace
 
 TEST(ProfileLoader, ShippedProfilesLoadAndValidate) {
@@ -131,31 +140,20 @@ TEST(ProfileLoader, MissingKeyIsNamed) {
 
 TEST(ProfileLoader, MissingTableIsNamed) {
   const std::string text = replaced("[engine]", "[engine_typo]");
-  const std::string msg = error_of(text);
-  EXPECT_NE(msg.find("'engine'"), std::string::npos) << msg;
+  expect_error_names(text, {"'engine'"});
 }
 
 TEST(ProfileLoader, UnknownKeyIsNamed) {
-  std::string msg = error_of(with_line("cd0", "cd0 = 0.033\ncd_0 = 0.02"));
-  EXPECT_NE(msg.find("airframe.cd_0"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("unknown"), std::string::npos) << msg;
-  msg = error_of(kBase + "\n[extra]\nx = 1\n");
-  EXPECT_NE(msg.find("'extra'"), std::string::npos) << msg;
-  msg = error_of(with_line("lapse", "lapse = \"corrected\"\ncolour = \"red\""));
-  EXPECT_NE(msg.find("model.colour"), std::string::npos) << msg;
+  expect_error_names(with_line("cd0", "cd0 = 0.033\ncd_0 = 0.02"), {"airframe.cd_0", "unknown"});
+  expect_error_names(kBase + "\n[extra]\nx = 1\n", {"'extra'"});
+  expect_error_names(with_line("lapse", "lapse = \"corrected\"\ncolour = \"red\""), {"model.colour"});
 }
 
 TEST(ProfileLoader, WrongTypeIsNamed) {
-  std::string msg = error_of(with_line("mass_kg", "mass_kg = \"86\""));
-  EXPECT_NE(msg.find("airframe.mass_kg"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("expected a number"), std::string::npos) << msg;
-  msg = error_of(with_line("count", "count = 17.5"));
-  EXPECT_NE(msg.find("bands.count"), std::string::npos) << msg;
-  msg = error_of(replaced("policy = \"fraction_of_vmax\"", "policy = 3"));
-  EXPECT_NE(msg.find("cruise.policy"), std::string::npos) << msg;
-  msg = error_of(with_line("cd0", "cd0 = nan"));
-  EXPECT_NE(msg.find("airframe.cd0"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("finite"), std::string::npos) << msg;
+  expect_error_names(with_line("mass_kg", "mass_kg = \"86\""), {"airframe.mass_kg", "expected a number"});
+  expect_error_names(with_line("count", "count = 17.5"), {"bands.count"});
+  expect_error_names(replaced("policy = \"fraction_of_vmax\"", "policy = 3"), {"cruise.policy"});
+  expect_error_names(with_line("cd0", "cd0 = nan"), {"airframe.cd0", "finite"});
 }
 
 TEST(ProfileLoader, OutOfRangeValueIsNamedWithItsConstraint) {
@@ -188,24 +186,16 @@ TEST(ProfileLoader, OutOfRangeValueIsNamedWithItsConstraint) {
     EXPECT_NE(msg.find(std::string("'") + c.dotted + "'"), std::string::npos) << c.key << ": " << msg;
     EXPECT_NE(msg.find("invalid profile"), std::string::npos) << msg;
   }
-  const std::string msg = error_of(with_line("count", "count = 40"));
-  EXPECT_NE(msg.find("bands.count"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("outside the allowed range"), std::string::npos) << msg;
+  expect_error_names(with_line("count", "count = 40"), {"bands.count", "outside the allowed range"});
 }
 
 TEST(ProfileLoader, BadEnumStringsAreNamed) {
-  std::string msg = error_of(with_line("lapse", "lapse = \"inverted\""));
-  EXPECT_NE(msg.find("model.lapse"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("\"corrected\""), std::string::npos) << msg;
-  msg = error_of(replaced("policy = \"fraction_of_vmax\"", "policy = \"fastest\""));
-  EXPECT_NE(msg.find("cruise.policy"), std::string::npos) << msg;
-  msg = error_of(replaced("policy = \"min_drag\"", "policy = \"steep\""));
-  EXPECT_NE(msg.find("climb.policy"), std::string::npos) << msg;
+  expect_error_names(with_line("lapse", "lapse = \"inverted\""), {"model.lapse", "\"corrected\""});
+  expect_error_names(replaced("policy = \"fraction_of_vmax\"", "policy = \"fastest\""), {"cruise.policy"});
+  expect_error_names(replaced("policy = \"min_drag\"", "policy = \"steep\""), {"climb.policy"});
   // A climb speed only with the fixed policy, and then required.
-  msg = error_of(replaced("policy = \"min_drag\"", "policy = \"min_drag\"\nspeed_mps = 25"));
-  EXPECT_NE(msg.find("climb.speed_mps"), std::string::npos) << msg;
-  msg = error_of(replaced("policy = \"min_drag\"", "policy = \"fixed\""));
-  EXPECT_NE(msg.find("climb.speed_mps"), std::string::npos) << msg;
+  expect_error_names(replaced("policy = \"min_drag\"", "policy = \"min_drag\"\nspeed_mps = 25"), {"climb.speed_mps"});
+  expect_error_names(replaced("policy = \"min_drag\"", "policy = \"fixed\""), {"climb.speed_mps"});
   EXPECT_EQ(error_of(replaced("policy = \"min_drag\"", "policy = \"fixed\"\nspeed_mps = 25")), "");
 }
 
@@ -231,8 +221,7 @@ TEST(ProfileLoader, OptionalTablesTakeDefaults) {
 }
 
 TEST(ProfileLoader, SyntaxErrorAndMissingFile) {
-  std::string msg = error_of(kBase + "\n[airframe\n");
-  EXPECT_NE(msg.find("syntax"), std::string::npos) << msg;
+  expect_error_names(kBase + "\n[airframe\n", {"syntax"});
   try {
     (void)uavcfg::load_profile("/nonexistent/profile.toml");
     FAIL() << "no error";

@@ -523,11 +523,15 @@ TEST(Properties, RemainingRangeFromMassAndFuel) {
 }
 
 namespace {
-struct BadInput {
+// One bad-value case: what it is, how it spoils a good T, the status it must give.
+template <typename T, typename Status>
+struct BadCase {
   const char* what;
-  std::function<void(FlightCondition&)> set;
-  InputFault fault;
+  std::function<void(T&)> set;
+  Status want;
 };
+using BadInput = BadCase<FlightCondition, InputFault>;
+using BadProfile = BadCase<Profile, ProfileStatus>;
 }  // namespace
 
 TEST(Validation, EveryBadInputHasANamedStatus) {
@@ -576,7 +580,7 @@ TEST(Validation, EveryBadInputHasANamedStatus) {
     FlightLimits L{};
     EXPECT_EQ(compute_limits(p, c, L), LimitsStatus::kInvalidInput) << b.what;
     EXPECT_EQ(L.status, LimitsStatus::kInvalidInput) << b.what;
-    EXPECT_EQ(L.input_fault, b.fault) << b.what << ": " << to_string(L.input_fault);
+    EXPECT_EQ(L.input_fault, b.want) << b.what << ": " << to_string(L.input_fault);
     // Safe content: the conservative fallback values, all finite.
     EXPECT_TRUE(L.is_fallback) << b.what;
     EXPECT_DOUBLE_EQ(L.theta_max_rad, p.fallback.max_climb_rad) << b.what;
@@ -602,14 +606,6 @@ TEST(Validation, UnusedAlternativesAreIgnored) {
     EXPECT_NE(run(p, e).status, LimitsStatus::kInvalidInput) << e.altitude_m << " " << e.isa_offset_k;
   }
 }
-
-namespace {
-struct BadProfile {
-  const char* what;
-  std::function<void(Profile&)> set;
-  ProfileStatus status;
-};
-}  // namespace
 
 TEST(Validation, EveryBadProfileFieldHasANamedStatus) {
   const std::vector<BadProfile> cases = {
@@ -653,7 +649,7 @@ TEST(Validation, EveryBadProfileFieldHasANamedStatus) {
   for (const BadProfile& b : cases) {
     Profile p = load("uav1.toml");
     b.set(p);
-    EXPECT_EQ(validate_profile(p), b.status) << b.what;
+    EXPECT_EQ(validate_profile(p), b.want) << b.what;
     FlightLimits L{};
     EXPECT_EQ(compute_limits(p, cond(1000.0), L), LimitsStatus::kInvalidProfile) << b.what;
     EXPECT_EQ(L.theta_max_rad, 0.0);

@@ -33,23 +33,17 @@ inline DefaultWorld seed_world() {
   return w;
 }
 
-// Seed Table 2.
-inline Limits uav1_limits() {
+// Seed Table 2: climb and turn angles in degrees, l_min and range in metres.
+inline Limits seed_limits(double theta_max_deg, double beta_max_deg, double min_segment_m, double range_m) {
   Limits l;
-  l.theta_max_rad = 26.87 * kDeg;
-  l.beta_max_rad = 47.34 * kDeg;
-  l.min_segment_m = 1200.0;
-  l.range_m = 285000.0;
+  l.theta_max_rad = theta_max_deg * kDeg;
+  l.beta_max_rad = beta_max_deg * kDeg;
+  l.min_segment_m = min_segment_m;
+  l.range_m = range_m;
   return l;
 }
-inline Limits uav2_limits() {
-  Limits l;
-  l.theta_max_rad = 35.24 * kDeg;
-  l.beta_max_rad = 58.36 * kDeg;
-  l.min_segment_m = 1200.0;
-  l.range_m = 356000.0;
-  return l;
-}
+inline Limits uav1_limits() { return seed_limits(26.87, 47.34, 1200.0, 285000.0); }
+inline Limits uav2_limits() { return seed_limits(35.24, 58.36, 1200.0, 356000.0); }
 
 inline Query seed_query() {
   Query q;
