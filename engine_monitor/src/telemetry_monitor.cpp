@@ -136,31 +136,29 @@ FrameStatus TelemetryMonitor::on_frame(std::uint8_t port, const hal::CanFrame& f
     pc.bus_state = hal::BusState::kErrorActive;
     ++pc.recovered_implicitly;
   }
+  // The port's decoders in turn (native for 11-bit ids; DroneCAN, then J1939
+  // for 29-bit ids): the first that claims the frame decides its status.
   const PortDecoders& d = cfg_.ports[port];
+  FrameStatus st = FrameStatus::kForeign;
   if (!frame.is_extended()) {
     if (d.native) {
-      const FrameStatus st = handle_native(frame, now);
-      if (st != FrameStatus::kForeign) {
-        return st;
-      }
+      st = handle_native(frame, now);
     }
-    ++pc.foreign_standard;
-    return FrameStatus::kForeign;
+    if (st == FrameStatus::kForeign) {
+      ++pc.foreign_standard;
+    }
+    return st;
   }
   if (d.dronecan) {
-    const FrameStatus st = handle_dronecan(port, frame, now);
-    if (st != FrameStatus::kForeign) {
-      return st;
-    }
+    st = handle_dronecan(port, frame, now);
   }
-  if (d.j1939) {
-    const FrameStatus st = handle_j1939(frame, now);
-    if (st != FrameStatus::kForeign) {
-      return st;
-    }
+  if (st == FrameStatus::kForeign && d.j1939) {
+    st = handle_j1939(frame, now);
   }
-  ++pc.foreign_extended;
-  return FrameStatus::kForeign;
+  if (st == FrameStatus::kForeign) {
+    ++pc.foreign_extended;
+  }
+  return st;
 }
 
 FrameStatus TelemetryMonitor::handle_error_frame(PortCounters& pc, const hal::CanFrame& f) noexcept {
@@ -520,6 +518,19 @@ void TelemetryMonitor::offer_j1939(Quantity q, TelemetryMessage m, const j1939::
   }
 }
 
+template <typename Msg>
+FrameStatus TelemetryMonitor::decode_j1939(j1939::DecodeStatus (*decode)(const hal::CanFrame&, Msg&),
+                                           const hal::CanFrame& f, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  Msg v;
+  if (decode(f, v) != j1939::DecodeStatus::kOk) {
+    ++mutable_counters(m).decode_errors;
+    return FrameStatus::kMalformed;
+  }
+  note_accepted(m, now_ns);
+  take_j1939(v, m, now_ns);
+  return FrameStatus::kAccepted;
+}
+
 FrameStatus TelemetryMonitor::handle_j1939(const hal::CanFrame& f, std::uint64_t now_ns) noexcept {
   j1939::Id id;
   if (j1939::parse_id(f.id, id) != j1939::IdStatus::kOk) {
@@ -548,73 +559,53 @@ FrameStatus TelemetryMonitor::handle_j1939(const hal::CanFrame& f, std::uint64_t
     return FrameStatus::kBadDlc;
   }
   switch (m) {
-    case TelemetryMessage::kJ1939Eec1: {
-      j1939::Eec1 e;
-      if (j1939::decode_eec1(f, e) != j1939::DecodeStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
+    case TelemetryMessage::kJ1939Eec1: return decode_j1939(j1939::decode_eec1, f, m, now_ns);
+    case TelemetryMessage::kJ1939Et1: return decode_j1939(j1939::decode_et1, f, m, now_ns);
+    case TelemetryMessage::kJ1939Amb: return decode_j1939(j1939::decode_amb, f, m, now_ns);
+    default: return decode_j1939(j1939::decode_lfe, f, m, now_ns);
+  }
+}
+
+void TelemetryMonitor::take_j1939(const j1939::Eec1& e, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  offer_j1939(Quantity::kEngineSpeed, m, e.engine_speed_rpm, false, now_ns);
+  // J1939 has no engine state: derive it from the speed (estimated).
+  if (e.engine_speed_rpm.valid()) {
+    const EngineState st =
+        e.engine_speed_rpm.value >= cfg_.j1939.running_speed_rpm ? EngineState::kRunning : EngineState::kStopped;
+    (void)offer(Quantity::kEngineState, m, static_cast<double>(st), true, now_ns);
+  } else {
+    mark_not_available(Quantity::kEngineState, m, now_ns);
+  }
+  if (std::isfinite(cfg_.j1939.reference_torque_nm)) {
+    if (e.engine_speed_rpm.valid() && e.actual_torque_percent.valid()) {
+      double net_percent = e.actual_torque_percent.value - cfg_.j1939.friction_torque_percent;
+      net_percent = net_percent > 0.0 ? net_percent : 0.0;
+      const double omega_rad_s = e.engine_speed_rpm.value * kTwoPi / 60.0;
+      (void)offer(Quantity::kShaftPower, m, net_percent / 100.0 * cfg_.j1939.reference_torque_nm * omega_rad_s,
+                  true, now_ns);
+    } else {
+      if (e.actual_torque_percent.cls == j1939::RawClass::kError) {
+        ++mutable_counters(m).sensor_errors;
       }
-      note_accepted(m, now_ns);
-      offer_j1939(Quantity::kEngineSpeed, m, e.engine_speed_rpm, false, now_ns);
-      // J1939 has no engine state: derive it from the speed (estimated).
-      if (e.engine_speed_rpm.valid()) {
-        const EngineState st =
-            e.engine_speed_rpm.value >= cfg_.j1939.running_speed_rpm ? EngineState::kRunning : EngineState::kStopped;
-        (void)offer(Quantity::kEngineState, m, static_cast<double>(st), true, now_ns);
-      } else {
-        mark_not_available(Quantity::kEngineState, m, now_ns);
-      }
-      if (std::isfinite(cfg_.j1939.reference_torque_nm)) {
-        if (e.engine_speed_rpm.valid() && e.actual_torque_percent.valid()) {
-          double net_percent = e.actual_torque_percent.value - cfg_.j1939.friction_torque_percent;
-          net_percent = net_percent > 0.0 ? net_percent : 0.0;
-          const double omega_rad_s = e.engine_speed_rpm.value * kTwoPi / 60.0;
-          (void)offer(Quantity::kShaftPower, m, net_percent / 100.0 * cfg_.j1939.reference_torque_nm * omega_rad_s,
-                      true, now_ns);
-        } else {
-          if (e.actual_torque_percent.cls == j1939::RawClass::kError) {
-            ++ms.counters.sensor_errors;
-          }
-          mark_not_available(Quantity::kShaftPower, m, now_ns);
-        }
-      }
-      return FrameStatus::kAccepted;
-    }
-    case TelemetryMessage::kJ1939Et1: {
-      j1939::Et1 e;
-      if (j1939::decode_et1(f, e) != j1939::DecodeStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      note_accepted(m, now_ns);
-      offer_j1939(Quantity::kCoolantTemp, m, e.coolant_temp_k, false, now_ns);
-      offer_j1939(Quantity::kOilTemp, m, e.oil_temp_k, false, now_ns);
-      return FrameStatus::kAccepted;
-    }
-    case TelemetryMessage::kJ1939Amb: {
-      j1939::Amb a;
-      if (j1939::decode_amb(f, a) != j1939::DecodeStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      note_accepted(m, now_ns);
-      // 0.5 kPa steps (~40 m): static pressure of last resort only.
-      offer_j1939(Quantity::kStaticPressure, m, a.barometric_pressure_pa, false, now_ns, Grade::kFallback);
-      offer_j1939(Quantity::kOat, m, a.ambient_air_temp_k, false, now_ns);
-      return FrameStatus::kAccepted;
-    }
-    default: {
-      j1939::Lfe l;
-      if (j1939::decode_lfe(f, l) != j1939::DecodeStatus::kOk) {
-        ++ms.counters.decode_errors;
-        return FrameStatus::kMalformed;
-      }
-      note_accepted(m, now_ns);
-      offer_j1939(Quantity::kFuelFlow, m, l.fuel_rate_cm3_per_min, false, now_ns);
-      offer_j1939(Quantity::kThrottle, m, l.throttle_fraction, false, now_ns);
-      return FrameStatus::kAccepted;
+      mark_not_available(Quantity::kShaftPower, m, now_ns);
     }
   }
+}
+
+void TelemetryMonitor::take_j1939(const j1939::Et1& e, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  offer_j1939(Quantity::kCoolantTemp, m, e.coolant_temp_k, false, now_ns);
+  offer_j1939(Quantity::kOilTemp, m, e.oil_temp_k, false, now_ns);
+}
+
+void TelemetryMonitor::take_j1939(const j1939::Amb& a, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  // 0.5 kPa steps (~40 m): static pressure of last resort only.
+  offer_j1939(Quantity::kStaticPressure, m, a.barometric_pressure_pa, false, now_ns, Grade::kFallback);
+  offer_j1939(Quantity::kOat, m, a.ambient_air_temp_k, false, now_ns);
+}
+
+void TelemetryMonitor::take_j1939(const j1939::Lfe& l, TelemetryMessage m, std::uint64_t now_ns) noexcept {
+  offer_j1939(Quantity::kFuelFlow, m, l.fuel_rate_cm3_per_min, false, now_ns);
+  offer_j1939(Quantity::kThrottle, m, l.throttle_fraction, false, now_ns);
 }
 
 // ------------------------------------------------------------------ update

@@ -319,6 +319,15 @@ class TelemetryMonitor {
   [[nodiscard]] std::size_t checked_components(Quantity q) const noexcept;
   void write_state(Quantity q, const Candidate* c) noexcept;
   void map_ice_status(const dronecan::IceStatus& s, std::uint64_t now_ns) noexcept;
+  // Decodes one J1939 frame of message m with `decode`: malformed (counted)
+  // or accepted and mapped into the state by the take_j1939() overload of Msg.
+  template <typename Msg>
+  FrameStatus decode_j1939(j1939::DecodeStatus (*decode)(const hal::CanFrame&, Msg&), const hal::CanFrame& f,
+                           TelemetryMessage m, std::uint64_t now_ns) noexcept;
+  void take_j1939(const j1939::Eec1& e, TelemetryMessage m, std::uint64_t now_ns) noexcept;
+  void take_j1939(const j1939::Et1& e, TelemetryMessage m, std::uint64_t now_ns) noexcept;
+  void take_j1939(const j1939::Amb& a, TelemetryMessage m, std::uint64_t now_ns) noexcept;
+  void take_j1939(const j1939::Lfe& l, TelemetryMessage m, std::uint64_t now_ns) noexcept;
   void offer_j1939(Quantity q, TelemetryMessage m, const j1939::Param& p, bool estimated, std::uint64_t now_ns,
                    Grade grade = Grade::kNormal) noexcept;
   void resolve(Quantity q, std::uint64_t now_ns) noexcept;
