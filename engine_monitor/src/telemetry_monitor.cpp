@@ -553,9 +553,8 @@ FrameStatus TelemetryMonitor::handle_j1939(const hal::CanFrame& f, std::uint64_t
       break;
     default: return FrameStatus::kForeign;
   }
-  MessageSlot& ms = messages_[to_index(m)];
   if (f.len != j1939::kPayloadBytes) {
-    ++ms.counters.dlc_errors;
+    ++mutable_counters(m).dlc_errors;
     return FrameStatus::kBadDlc;
   }
   switch (m) {
