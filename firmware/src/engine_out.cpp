@@ -207,6 +207,33 @@ void EngineOut::track(const engine_monitor::TelemetryState& s) noexcept {
   off_leg_m = std::sqrt(dx * dx + dy * dy);
 }
 
+glide::GlideModel EngineOut::glide_model(const engine_monitor::TelemetryState& s) const noexcept {
+  glide::GlideModel m;
+  m.horizontal_speed_mps = perf_.horizontal_speed_mps;
+  m.sink_rate_mps = perf_.sink_rate_mps;
+  m.turn_radius_m = perf_.turn_radius_m;
+  m.height_per_rad_m = perf_.height_per_rad_m;
+  // An engine that fails at cruise speed, or on a climb's lead-in, leaves
+  // the aircraft well above its best-glide speed. The autopilot bleeds the
+  // excess by pitch (flying level meanwhile), and until it has, a turn at
+  // the glide bank limit is wider by (V / v_bg)^2 than the best-glide turn
+  // the route is planned with. Campaign mission 704 (53 m/s against 26) flew
+  // its first turn 500 m outside the planned one, into rising ground. So the
+  // glide planner also checks the first turn on the circle of the present
+  // true airspeed, and does not take a turn whose wider arc meets the
+  // terrain.
+  using engine_monitor::Quantity;
+  const double v_bg = perf_.best_glide_speed_mps;
+  if (s.fresh(Quantity::kTas) && v_bg > 0.0 && s.tas_mps > v_bg && detmath::finite(s.tas_mps)) {
+    // At most 2.5 v_bg: a reading beyond that (a glitch inside the
+    // telemetry's range check) must not turn every site out of reach.
+    constexpr double kMaxSpeedRatio = 2.5;
+    const double r = s.tas_mps / v_bg < kMaxSpeedRatio ? s.tas_mps / v_bg : kMaxSpeedRatio;
+    m.first_turn_radius_m = m.turn_radius_m * r * r;
+  }
+  return m;
+}
+
 void EngineOut::plan(const engine_monitor::TelemetryState& s, const perf_model::FlightCondition& condition,
                      RouteSession& session, std::uint8_t epoch, bool force, std::uint64_t now_ns) noexcept {
   using engine_monitor::Quantity;
@@ -235,11 +262,7 @@ void EngineOut::plan(const engine_monitor::TelemetryState& s, const perf_model::
     }
     return;
   }
-  glide::GlideModel model;
-  model.horizontal_speed_mps = perf_.horizontal_speed_mps;
-  model.sink_rate_mps = perf_.sink_rate_mps;
-  model.turn_radius_m = perf_.turn_radius_m;
-  model.height_per_rad_m = perf_.height_per_rad_m;
+  const glide::GlideModel model = glide_model(s);
   glide::GlideState st;
   st.position_m = planner::Vec3(s.position_enu_m[0], s.position_enu_m[1], s.position_enu_m[2]);
   st.track_rad = s.heading_rad;

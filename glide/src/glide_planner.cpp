@@ -89,6 +89,11 @@ struct Ctx {
   // speed a tailwind gives, ((v_h + |w|) / v_h)^2 larger, so that a turn the
   // route asks for can be flown on its downwind side at the bank limit.
   double r_ground;
+  // The same for the turn from the present track as the aircraft flies it
+  // while it is still faster than best glide (GlideModel::
+  // first_turn_radius_m; r_ground otherwise): arc_clear checks that wider
+  // arc too.
+  double r_first;
   // The turn's extra loss per radian over the straight glide's (the bank's
   // added sink), for the turn from the present track.
   double turn_extra_per_rad;
@@ -226,20 +231,39 @@ double arc_loss(const Ctx& c, int side, double phi) noexcept {
 
 // The arc keeps the clearance: sampled every kLegCheckStepM of arc length
 // with the height it loses (arc_loss).
-bool arc_clear(const Ctx& c, const Turn& t, V2 p0, double z0) noexcept {
-  const double len = t.angle * c.r_ground;
-  const auto n = static_cast<std::size_t>(len / kLegCheckStepM) + 1U;
+// One arc of the turn `t` (its centre moved to radius r along the same
+// side) sampled every kLegCheckStepM with the height arc_loss gives at each
+// angle: above the terrain + clearance, and inside the box when in_box.
+bool arc_samples_clear(const Ctx& c, const Turn& t, V2 p0, double z0, double r, bool in_box = true) noexcept {
+  const auto n = static_cast<std::size_t>(t.angle * r / kLegCheckStepM) + 1U;
   if (n > kMaxLegChecks) {
     return false;
   }
+  Turn arc = t;
+  arc.centre = p0 + (t.centre - p0) * (r / c.r_ground);
   for (std::size_t i = 1; i <= n; ++i) {
     const double phi = t.angle * static_cast<double>(i) / static_cast<double>(n);
-    const V2 q = arc_point(t, p0, phi);
-    if (!c.inside_xy(q) || z0 - arc_loss(c, t.side, phi) < c.terrain(q.x, q.y) + c.clearance_req_m) {
+    const V2 q = arc_point(arc, p0, phi);
+    if ((in_box && !c.inside_xy(q)) || z0 - arc_loss(c, t.side, phi) < c.terrain(q.x, q.y) + c.clearance_req_m) {
       return false;
     }
   }
   return true;
+}
+
+// A site route's first turn keeps the clearance on the ground circle it is
+// planned on, and, while the aircraft is faster than best glide, on the
+// wider circle it flies until it has slowed (r_first): the route's heights
+// stay those of the best-glide turn (the aircraft flies level while it
+// bleeds the speed), but a turn whose wider arc meets the terrain is not
+// taken. The wider arc is where the aircraft will be whatever is planned,
+// so only its terrain counts (beyond the box edge too: the terrain model is
+// defined there). (The footprint and the off-field choice keep the
+// best-glide arc: with no site left, the wider check would only take
+// directions away.)
+bool arc_clear(const Ctx& c, const Turn& t, V2 p0, double z0) noexcept {
+  return arc_samples_clear(c, t, p0, z0, c.r_ground) &&
+         (!(c.r_first > c.r_ground) || arc_samples_clear(c, t, p0, z0, c.r_first, false));
 }
 
 // ---- footprint ------------------------------------------------------------------
@@ -257,7 +281,9 @@ void footprint(const Ctx& c, Footprint& out) noexcept {
       continue;  // the wind does not allow this track: reach 0
     }
     const Turn turn = turn_onto(p0, d0, c.r_ground, t);
-    if (!arc_clear(c, turn, p0, z0)) {
+    // The best-glide arc only: the footprint is the reach of the glide the
+    // route is planned with (the wider arc is a site route's check).
+    if (!arc_samples_clear(c, turn, p0, z0, c.r_ground)) {
       continue;  // the turn onto this track already comes below the clearance
     }
     const double z_start = z0 - arc_loss(c, turn.side, turn.angle);
@@ -1077,10 +1103,27 @@ void off_field(const Ctx& c, GlidePlan& out) noexcept {
   out.route.cost_m = norm(V2{bx, by} - p0);
 }
 
-double ground_radius(const GlideModel& m, const GlideState& st) noexcept {
+// The ground radius of a turn of still-air radius radius_m flown at the
+// horizontal airspeed speed_mps: on its downwind side the ground speed is
+// (speed + |w|), the radius ((speed + |w|) / speed)^2 larger.
+double ground_radius(const GlideState& st, double radius_m, double speed_mps) noexcept {
   const double w = std::sqrt(st.wind_east_mps * st.wind_east_mps + st.wind_north_mps * st.wind_north_mps);
-  const double f = (m.horizontal_speed_mps + w) / m.horizontal_speed_mps;
-  return m.turn_radius_m * f * f;
+  const double f = (speed_mps + w) / speed_mps;
+  return radius_m * f * f;
+}
+
+double ground_radius(const GlideModel& m, const GlideState& st) noexcept {
+  return ground_radius(st, m.turn_radius_m, m.horizontal_speed_mps);
+}
+
+// The first turn as flown while faster than best glide: the radius grows
+// with the square of the speed, so that speed is v_h sqrt(first / turn).
+double first_ground_radius(const GlideModel& m, const GlideState& st) noexcept {
+  if (!(m.first_turn_radius_m > m.turn_radius_m)) {
+    return ground_radius(m, st);
+  }
+  const double speed = m.horizontal_speed_mps * std::sqrt(m.first_turn_radius_m / m.turn_radius_m);
+  return ground_radius(st, m.first_turn_radius_m, speed);
 }
 
 double turn_extra(const GlideModel& m, const GlideConfig& cfg) noexcept {
@@ -1139,7 +1182,9 @@ bool valid(const GlideConfig& c) noexcept {
 bool valid(const GlideModel& m) noexcept {
   return finite(m.horizontal_speed_mps) && m.horizontal_speed_mps > 1.0 && finite(m.sink_rate_mps) &&
          m.sink_rate_mps > 0.0 && finite(m.turn_radius_m) && m.turn_radius_m > 0.0 && m.turn_radius_m < 1e5 &&
-         finite(m.height_per_rad_m) && m.height_per_rad_m >= 0.0;
+         finite(m.height_per_rad_m) && m.height_per_rad_m >= 0.0 &&
+         (m.first_turn_radius_m == 0.0 ||
+          (finite(m.first_turn_radius_m) && m.first_turn_radius_m >= m.turn_radius_m && m.first_turn_radius_m < 1e5));
 }
 
 const char* to_string(GlideStatus s) noexcept {
@@ -1203,7 +1248,8 @@ bool leg_loss_m(const GlideModel& model, const GlideState& state, const GlideCon
 void compute_footprint(const World& world, const GlideModel& model, const GlideState& state, const GlideConfig& cfg,
                        Footprint& out, std::uint32_t& terrain_evals) noexcept {
   const double req = required_clearance(world, state, cfg, terrain_evals);
-  Ctx c{world, model, state, cfg, req, terrain_evals, ground_radius(model, state), turn_extra(model, cfg)};
+  Ctx c{world, model, state, cfg, req, terrain_evals, ground_radius(model, state),
+        first_ground_radius(model, state), turn_extra(model, cfg)};
   fill_arc_tables(c);
   footprint(c, out);
 }
@@ -1226,7 +1272,7 @@ GlideStatus plan_glide(const World& world, const GlideModel& model, const GlideS
   }
   out.clearance_kept_m = required_clearance(world, state, cfg, out.terrain_evals);
   Ctx c{world, model, state, cfg, out.clearance_kept_m, out.terrain_evals, ground_radius(model, state),
-        turn_extra(model, cfg)};
+        first_ground_radius(model, state), turn_extra(model, cfg)};
   fill_arc_tables(c);
   footprint(c, out.footprint);
 

@@ -243,6 +243,48 @@ TEST(GlidePlan, RouteToTheRunwayGateAligned) {
   expect_route_keeps_clearance(*w, m, st, cfg, *p);
 }
 
+// While the aircraft is faster than best glide, its first turn is flown on
+// the wider circle of its present speed (GlideModel::first_turn_radius_m).
+// A peak stands where that wider right-hand arc goes, clear of the best-glide
+// arc. Oracle: the test samples both right-hand arcs itself (their points
+// from the start, track and radius; the heights at most the start's): the
+// best-glide one keeps the clearance, the wide one does not. Without the
+// speed the planner turns right (the shorter way to the site); with it, the
+// route turns left, and still keeps the clearance (heights re-derived leg
+// by leg).
+TEST(GlidePlan, FirstTurnAvoidsTerrainOnTheWiderCircleOfThePresentSpeed) {
+  auto w = flat_world();
+  ASSERT_EQ(w->add_site(site("south strip", 20600.0, 13000.0, 5.0, 0.0)), planner::WorldStatus::kOk);
+  ASSERT_EQ(w->add_peak({20620.0, 20250.0, 2500.0, 150.0}), planner::WorldStatus::kOk);
+  const double z0 = 1000.0;
+  const double wide_m = 4.0 * seed_model().turn_radius_m;  // twice the best-glide speed
+  const double req = w->clearance_m() + glide::GlideConfig{}.clearance_margin_m;
+  // The lowest height above terrain + clearance on the right-hand arc of radius r
+  // (centre east of the northbound start), over a half turn, at the start's height.
+  const auto right_arc_margin = [&](double r) {
+    double low = 1e9;
+    for (int k = 0; k <= 360; ++k) {
+      const double a = kPi * k / 360.0;
+      const double x = 20000.0 + r - r * std::cos(a);
+      const double y = 20000.0 + r * std::sin(a);
+      low = std::fmin(low, z0 - (w->terrain_m(x, y) + req));
+    }
+    return low;
+  };
+  ASSERT_GT(right_arc_margin(seed_model().turn_radius_m), 100.0);  // the best-glide arc passes the peak
+  ASSERT_LT(right_arc_margin(wide_m), 0.0);                        // the wide one runs into it
+  int turns[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Rig rig(20000.0, 20000.0, z0, 0.0);  // flying north, the site 7 km behind, a little east
+    rig.m.first_turn_radius_m = k == 0 ? 0.0 : wide_m;
+    ASSERT_EQ(rig.plan(*w), glide::GlideStatus::kSiteRoute) << k;
+    turns[k] = rig.p->target.turn;
+    expect_route_keeps_clearance(*w, rig.m, rig.st, rig.cfg, *rig.p);
+  }
+  EXPECT_EQ(turns[0], 1);   // right: the shorter way round
+  EXPECT_EQ(turns[1], -1);  // left: the wide right-hand turn would meet the peak
+}
+
 // Height margin first: of two runways at the same distance, the one with more
 // height to spare (the lower one); the world's order does not matter.
 TEST(GlidePlan, SiteChoiceMarginThenDistance) {
@@ -361,6 +403,9 @@ TEST(GlidePlan, NamedStatusesForBadInput) {
   EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kInvalidModel);
   m = seed_model();
   m.turn_radius_m = std::nan("");
+  EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kInvalidModel);
+  m = seed_model();
+  m.first_turn_radius_m = 0.5 * m.turn_radius_m;  // tighter than at best glide: not a speed above it
   EXPECT_EQ(glide::plan_glide(*w, m, st, cfg, nullptr, *ws, *p), glide::GlideStatus::kInvalidModel);
   glide::GlideConfig bad = cfg;
   bad.height_loss_factor = 0.9;  // would predict less loss than the model

@@ -471,3 +471,34 @@ TEST(Campaign, LandedAtSiteAgreesWithTheTrack) {
   }
   EXPECT_GE(landed, 1U);
 }
+
+// Mission 704 of the 1000-mission campaign: the engine fails at 29 s on a
+// climb's lead-in, at 53 m/s, twice the best-glide speed. A glide route whose
+// first turn has the best-glide radius is not flyable from there: the
+// aircraft flew on 500 m outside it into rising ground. Planned on the circle
+// of the speed it has (EngineOut::glide_model), it reaches the site's gate.
+// Oracle: the simulator's truth (its engine-out record and the track over the
+// terrain); the airspeed at the failure is read off the track, not the App.
+TEST(Campaign, EngineFailureAboveBestGlideSpeedStillReachesTheSite) {
+  sim_runner::CampaignSetup s = setup(1, 1000);
+  s.options.engine_failure_share = sim_runner::CampaignOptions{}.engine_failure_share;  // the campaign's draw
+  const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 704);
+  ASSERT_TRUE(d.mission.faults.engine_failure);
+  sim_runner::MissionTraces tr;
+  const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, 704, &tr);
+  const sim_runner::PolicyOutcome& ea = r.outcome[static_cast<std::size_t>(Policy::kEngineAware)];
+  ASSERT_TRUE(ea.engine_failed);
+  const auto& track = tr.policy[static_cast<std::size_t>(Policy::kEngineAware)].track;
+  double tas_at_failure = 0.0;
+  double lowest = 1e9;
+  for (const sim_runner::TrackSample& t : track) {
+    if (t.t_s <= ea.engine_failed_at_s) {
+      tas_at_failure = t.airspeed_mps;
+    }
+    lowest = std::min(lowest, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
+  }
+  EXPECT_GT(tas_at_failure, 45.0);  // the case it stands for: far above best glide (about 26 m/s)
+  EXPECT_TRUE(ea.landed_at_site);
+  EXPECT_FALSE(ea.ground_contact);
+  EXPECT_GE(lowest, 100.0);  // the scenario's required clearance, kept to the gate
+}

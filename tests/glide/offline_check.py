@@ -71,6 +71,15 @@ class Glide:
         w = math.hypot(self.we, self.wn)
         # The turn's ground radius: at the tailwind's ground speed (the onboard model's rule).
         self.r = self.r_air * ((self.vh + w) / self.vh) ** 2
+        # While the aircraft is still faster than best glide it flies the turn on a
+        # wider circle (first_turn_radius_m; 0: none); on a path to a site that arc
+        # must keep the clearance too, with the same height at each angle turned
+        # (the footprint keeps the best-glide arc, as onboard).
+        # (That turn's ground radius at its own speed: the radius grows with the
+        # square of the speed, so the speed is vh sqrt(wide / best-glide radius).)
+        r_wide_air = max(self.r_air, det.get("first_turn_radius_m", 0.0))
+        v_wide = self.vh * math.sqrt(r_wide_air / self.r_air)
+        self.r_wide = r_wide_air * ((v_wide + w) / v_wide) ** 2
         self.extra = max(0.0, self.hpr - self.r_air * self.sink / self.vh) * self.f
 
     def gs(self, course):
@@ -86,10 +95,13 @@ class Glide:
         g = self.gs(course)
         return None if g is None else self.sink / g * self.f
 
-    def arc(self, x, y, course, side, angle, step=math.radians(0.25)):
-        """Points (x, y, course, height lost so far) along a turn of `angle` to `side` (+1 right)."""
-        cx = x + side * self.r * math.cos(course)
-        cy = y - side * self.r * math.sin(course)
+    def arc(self, x, y, course, side, angle, step=math.radians(0.25), radius=None):
+        """Points (x, y, course, height lost so far) along a turn of `angle` to `side` (+1 right);
+        the heights are those of the best-glide turn, the points on the circle of `radius`
+        (default: the best-glide ground radius)."""
+        rr = self.r if radius is None else radius
+        cx = x + side * rr * math.cos(course)
+        cy = y - side * rr * math.sin(course)
         n = max(1, int(math.ceil(angle / step)))
         d = angle / n
         lost = 0.0
@@ -102,8 +114,8 @@ class Glide:
             lost += h * self.r * d + self.extra * d
             c = course + side * d * i
             # The point: the centre plus the radius towards the aircraft.
-            px = cx - side * self.r * math.cos(c)
-            py = cy + side * self.r * math.sin(c)
+            px = cx - side * rr * math.cos(c)
+            py = cy + side * rr * math.sin(c)
             out.append((px, py, c, lost))
         return out
 
@@ -210,14 +222,19 @@ def dubins_paths(x0, y0, c0, gx, gy, u, r):
     return out
 
 
-def fly_arc(world, gl, x, y, c, side, ang, z, req, step_m):
-    """Height after a turn of `ang` to `side` from (x, y) on course c, or None (clearance, box)."""
+def fly_arc(world, gl, x, y, c, side, ang, z, req, step_m, radius=None):
+    """Height after a turn of `ang` to `side` from (x, y) on course c, or None (clearance, box).
+    The heights are the best-glide turn's; the points lie on the circle of `radius` (default
+    the best-glide ground radius; another radius is the wider arc the aircraft flies while
+    faster than best glide: where it will be whatever is planned, so only its terrain counts,
+    beyond the box edge too)."""
     if ang <= 1e-12:
         return z
-    n = max(1, int(math.ceil(ang * gl.r / step_m)))
+    rr = gl.r if radius is None else radius
+    n = max(1, int(math.ceil(ang * rr / step_m)))
     d = ang / n
     r0 = right(math.sin(c), math.cos(c))
-    cx, cy = x + side * gl.r * r0[0], y + side * gl.r * r0[1]
+    cx, cy = x + side * rr * r0[0], y + side * rr * r0[1]
     for i in range(1, n + 1):
         h = gl.per_m(c + side * d * (i - 0.5))
         if h is None:
@@ -225,8 +242,8 @@ def fly_arc(world, gl, x, y, c, side, ang, z, req, step_m):
         z -= h * gl.r * d + gl.extra * d
         ci = c + side * d * i
         ri = right(math.sin(ci), math.cos(ci))
-        px, py = cx - side * gl.r * ri[0], cy - side * gl.r * ri[1]
-        if not world.inside(px, py) or z < world.terrain(px, py) + req:
+        px, py = cx - side * rr * ri[0], cy - side * rr * ri[1]
+        if (radius is None and not world.inside(px, py)) or z < world.terrain(px, py) + req:
             return None
     return z
 
@@ -236,6 +253,10 @@ def fly_path(world, gl, x0, y0, z0, c0, path, req, step_m=10.0):
     s1, a1, ex, en, s2, a2, ct = path
     z = fly_arc(world, gl, x0, y0, c0, s1, a1, z0, req, step_m)
     if z is None:
+        return None
+    # Faster than best glide at the failure: the first turn is flown on a wider
+    # circle until the speed has bled off; that arc must keep the clearance too.
+    if gl.r_wide > gl.r and fly_arc(world, gl, x0, y0, c0, s1, a1, z0, req, step_m, radius=gl.r_wide) is None:
         return None
     z = straight_ok(world, gl, ex[0], ex[1], z, en[0], en[1], req, step_m)
     if z is None:

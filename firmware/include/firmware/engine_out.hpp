@@ -89,6 +89,10 @@ class EngineOut {
  private:
   // Follows the aircraft along the route in force: leg_ and the distance off it.
   void track(const engine_monitor::TelemetryState& s) noexcept;
+  // The glide model a plan made now uses: perf_'s, and the radius of the
+  // first turn as flown at the present true airspeed when that is above
+  // best glide. O(1).
+  [[nodiscard]] glide::GlideModel glide_model(const engine_monitor::TelemetryState& s) const noexcept;
   // How many of the three indications hold, and how many could be judged.
   void indications(const engine_monitor::TelemetryState& s, int& out, int& running) const noexcept;
 

@@ -49,13 +49,17 @@ inline constexpr std::size_t kOffFieldFractions = 3;
 // at the start, the footprint (per direction
 // the turn's arc, the first point, the march, the bisection), one per
 // approach evaluated (all candidates, then again for each route checked),
-// per route checked its turn's arc and every leg, and the off-field points.
+// per route checked its turn's arcs and every leg, and the off-field points.
 // GlidePlan::terrain_evals counts them; tests check the bound holds.
 inline constexpr std::size_t kMaxRouteLegs = kMaxWaypoints - 1U;
+// A site route's turn from the present track is checked on two arcs: the
+// best-glide circle and the wider one of the speed the aircraft still has
+// (the footprint's turns on the first only).
+inline constexpr std::size_t kArcChecks = 2U * kMaxLegChecks;
 inline constexpr std::size_t kMaxTerrainEvalsPerPlan =
     1U /* the clearance at the start */ + kFootprintDirections * (kMaxLegChecks + 1U + kMaxFootprintSteps + kFootprintBisections) +
     (kMaxCandidates + kMaxRouteChecks) +
-    (kMaxRouteChecks + 2U * kMaxFinalLoops) * (kMaxLegChecks + kMaxRouteLegs * (kMaxLegChecks + 1U)) +
+    (kMaxRouteChecks + 2U * kMaxFinalLoops) * (kArcChecks + kMaxRouteLegs * (kMaxLegChecks + 1U)) +
     kFootprintDirections * kOffFieldFractions;
 static_assert(kMaxTerrainEvalsPerPlan < 4000000U, "the counter (uint32) and the cycle budget");
 

@@ -12,8 +12,10 @@
 //    turn at the bank limit; glide_performance.hpp); the first turn, from
 //    the present track, is flown on the turn circle (right or left: both are
 //    candidates), its arc checked against the terrain and sent as waypoints
-//    every 45 deg; later turns are fly-by turns at waypoints; the wind's
-//    drift in a turn is left to the replans;
+//    every 45 deg; while the aircraft is still faster than best glide
+//    (GlideModel::first_turn_radius_m) the wider arc it flies until it has
+//    slowed is checked too, with the same heights; later turns are fly-by
+//    turns at waypoints; the wind's drift in a turn is left to the replans;
 //  - the route keeps world.clearance_m() + clearance_margin_m above the
 //    terrain on every leg until the approach gate (sampled every 50 m); an
 //    aircraft already lower than that (an engine failure low over rising
@@ -77,6 +79,12 @@ struct GlideModel {
   double sink_rate_mps = 0.0;         // straight glide
   double turn_radius_m = 0.0;         // at the glide bank limit
   double height_per_rad_m = 0.0;      // height lost per radian of heading change
+  // The radius (still air) of the turn from the present track as the
+  // aircraft flies it while it is faster than best glide (it has not yet
+  // bled off a cruise speed): >= turn_radius_m; 0 = turn_radius_m. That
+  // wider arc must keep the clearance too; the route and its heights are
+  // planned at turn_radius_m.
+  double first_turn_radius_m = 0.0;
 };
 
 struct GlideState {

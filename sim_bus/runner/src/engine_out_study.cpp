@@ -87,6 +87,7 @@ EngineOutCase fly(const perf_model::Profile& profile, const uavcfg::Scenario& sc
     c.model_horizontal_speed_mps = md.horizontal_speed_mps;
     c.model_sink_rate_mps = md.sink_rate_mps;
     c.model_turn_radius_m = md.turn_radius_m;
+    c.model_first_turn_radius_m = md.first_turn_radius_m;
     c.model_height_per_rad_m = md.height_per_rad_m;
     c.reach_m = p.footprint.reach_m;
   }
@@ -201,6 +202,7 @@ void write_engine_out_study_json(const EngineOutStudy& s, std::ostream& os) {
     j.key("horizontal_speed_mps").number(c.model_horizontal_speed_mps, 12);
     j.key("sink_rate_mps").number(c.model_sink_rate_mps, 12);
     j.key("turn_radius_m").number(c.model_turn_radius_m, 12);
+    j.key("first_turn_radius_m").number(c.model_first_turn_radius_m, 12);
     j.key("height_per_rad_m").number(c.model_height_per_rad_m, 12);
     j.key("reach_m").begin_array(true);
     for (const double r : c.reach_m) {

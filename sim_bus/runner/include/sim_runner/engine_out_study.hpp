@@ -61,6 +61,7 @@ struct EngineOutCase {
   double model_horizontal_speed_mps = 0.0;
   double model_sink_rate_mps = 0.0;
   double model_turn_radius_m = 0.0;
+  double model_first_turn_radius_m = 0.0;  // the turn from the track (0: turn_radius_m)
   double model_height_per_rad_m = 0.0;
   double plan_wind_east_mps = 0.0;
   double plan_wind_north_mps = 0.0;
