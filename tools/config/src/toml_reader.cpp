@@ -66,110 +66,105 @@ static double as_number(const TableReader& r, std::string_view key, const toml::
   return v;
 }
 
-std::optional<double> TableReader::optional_number(std::string_view key) {
+const toml::node* TableReader::take(std::string_view key) {
   const toml::node* n = table_->get(key);
+  if (n != nullptr) {
+    (*used_)[std::string(key)] = true;
+  }
+  return n;
+}
+
+namespace {
+// The required form of every optional read: the value, or "missing (required ...)".
+template <class T>
+T required(const TableReader& r, std::optional<T> v, std::string_view key, std::string_view what) {
+  if (!v) {
+    r.fail(key, "missing (required " + std::string(what) + ")");
+  }
+  return std::move(*v);
+}
+
+template <class T>
+void check_range(const TableReader& r, std::string_view key, T v, T lo, T hi) {
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << "value " << v << " is outside the allowed range [" << lo << ", " << hi << "]";
+    r.fail(key, os.str());
+  }
+}
+
+// A TOML value of type T (std::int64_t, std::string, bool), or a failure naming what was expected.
+template <class T>
+T value_of(const TableReader& r, std::string_view key, const toml::node& n, std::string_view expected) {
+  auto v = n.as<T>();
+  if (!v) {
+    r.fail(key, "expected " + std::string(expected) + ", found " + describe_type(n));
+  }
+  return v->get();
+}
+}  // namespace
+
+std::optional<double> TableReader::optional_number(std::string_view key) {
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
   return as_number(*this, key, *n);
 }
 
-double TableReader::number(std::string_view key) {
-  auto v = optional_number(key);
-  if (!v) {
-    fail(key, "missing (required number)");
-  }
-  return *v;
-}
+double TableReader::number(std::string_view key) { return required(*this, optional_number(key), key, "number"); }
 
 std::optional<double> TableReader::optional_number_in(std::string_view key, double lo, double hi) {
   auto v = optional_number(key);
-  if (v && (*v < lo || *v > hi)) {
-    std::ostringstream os;
-    os << "value " << *v << " is outside the allowed range [" << lo << ", " << hi << "]";
-    fail(key, os.str());
+  if (v) {
+    check_range(*this, key, *v, lo, hi);
   }
   return v;
 }
 
 double TableReader::number_in(std::string_view key, double lo, double hi) {
-  auto v = optional_number_in(key, lo, hi);
-  if (!v) {
-    fail(key, "missing (required number)");
-  }
-  return *v;
+  return required(*this, optional_number_in(key, lo, hi), key, "number");
 }
 
 std::optional<std::int64_t> TableReader::optional_integer_in(std::string_view key, std::int64_t lo,
                                                              std::int64_t hi) {
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
-  auto i = n->as_integer();
-  if (!i) {
-    fail(key, "expected an integer, found " + describe_type(*n));
-  }
-  const std::int64_t v = i->get();
-  if (v < lo || v > hi) {
-    std::ostringstream os;
-    os << "value " << v << " is outside the allowed range [" << lo << ", " << hi << "]";
-    fail(key, os.str());
-  }
+  const auto v = value_of<std::int64_t>(*this, key, *n, "an integer");
+  check_range(*this, key, v, lo, hi);
   return v;
 }
 
 std::int64_t TableReader::integer_in(std::string_view key, std::int64_t lo, std::int64_t hi) {
-  auto v = optional_integer_in(key, lo, hi);
-  if (!v) {
-    fail(key, "missing (required integer)");
-  }
-  return *v;
+  return required(*this, optional_integer_in(key, lo, hi), key, "integer");
 }
 
 std::optional<std::string> TableReader::optional_string(std::string_view key) {
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
-  auto s = n->as_string();
-  if (!s) {
-    fail(key, "expected a string, found " + describe_type(*n));
-  }
-  return s->get();
+  return value_of<std::string>(*this, key, *n, "a string");
 }
 
-std::string TableReader::string(std::string_view key) {
-  auto v = optional_string(key);
-  if (!v) {
-    fail(key, "missing (required string)");
-  }
-  return *v;
-}
+std::string TableReader::string(std::string_view key) { return required(*this, optional_string(key), key, "string"); }
 
 std::optional<bool> TableReader::optional_boolean(std::string_view key) {
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
-  auto b = n->as_boolean();
-  if (!b) {
-    fail(key, "expected true or false, found " + describe_type(*n));
-  }
-  return b->get();
+  return value_of<bool>(*this, key, *n, "true or false");
 }
 
 std::optional<std::vector<double>> TableReader::optional_number_array(std::string_view key,
                                                                       std::size_t expected_len) {
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
   auto a = n->as_array();
   if (!a) {
     fail(key, "expected an array of " + std::to_string(expected_len) + " numbers, found " + describe_type(*n));
@@ -186,19 +181,15 @@ std::optional<std::vector<double>> TableReader::optional_number_array(std::strin
 }
 
 std::vector<double> TableReader::number_array(std::string_view key, std::size_t expected_len) {
-  auto v = optional_number_array(key, expected_len);
-  if (!v) {
-    fail(key, "missing (required array of " + std::to_string(expected_len) + " numbers)");
-  }
-  return *v;
+  return required(*this, optional_number_array(key, expected_len), key,
+                  "array of " + std::to_string(expected_len) + " numbers");
 }
 
 std::optional<TableReader> TableReader::optional_table(std::string_view key) {
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return std::nullopt;
   }
-  (*used_)[std::string(key)] = true;
   auto t = n->as_table();
   if (!t) {
     fail(key, "expected a table, found " + describe_type(*n));
@@ -207,20 +198,15 @@ std::optional<TableReader> TableReader::optional_table(std::string_view key) {
 }
 
 TableReader TableReader::table(std::string_view key) {
-  auto t = optional_table(key);
-  if (!t) {
-    fail(key, "missing (required table [" + key_path(key) + "])");
-  }
-  return *t;
+  return required(*this, optional_table(key), key, "table [" + key_path(key) + "]");
 }
 
 std::vector<TableReader> TableReader::array_of_tables(std::string_view key) {
   std::vector<TableReader> out;
-  const toml::node* n = table_->get(key);
+  const toml::node* n = take(key);
   if (n == nullptr) {
     return out;
   }
-  (*used_)[std::string(key)] = true;
   auto a = n->as_array();
   if (!a || !a->is_array_of_tables()) {
     fail(key, "expected an array of tables ([[" + key_path(key) + "]])");

@@ -16,6 +16,7 @@
 namespace toml {
 inline namespace v3 {
 class table;
+class node;
 }
 }  // namespace toml
 
@@ -64,6 +65,8 @@ class TableReader {
   [[noreturn]] void fail(std::string_view key, std::string_view reason) const;
 
  private:
+  // The key's node, marked as read; nullptr when the key is absent.
+  const toml::node* take(std::string_view key);
   const toml::table* table_;
   std::string file_;
   std::string prefix_;
