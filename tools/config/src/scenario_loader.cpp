@@ -55,6 +55,35 @@ void read_interval(TableReader& t, const char* key, double min, double max, cons
 constexpr const char* kWhyHorizontal = "the planner's coordinate span: nodes are stored as float";
 constexpr const char* kWhyAltitude = "the span of the ISA model behind the engine limits";
 
+// [[key]] tables, at most `max` of them.
+std::vector<TableReader> bounded_tables(TableReader& w, const char* key, std::size_t max, const char* what) {
+  std::vector<TableReader> out = w.array_of_tables(key);
+  if (out.size() > max) {
+    w.fail(key, "at most " + std::to_string(max) + " " + what + " are supported, found " + std::to_string(out.size()));
+  }
+  return out;
+}
+
+// A peak or a no-fly zone: its centre (x_m, y_m) and its two sizes `a` and `b`,
+// all four read first; then the centre is checked against the planner's span.
+void read_feature(TableReader& t, double& x, double& y, const char* a, double& va, const char* b, double& vb) {
+  x = t.number("x_m");
+  y = t.number("y_m");
+  va = t.number(a);
+  vb = t.number(b);
+  const double h = sr::kMaxAbsHorizontalM;
+  check_range(t, "x_m", x, -h, h, kWhyHorizontal);
+  check_range(t, "y_m", y, -h, h, kWhyHorizontal);
+}
+
+// A height: > 0 and at most `max`.
+void check_height(const TableReader& t, const char* key, double v, double max, const char* why) {
+  if (!(v > 0.0)) {
+    t.fail(key, "must be > 0");
+  }
+  check_range(t, key, v, 0.0, max, why);
+}
+
 planner::Vec3 read_point(TableReader& t, const char* key) {
   const std::vector<double> v = t.number_array(key, 3);
   return {v[0], v[1], v[2]};
@@ -71,11 +100,7 @@ void check_inside(TableReader& t, const char* key, const planner::Vec3& p, const
 // direction; omitted for a field with no direction), length_m. After the
 // peaks: the elevation is checked against the terrain.
 void read_sites(TableReader& w, Scenario& s) {
-  std::vector<TableReader> sites = w.array_of_tables("landing_site");
-  if (sites.size() > planner::kMaxLandingSites) {
-    w.fail("landing_site", "at most " + std::to_string(planner::kMaxLandingSites) +
-                               " landing sites are supported, found " + std::to_string(sites.size()));
-  }
+  std::vector<TableReader> sites = bounded_tables(w, "landing_site", planner::kMaxLandingSites, "landing sites");
   const planner::Box& box = s.world.box();
   for (TableReader& t : sites) {
     planner::LandingSite site;
@@ -138,23 +163,10 @@ void read_world(TableReader& w, Scenario& s) {
   if (s.world.set_clearance(clearance) != planner::WorldStatus::kOk) {
     w.fail("clearance_m", "not supported by the planner");
   }
-  std::vector<TableReader> peaks = w.array_of_tables("peak");
-  if (peaks.size() > planner::kDefaultMaxPeaks) {
-    w.fail("peak", "at most " + std::to_string(planner::kDefaultMaxPeaks) + " peaks are supported, found " +
-                       std::to_string(peaks.size()));
-  }
-  for (TableReader& p : peaks) {
+  for (TableReader& p : bounded_tables(w, "peak", planner::kDefaultMaxPeaks, "peaks")) {
     planner::Peak pk;
-    pk.x_m = p.number("x_m");
-    pk.y_m = p.number("y_m");
-    pk.height_m = p.number("height_m");
-    pk.spread_m = p.number("spread_m");
-    check_range(p, "x_m", pk.x_m, -h, h, kWhyHorizontal);
-    check_range(p, "y_m", pk.y_m, -h, h, kWhyHorizontal);
-    if (!(pk.height_m > 0.0)) {
-      p.fail("height_m", "must be > 0");
-    }
-    check_range(p, "height_m", pk.height_m, 0.0, sr::kMaxPeakHeightM, "higher than any mountain on Earth");
+    read_feature(p, pk.x_m, pk.y_m, "height_m", pk.height_m, "spread_m", pk.spread_m);
+    check_height(p, "height_m", pk.height_m, sr::kMaxPeakHeightM, "higher than any mountain on Earth");
     check_range(p, "spread_m", pk.spread_m, sr::kMinPeakSpreadM, sr::kMaxPeakSpreadM,
                 "narrower is an obstacle, not terrain: use a no-fly zone; wider is a plateau");
     p.finish();
@@ -162,25 +174,12 @@ void read_world(TableReader& w, Scenario& s) {
       p.fail("x_m", "peak not supported by the planner");  // guard: the checks above are the world's
     }
   }
-  std::vector<TableReader> zones = w.array_of_tables("no_fly");
-  if (zones.size() > planner::kDefaultMaxNoFly) {
-    w.fail("no_fly", "at most " + std::to_string(planner::kDefaultMaxNoFly) + " no-fly zones are supported, found " +
-                         std::to_string(zones.size()));
-  }
-  for (TableReader& z : zones) {
+  for (TableReader& z : bounded_tables(w, "no_fly", planner::kDefaultMaxNoFly, "no-fly zones")) {
     planner::NoFlyZone nf;
-    nf.x_m = z.number("x_m");
-    nf.y_m = z.number("y_m");
-    nf.radius_m = z.number("radius_m");
-    nf.top_m = z.number("top_m");
-    check_range(z, "x_m", nf.x_m, -h, h, kWhyHorizontal);
-    check_range(z, "y_m", nf.y_m, -h, h, kWhyHorizontal);
+    read_feature(z, nf.x_m, nf.y_m, "radius_m", nf.radius_m, "top_m", nf.top_m);
     check_range(z, "radius_m", nf.radius_m, sr::kMinNoFlyRadiusM, sr::kMaxNoFlyRadiusM,
                 "smaller is below the route checker's tolerance");
-    if (!(nf.top_m > 0.0)) {
-      z.fail("top_m", "must be > 0");
-    }
-    check_range(z, "top_m", nf.top_m, 0.0, sr::kMaxNoFlyTopM, kWhyAltitude);
+    check_height(z, "top_m", nf.top_m, sr::kMaxNoFlyTopM, kWhyAltitude);
     z.finish();
     if (s.world.add_no_fly(nf) != planner::WorldStatus::kOk) {
       z.fail("x_m", "no-fly zone not supported by the planner");  // guard
