@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace minijson {
@@ -93,6 +94,47 @@ class Parser {
     }
     return false;
   }
+  // The character a one-letter escape stands for ('\0' for 'u' and bad escapes).
+  static char unescaped(char e) {
+    static constexpr std::pair<char, char> kEscapes[] = {{'"', '"'},  {'\\', '\\'}, {'/', '/'},  {'b', '\b'},
+                                                         {'f', '\f'}, {'n', '\n'},   {'r', '\r'}, {'t', '\t'}};
+    for (const auto& [letter, c] : kEscapes) {
+      if (letter == e) {
+        return c;
+      }
+    }
+    return '\0';
+  }
+  // The members of an object or the elements of an array, up to `close`:
+  // `member` reads one; they are separated by ','.
+  template <class Member>
+  void members(char close, Member member) {
+    ++p_;
+    ws();
+    if (t_[p_] == close) {
+      ++p_;
+      return;
+    }
+    for (;;) {
+      member();
+      ws();
+      if (t_[p_] == ',') {
+        ++p_;
+        continue;
+      }
+      if (t_[p_] == close) {
+        ++p_;
+        return;
+      }
+      fail(std::string("expected ',' or '") + close + "'");
+    }
+  }
+  bool digit() const { return p_ < t_.size() && std::isdigit(static_cast<unsigned char>(t_[p_])) != 0; }
+  void digits() {
+    while (digit()) {
+      ++p_;
+    }
+  }
   std::string string() {
     if (t_[p_] != '"') {
       fail("expected string");
@@ -110,51 +152,26 @@ class Parser {
           fail("bad escape");
         }
         const char e = t_[p_];
-        switch (e) {
-          case '"':
-            out.push_back('"');
-            break;
-          case '\\':
-            out.push_back('\\');
-            break;
-          case '/':
-            out.push_back('/');
-            break;
-          case 'b':
-            out.push_back('\b');
-            break;
-          case 'f':
-            out.push_back('\f');
-            break;
-          case 'n':
-            out.push_back('\n');
-            break;
-          case 'r':
-            out.push_back('\r');
-            break;
-          case 't':
-            out.push_back('\t');
-            break;
-          case 'u': {
-            if (p_ + 4 >= t_.size()) {
-              fail("short \\u escape");
-            }
-            const unsigned long cp = std::strtoul(t_.substr(p_ + 1, 4).c_str(), nullptr, 16);
-            if (cp < 0x80) {
-              out.push_back(static_cast<char>(cp));
-            } else if (cp < 0x800) {
-              out.push_back(static_cast<char>(0xC0 | (cp >> 6)));
-              out.push_back(static_cast<char>(0x80 | (cp & 0x3F)));
-            } else {
-              out.push_back(static_cast<char>(0xE0 | (cp >> 12)));
-              out.push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3F)));
-              out.push_back(static_cast<char>(0x80 | (cp & 0x3F)));
-            }
-            p_ += 4;
-            break;
+        if (const char plain = unescaped(e); plain != '\0') {
+          out.push_back(plain);
+        } else if (e == 'u') {
+          if (p_ + 4 >= t_.size()) {
+            fail("short \\u escape");
           }
-          default:
-            fail("bad escape");
+          const unsigned long cp = std::strtoul(t_.substr(p_ + 1, 4).c_str(), nullptr, 16);
+          if (cp < 0x80) {
+            out.push_back(static_cast<char>(cp));
+          } else if (cp < 0x800) {
+            out.push_back(static_cast<char>(0xC0 | (cp >> 6)));
+            out.push_back(static_cast<char>(0x80 | (cp & 0x3F)));
+          } else {
+            out.push_back(static_cast<char>(0xE0 | (cp >> 12)));
+            out.push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3F)));
+            out.push_back(static_cast<char>(0x80 | (cp & 0x3F)));
+          }
+          p_ += 4;
+        } else {
+          fail("bad escape");
         }
         ++p_;
       } else {
@@ -177,13 +194,7 @@ class Parser {
     const char c = t_[p_];
     if (c == '{') {
       v.type = Value::Type::kObject;
-      ++p_;
-      ws();
-      if (t_[p_] == '}') {
-        ++p_;
-        return v;
-      }
-      for (;;) {
+      members('}', [&] {
         ws();
         std::string k = string();
         ws();
@@ -192,39 +203,13 @@ class Parser {
         }
         ++p_;
         v.o.emplace_back(std::move(k), value());
-        ws();
-        if (t_[p_] == ',') {
-          ++p_;
-          continue;
-        }
-        if (t_[p_] == '}') {
-          ++p_;
-          return v;
-        }
-        fail("expected ',' or '}'");
-      }
+      });
+      return v;
     }
     if (c == '[') {
       v.type = Value::Type::kArray;
-      ++p_;
-      ws();
-      if (t_[p_] == ']') {
-        ++p_;
-        return v;
-      }
-      for (;;) {
-        v.a.push_back(value());
-        ws();
-        if (t_[p_] == ',') {
-          ++p_;
-          continue;
-        }
-        if (t_[p_] == ']') {
-          ++p_;
-          return v;
-        }
-        fail("expected ',' or ']'");
-      }
+      members(']', [&] { v.a.push_back(value()); });
+      return v;
     }
     if (c == '"') {
       v.type = Value::Type::kString;
@@ -248,32 +233,26 @@ class Parser {
     if (t_[p_] == '-') {
       ++p_;
     }
-    if (p_ >= t_.size() || std::isdigit(static_cast<unsigned char>(t_[p_])) == 0) {
+    if (!digit()) {
       fail("bad value");
     }
     if (t_[p_] == '0' && p_ + 1 < t_.size() && std::isdigit(static_cast<unsigned char>(t_[p_ + 1])) != 0) {
       fail("leading zero");
     }
-    while (p_ < t_.size() && std::isdigit(static_cast<unsigned char>(t_[p_])) != 0) {
-      ++p_;
-    }
+    digits();
     if (p_ < t_.size() && t_[p_] == '.') {
       ++p_;
-      if (p_ >= t_.size() || std::isdigit(static_cast<unsigned char>(t_[p_])) == 0) {
+      if (!digit()) {
         fail("digit expected after '.'");
       }
-      while (p_ < t_.size() && std::isdigit(static_cast<unsigned char>(t_[p_])) != 0) {
-        ++p_;
-      }
+      digits();
     }
     if (p_ < t_.size() && (t_[p_] == 'e' || t_[p_] == 'E')) {
       ++p_;
       if (p_ < t_.size() && (t_[p_] == '+' || t_[p_] == '-')) {
         ++p_;
       }
-      while (p_ < t_.size() && std::isdigit(static_cast<unsigned char>(t_[p_])) != 0) {
-        ++p_;
-      }
+      digits();
     }
     v.type = Value::Type::kNumber;
     v.n = std::strtod(t_.substr(b, p_ - b).c_str(), nullptr);
