@@ -202,38 +202,42 @@ class Parser {
       if (t.type != Tok::kIdent) {
         fail(t, "expected a keyword, got '" + t.text + "'");
       }
-      const std::string kw = t.text;
-      if (kw == "VERSION") {
-        take();
-        db_.version = expect(Tok::kString, "version string").text;
-      } else if (kw == "NS_") {
-        skip_ns();
-      } else if (kw == "BS_") {
-        skip_line_of(take());
-      } else if (kw == "BU_") {
-        parse_nodes();
-      } else if (kw == "BO_") {
-        parse_message();
-      } else if (kw == "SG_") {
-        parse_signal();
-      } else if (kw == "CM_") {
-        parse_comment();
-      } else if (kw == "BA_DEF_DEF_") {
-        parse_attr_default();
-      } else if (kw == "BA_") {
-        parse_attr();
-      } else if (kw == "VAL_") {
-        parse_values();
-      } else if (kw == "SIG_VALTYPE_") {
-        parse_valtype();
-      } else {
-        skip_statement();
+      // The statements read; any other keyword's statement is skipped.
+      struct Statement {
+        const char* keyword;
+        void (Parser::*read)();
+      };
+      static constexpr Statement kStatements[] = {
+          {"VERSION", &Parser::parse_version},
+          {"NS_", &Parser::skip_ns},
+          {"BS_", &Parser::skip_bs},
+          {"BU_", &Parser::parse_nodes},
+          {"BO_", &Parser::parse_message},
+          {"SG_", &Parser::parse_signal},
+          {"CM_", &Parser::parse_comment},
+          {"BA_DEF_DEF_", &Parser::parse_attr_default},
+          {"BA_", &Parser::parse_attr},
+          {"VAL_", &Parser::parse_values},
+          {"SIG_VALTYPE_", &Parser::parse_valtype},
+      };
+      void (Parser::*read)() = &Parser::skip_statement;
+      for (const Statement& st : kStatements) {
+        if (t.text == st.keyword) {
+          read = st.read;
+          break;
+        }
       }
+      (this->*read)();
     }
     return std::move(db_);
   }
 
  private:
+  void parse_version() {
+    take();
+    db_.version = expect(Tok::kString, "version string").text;
+  }
+  void skip_bs() { skip_line_of(take()); }
   [[noreturn]] void fail(const Token& at, const std::string& why) const {
     throw DbcError(file_ + ":" + std::to_string(at.line) + ": " + why);
   }
@@ -569,24 +573,25 @@ const DbcMessage* DbcDatabase::find(std::uint32_t id, bool extended) const {
   return nullptr;
 }
 
-std::optional<std::string> DbcDatabase::attribute(const DbcMessage& m, const std::string& name) const {
-  if (auto it = m.attributes.find(name); it != m.attributes.end()) {
-    return it->second;
-  }
-  if (auto it = attribute_defaults.find(name); it != attribute_defaults.end()) {
-    return it->second;
+namespace {
+// A BA_ value from `own` (a message's or a signal's), else the BA_DEF_DEF_ default, else nullopt.
+std::optional<std::string> attribute_in(const std::map<std::string, std::string>& own,
+                                        const std::map<std::string, std::string>& defaults, const std::string& name) {
+  for (const auto* attrs : {&own, &defaults}) {
+    if (auto it = attrs->find(name); it != attrs->end()) {
+      return it->second;
+    }
   }
   return std::nullopt;
 }
+}  // namespace
+
+std::optional<std::string> DbcDatabase::attribute(const DbcMessage& m, const std::string& name) const {
+  return attribute_in(m.attributes, attribute_defaults, name);
+}
 
 std::optional<std::string> DbcDatabase::attribute(const DbcSignal& s, const std::string& name) const {
-  if (auto it = s.attributes.find(name); it != s.attributes.end()) {
-    return it->second;
-  }
-  if (auto it = attribute_defaults.find(name); it != attribute_defaults.end()) {
-    return it->second;
-  }
-  return std::nullopt;
+  return attribute_in(s.attributes, attribute_defaults, name);
 }
 
 DbcDatabase parse_dbc(std::string_view text, const std::string& file_name) {
