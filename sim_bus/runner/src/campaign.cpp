@@ -95,23 +95,25 @@ bool safe_airborne_start(const perf_model::Profile& profile, const uavcfg::Scena
   return f.summary.time_below_clearance_s <= 0.0 && !f.summary.terrain_impact;
 }
 
-const char* to_string(Policy p) noexcept {
+namespace {
+// A policy's name (JSON keys, file names) and its title (text, pictures).
+struct PolicyNames {
+  const char* name;
+  const char* title;
+};
+PolicyNames names_of(Policy p) noexcept {
   switch (p) {
-    case Policy::kEngineAware: return "engine_aware";
-    case Policy::kDesignPoint: return "design_point";
-    case Policy::kGeneric: return "generic";
+    case Policy::kEngineAware: return {"engine_aware", "engine-aware"};
+    case Policy::kDesignPoint: return {"design_point", "design-point"};
+    case Policy::kGeneric: return {"generic", "generic"};
   }
-  return "unknown";
+  return {"unknown", "unknown"};
 }
+}  // namespace
 
-const char* title(Policy p) noexcept {
-  switch (p) {
-    case Policy::kEngineAware: return "engine-aware";
-    case Policy::kDesignPoint: return "design-point";
-    case Policy::kGeneric: return "generic";
-  }
-  return "unknown";
-}
+const char* to_string(Policy p) noexcept { return names_of(p).name; }
+
+const char* title(Policy p) noexcept { return names_of(p).title; }
 
 void validate(const CampaignOptions& o) {
   const auto share = [](double v, const char* name) {
@@ -385,33 +387,31 @@ sim_bus::FaultSchedule make_fault_schedule(const CampaignMission& m) {
     }
     s.faults.push_back(std::move(spec));
   };
-  if (f.power_loss) {
+  // A fault of `type` from `at_s` on.
+  const auto starting = [](sim_bus::FaultType type, double at_s) {
     sim_bus::FaultSpec p;
-    p.type = sim_bus::FaultType::kEnginePowerLoss;
-    p.start_ns = to_ns(f.power_loss_at_s);
+    p.type = type;
+    p.start_ns = to_ns(at_s);
+    return p;
+  };
+  if (f.power_loss) {
+    sim_bus::FaultSpec p = starting(sim_bus::FaultType::kEnginePowerLoss, f.power_loss_at_s);
     p.fraction = f.power_loss_fraction;
     add(p, "engine_power_loss");
   }
   if (f.cht_overheat) {
-    sim_bus::FaultSpec p;
-    p.type = sim_bus::FaultType::kChtOverheat;
-    p.start_ns = to_ns(f.cht_overheat_at_s);
+    sim_bus::FaultSpec p = starting(sim_bus::FaultType::kChtOverheat, f.cht_overheat_at_s);
     p.fraction = f.cooling_loss;
     add(p, "cht_overheat");
   }
   for (std::size_t k = 0; k < f.dropouts; ++k) {
-    sim_bus::FaultSpec p;
-    p.type = sim_bus::FaultType::kStopMessage;
+    sim_bus::FaultSpec p = starting(sim_bus::FaultType::kStopMessage, f.dropout[k].at_s);
     p.message = f.dropout[k].message;
-    p.start_ns = to_ns(f.dropout[k].at_s);
     p.end_ns = p.start_ns + to_ns(f.dropout[k].duration_s);
     add(p, std::string("stop_message ") + hal::native::to_string(p.message));
   }
   if (f.engine_failure) {
-    sim_bus::FaultSpec p;
-    p.type = sim_bus::FaultType::kEngineFailure;
-    p.start_ns = to_ns(f.engine_failure_at_s);
-    add(p, "engine_failure");
+    add(starting(sim_bus::FaultType::kEngineFailure, f.engine_failure_at_s), "engine_failure");
   }
   if (f.sensor_bias) {
     sim_bus::AirDataConfig a;  // the default noise, plus the biases
@@ -443,17 +443,9 @@ Mission make_campaign_mission(const CampaignSetup& setup, const DrawnMission& d)
 // ---- limits of the offline policies -----------------------------------------------------
 
 planner::Limits design_point_limits(const perf_model::Profile& profile) {
-  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
-  c.altitude_m = profile.design.altitude_m;
-  c.isa_offset_k = profile.design.isa_offset_k;
   perf_model::FlightLimits fl{};
-  (void)perf_model::compute_limits(profile, c, fl);
-  planner::Limits l{};
-  if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
-      fl.status == perf_model::LimitsStatus::kInvalidProfile ||
-      firmware::to_planner_limits(fl, l) == firmware::LimitsAdaptStatus::kUnusable) {
-    throw std::invalid_argument("campaign: the engine model cannot evaluate the design point");
-  }
+  planner::Limits l = model_limits(profile, profile.design.altitude_m, profile.design.isa_offset_k, fl,
+                                   "campaign: the engine model cannot evaluate the design point");
   // One value for the whole flight, as the seed computed it (no altitude bands).
   l.band_count = 0;
   return l;

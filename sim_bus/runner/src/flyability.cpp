@@ -63,17 +63,9 @@ uavcfg::Scenario variant(const uavcfg::Scenario& base, double z, double dt_k, do
 
 planner::Limits engine_limits(const perf_model::Profile& profile, double z, double dt_k, double& theta_deg,
                               double& beta_deg) {
-  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
-  c.altitude_m = z;
-  c.isa_offset_k = dt_k;
   perf_model::FlightLimits fl{};
-  (void)perf_model::compute_limits(profile, c, fl);
-  planner::Limits l{};
-  if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
-      fl.status == perf_model::LimitsStatus::kInvalidProfile ||
-      firmware::to_planner_limits(fl, l) == firmware::LimitsAdaptStatus::kUnusable) {
-    throw std::invalid_argument("flyability: the engine model cannot evaluate the start condition");
-  }
+  const planner::Limits l =
+      model_limits(profile, z, dt_k, fl, "flyability: the engine model cannot evaluate the start condition");
   theta_deg = fl.theta_max_rad * kRadToDeg;
   beta_deg = (fl.sustained_turn ? fl.beta_max_rad : 0.0) * kRadToDeg;
   return l;
@@ -84,6 +76,22 @@ std::string case_name(const FlyabilityCase& c) {
          (c.isa_offset_k != 0.0 ? (c.isa_offset_k > 0.0 ? "+" : "") + uavexport::fixed(c.isa_offset_k, 0) : "");
 }
 }  // namespace
+
+planner::Limits model_limits(const perf_model::Profile& profile, double altitude_m, double isa_offset_k,
+                             perf_model::FlightLimits& fl, const char* error) {
+  perf_model::FlightCondition c = perf_model::FlightCondition::unknown();
+  c.altitude_m = altitude_m;
+  c.isa_offset_k = isa_offset_k;
+  fl = perf_model::FlightLimits{};
+  (void)perf_model::compute_limits(profile, c, fl);
+  planner::Limits l{};
+  if (fl.status == perf_model::LimitsStatus::kInvalidInput ||
+      fl.status == perf_model::LimitsStatus::kInvalidProfile ||
+      firmware::to_planner_limits(fl, l) == firmware::LimitsAdaptStatus::kUnusable) {
+    throw std::invalid_argument(error);
+  }
+  return l;
+}
 
 const char* to_string(LimitsKind k) noexcept { return k == LimitsKind::kEngine ? "engine" : "generic"; }
 
@@ -572,28 +580,23 @@ void write_flyability_json(const FlyabilityStudy& s, std::ostream& os) {
   rows("closed_loop", s.closed_loop);
   j.key("addendum_heading_off_goal_deg").number(s.addendum_heading_off_goal_deg, 1);
   rows("addendum", s.addendum);
-  j.key("max_cross_track_ratio").begin_array();
-  for (const FlyabilityRow& r : s.rows) {
-    if (r.c.limits == LimitsKind::kEngine) {
-      j.begin_object(true);
-      j.key("start_altitude_m").number(r.c.start_altitude_m, 1);
-      j.key("isa_offset_k").number(r.c.isa_offset_k, 1);
-      j.key("engine_over_generic").number(max_cross_track_ratio(s, r.c.start_altitude_m, r.c.isa_offset_k), 4);
-      j.end_object();
+  // Engine over generic, per engine-limits case of `of` (the addendum's or the main study's).
+  const auto ratios = [&](const char* key, const std::vector<FlyabilityRow>& of, bool addendum) {
+    j.key(key).begin_array();
+    for (const FlyabilityRow& r : of) {
+      if (r.c.limits == LimitsKind::kEngine) {
+        j.begin_object(true);
+        j.key("start_altitude_m").number(r.c.start_altitude_m, 1);
+        j.key("isa_offset_k").number(r.c.isa_offset_k, 1);
+        j.key("engine_over_generic")
+            .number(max_cross_track_ratio(s, r.c.start_altitude_m, r.c.isa_offset_k, addendum), 4);
+        j.end_object();
+      }
     }
-  }
-  j.end_array();
-  j.key("addendum_max_cross_track_ratio").begin_array();
-  for (const FlyabilityRow& r : s.addendum) {
-    if (r.c.limits == LimitsKind::kEngine) {
-      j.begin_object(true);
-      j.key("start_altitude_m").number(r.c.start_altitude_m, 1);
-      j.key("isa_offset_k").number(r.c.isa_offset_k, 1);
-      j.key("engine_over_generic").number(max_cross_track_ratio(s, r.c.start_altitude_m, r.c.isa_offset_k, true), 4);
-      j.end_object();
-    }
-  }
-  j.end_array();
+    j.end_array();
+  };
+  ratios("max_cross_track_ratio", s.rows, false);
+  ratios("addendum_max_cross_track_ratio", s.addendum, true);
   j.end_object();
   os << j.str() << "\n";
 }

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "perf_model/flight_limits.hpp"
 #include "perf_model/profile.hpp"
 #include "hal/protocol/route_transfer.hpp"
 #include "planner/limits.hpp"
@@ -77,6 +78,12 @@ struct FixedRouteFlight {
 // ---- the study ---------------------------------------------------------------------------
 enum class LimitsKind : std::uint8_t { kEngine, kGeneric };
 [[nodiscard]] const char* to_string(LimitsKind k) noexcept;
+
+// The planner's limits from the engine model at `altitude_m` and `isa_offset_k`
+// (`fl`: the model's own); throws std::invalid_argument(`error`) when the model
+// cannot evaluate the condition or its limits are unusable for the planner.
+[[nodiscard]] planner::Limits model_limits(const perf_model::Profile& profile, double altitude_m, double isa_offset_k,
+                                           perf_model::FlightLimits& fl, const char* error);
 
 struct FlyabilityCase {
   LimitsKind limits = LimitsKind::kEngine;
