@@ -540,6 +540,16 @@ std::string moment_text(const FlightMoment& f) {
   return s;
 }
 
+// The first row of a Markdown table: `lead` (its first cells), then a cell
+// with the title of each item (policies, outcomes).
+template <class Items>
+void header_cells(std::ostream& os, const char* lead, const Items& items) {
+  os << lead;
+  for (const auto item : items) {
+    os << " " << title(item) << " |";
+  }
+}
+
 }  // namespace
 
 void write_campaign_markdown(const CampaignSetup& setup, const std::vector<MissionResult>& all,
@@ -568,10 +578,7 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
      << (n - results.size()) << " with one are in the next table). Counts of missions, the share and its 95 % Wilson "
         "score interval. A clearance violation is any time below the required clearance (it includes the ground "
         "contacts).\n\n";
-  os << "| policy | missions |";
-  for (Outcome k : kOutcomes) {
-    os << " " << title(k) << " |";
-  }
+  header_cells(os, "| policy | missions |", kOutcomes);
   os << "\n|---|---|";
   for (std::size_t k = 0; k < kOutcomeCount; ++k) {
     os << "---|";
@@ -714,10 +721,7 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
   os << "\n### By condition\n\n";
   os << "Each cell: goal reached / clearance violations / ground contacts / no route, as counts of the subset's "
         "missions.\n\n";
-  os << "| subset | missions |";
-  for (Policy p : kPolicies) {
-    os << " " << title(p) << " |";
-  }
+  header_cells(os, "| subset | missions |", kPolicies);
   os << "\n|---|---|---|---|---|\n";
   for (const Subset& s : subsets(setup)) {
     const PolicyCounts first = count(results, Policy::kEngineAware, s.keep);
@@ -739,10 +743,7 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
   os << "\n### Why the flights went below the clearance\n\n";
   os << "Missions with a clearance violation (contacts included), by the state of the flight when it first went "
         "below the required clearance (docs/campaign.md, section 5, defines each).\n\n";
-  os << "| cause |";
-  for (Policy p : kPolicies) {
-    os << " " << title(p) << " |";
-  }
+  header_cells(os, "| cause |", kPolicies);
   os << "\n|---|---|---|---|\n";
   for (std::size_t c = 1; c < kCauseCount; ++c) {
     os << "| " << to_string(static_cast<Cause>(c)) << " |";
