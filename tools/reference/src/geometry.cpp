@@ -35,6 +35,20 @@ double dist2_to_piece(double px, double py, double ax, double ay, double ex, dou
 
 }  // namespace
 
+double terrain_curvature_along(const Problem& pb, const Vec3d& a, double ex, double ey, double horiz) {
+  double k = 0.0;
+  for (const planner::Peak& p : pb.peaks) {
+    double dperp2 = 0.0;
+    if (horiz > 0.0) {
+      const double cross = (p.x_m - a.x()) * ey - (p.y_m - a.y()) * ex;
+      dperp2 = cross * cross / (horiz * horiz);
+    }
+    const double s2 = p.spread_m * p.spread_m;
+    k += 2.0 * p.height_m / s2 * std::exp(-dperp2 / s2);
+  }
+  return k;
+}
+
 bool segment_clear(const Problem& pb, const Vec3d& a, const Vec3d& b, double margin_m, GeoCounters& work) {
   ++work.segment_tests;
   const double need = pb.clearance_m + margin_m;
@@ -54,19 +68,8 @@ bool segment_clear(const Problem& pb, const Vec3d& a, const Vec3d& b, double mar
   if (pb.peaks.empty()) {
     return true;
   }
-  // Curvature bound K >= f''(t) on [0, 1]: along the line a peak is
-  // h e^{-d_perp^2/s^2} e^{-u^2/s^2}, whose second derivative in u is at least
-  // -2 h e^{-d_perp^2/s^2} / s^2; the altitude is linear in t.
-  double k_curv = 0.0;
-  for (const planner::Peak& p : pb.peaks) {
-    double dperp2 = 0.0;
-    if (horiz > 0.0) {
-      const double cross = (p.x_m - a.x()) * ey - (p.y_m - a.y()) * ex;
-      dperp2 = cross * cross / (horiz * horiz);
-    }
-    const double s2 = p.spread_m * p.spread_m;
-    k_curv += 2.0 * p.height_m / s2 * std::exp(-dperp2 / s2);
-  }
+  // Curvature bound K >= f''(t) on [0, 1] (the altitude is linear in t).
+  double k_curv = terrain_curvature_along(pb, a, ex, ey, horiz);
   k_curv *= horiz * horiz;
 
   struct Iv {

@@ -188,16 +188,7 @@ class Polisher {
       const double horiz = std::hypot(ex, ey);
       // Curvature of the terrain along the segment's line (per metre^2);
       // 1.5x because the segment moves a little during the level.
-      double kcurv = 0.0;
-      for (const planner::Peak& pk : pb_.peaks) {
-        double dperp2 = 0.0;
-        if (horiz > 0.0) {
-          const double cross = (pk.x_m - a.x()) * ey - (pk.y_m - a.y()) * ex;
-          dperp2 = cross * cross / (horiz * horiz);
-        }
-        const double s2 = pk.spread_m * pk.spread_m;
-        kcurv += 2.0 * pk.height_m / s2 * std::exp(-dperp2 / s2);
-      }
+      double kcurv = terrain_curvature_along(pb_, a, ex, ey, horiz);
       kcurv *= 1.5;
       add_clearance_samples(plan, p, k, horiz, kcurv);
       // No-fly zones near the segment.
@@ -424,16 +415,22 @@ class Polisher {
       t.h[1][0] = t.h[0][1].transpose();
       use(t);
     }
+    // The samples of a kind (clearance, no-fly) that a variable moves: `term`
+    // gets each one's point as an argument and its position.
+    const auto moving_samples = [&](const auto& samples, const auto& term) {
+      for (const auto& s : samples) {
+        if (!ok) {
+          break;
+        }
+        const Arg arg = point_on(s.seg, s.t);
+        if (var_of(arg.i0, n) == kNone && var_of(arg.i1, n) == kNone) {
+          continue;
+        }
+        term(s, arg, eval_arg(p, arg));
+      }
+    };
     // Clearance samples.
-    for (const Sample& s : plan.clearance) {
-      if (!ok) {
-        break;
-      }
-      const Arg arg = point_on(s.seg, s.t);
-      if (var_of(arg.i0, n) == kNone && var_of(arg.i1, n) == kNone) {
-        continue;
-      }
-      const Vec3d q = eval_arg(p, arg);
+    moving_samples(plan.clearance, [&](const Sample& s, const Arg& arg, const Vec3d& q) {
       double T = 0.0;
       double tx = 0.0;
       double ty = 0.0;
@@ -462,17 +459,9 @@ class Polisher {
       t.h[0][0](1, 1) = -tyy;
       t.h[0][0](0, 1) = t.h[0][0](1, 0) = -txy;
       use(t);
-    }
+    });
     // No-fly samples.
-    for (const ZoneSample& s : plan.zones) {
-      if (!ok) {
-        break;
-      }
-      const Arg arg = point_on(s.seg, s.t);
-      if (var_of(arg.i0, n) == kNone && var_of(arg.i1, n) == kNone) {
-        continue;
-      }
-      const Vec3d q = eval_arg(p, arg);
+    moving_samples(plan.zones, [&](const ZoneSample& s, const Arg& arg, const Vec3d& q) {
       const planner::NoFlyZone& z = pb_.zones[s.zone];
       Term t;
       t.arg[0] = arg;
@@ -495,7 +484,7 @@ class Polisher {
         t.h[0][0] = Mat3::Zero();
       }
       use(t);
-    }
+    });
     // Box (interior waypoints).
     const double bm = pp_.margins.box_m;
     for (std::size_t k = 1; k + 1 < n && ok; ++k) {

@@ -34,6 +34,12 @@ struct GeoCounters {
 // Angle wrapped to [-pi, pi].
 [[nodiscard]] double wrap_pi(double a);
 
+// Largest second derivative of the terrain along the horizontal line through a
+// in the direction (ex, ey) (length horiz), per metre^2 along the line: along
+// the line a peak is h e^{-d_perp^2/s^2} e^{-u^2/s^2}, whose second derivative
+// in u is at least -2 h e^{-d_perp^2/s^2} / s^2.
+[[nodiscard]] double terrain_curvature_along(const Problem& pb, const Vec3d& a, double ex, double ey, double horiz);
+
 // Clearance of the straight segment a -> b: true when every point of it is at
 // least clearance + margin above the terrain. Proven, not sampled: on each
 // sub-interval either the largest possible terrain (each peak at its closest
