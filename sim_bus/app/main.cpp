@@ -134,6 +134,15 @@ constexpr const char* kUsage =
     "flew a route; 1 it ran but failed; 2 bad usage or input\n";
 
 // --campaign's options (the campaign takes no scenario: it draws its own).
+// `field` (a double or an optional one) set from --key when it is given (in
+// [lo, hi], else a usage error saying `why`).
+template <class Field>
+void number_into(const uavcli::Args& a, Field& field, const char* key, double lo, double hi, const char* why) {
+  if (auto v = a.number_in(key, lo, hi, why)) {
+    field = *v;
+  }
+}
+
 void parse_campaign(const uavcli::Args& a, Options& o) {
   for (const char* c : {"scenario", "faults", "log", "app-log", "replay-tolerance-m", "replay-start-tolerance-m",
                         "sched-fifo", "time-scale", "rate-hz", "after-goal-s"}) {
@@ -167,18 +176,10 @@ void parse_campaign(const uavcli::Args& a, Options& o) {
   if (auto s = a.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max(), "--seed must be >= 0")) {
     o.seed = static_cast<std::uint64_t>(*s);
   }
-  if (auto d = a.number_in("duration-s", 60.0, 1e5, "--duration-s must be 60..100000 for --campaign")) {
-    o.campaign_duration_s = *d;
-  }
-  if (auto m = a.number_in("climb-margin-deg", 0.0, 20.0, "--climb-margin-deg must be 0..20")) {
-    o.climb_margin_deg = *m;
-  }
-  if (auto m = a.number_in("clearance-margin-m", 0.0, 100.0, "--clearance-margin-m must be 0..100")) {
-    o.clearance_margin_m = *m;
-  }
-  if (auto p = a.number_in("engine-failure-share", 0.0, 1.0, "--engine-failure-share must be 0..1")) {
-    o.engine_failure_share = *p;
-  }
+  number_into(a, o.campaign_duration_s, "duration-s", 60.0, 1e5, "--duration-s must be 60..100000 for --campaign");
+  number_into(a, o.climb_margin_deg, "climb-margin-deg", 0.0, 20.0, "--climb-margin-deg must be 0..20");
+  number_into(a, o.clearance_margin_m, "clearance-margin-m", 0.0, 100.0, "--clearance-margin-m must be 0..100");
+  number_into(a, o.engine_failure_share, "engine-failure-share", 0.0, 1.0, "--engine-failure-share must be 0..1");
   o.climb_transition = !a.flag("no-climb-transition");
   for (const auto& [name, out] : {std::pair<const char*, std::optional<std::string>*>{"json", &o.json},
                                   {"markdown", &o.markdown}, {"svg", &o.svg}, {"png", &o.png}}) {
@@ -234,38 +235,28 @@ Options parse(int argc, char** argv) {
   }
   a.expect_positional(0, 0, "no positional arguments");
   int modes = 0;
-  if (a.flag("lockstep")) {
-    o.mode = Mode::kLockstep;
-    ++modes;
-  }
-  if (auto v = a.value("can")) {
-    if (v->empty()) {
-      throw uavcli::UsageError("--can needs an interface name");
+  const auto mode = [&](bool given, Mode m) {
+    if (given) {
+      o.mode = m;
+      ++modes;
     }
-    o.mode = Mode::kCan;
-    o.iface = *v;
-    ++modes;
-  }
-  if (auto v = a.value("replay")) {
-    if (v->empty()) {
-      throw uavcli::UsageError("--replay needs a log file");
+  };
+  // A mode named by its option's value (--can IFACE, --replay LOG), kept in `into`.
+  const auto mode_with_value = [&](const char* name, const char* needs, Mode m, std::string& into) {
+    if (auto v = a.value(name)) {
+      if (v->empty()) {
+        throw uavcli::UsageError(std::string("--") + name + " needs " + needs);
+      }
+      mode(true, m);
+      into = *v;
     }
-    o.mode = Mode::kReplay;
-    o.replay_log = *v;
-    ++modes;
-  }
-  if (a.flag("flyability")) {
-    o.mode = Mode::kFlyability;
-    ++modes;
-  }
-  if (a.flag("engine-out-study")) {
-    o.mode = Mode::kEngineOutStudy;
-    ++modes;
-  }
-  if (a.flag("campaign")) {
-    o.mode = Mode::kCampaign;
-    ++modes;
-  }
+  };
+  mode(a.flag("lockstep"), Mode::kLockstep);
+  mode_with_value("can", "an interface name", Mode::kCan, o.iface);
+  mode_with_value("replay", "a log file", Mode::kReplay, o.replay_log);
+  mode(a.flag("flyability"), Mode::kFlyability);
+  mode(a.flag("engine-out-study"), Mode::kEngineOutStudy);
+  mode(a.flag("campaign"), Mode::kCampaign);
   if (modes != 1) {
     throw uavcli::UsageError(
         "give exactly one of --lockstep, --can IFACE, --replay LOG, --flyability, --engine-out-study, --campaign");
@@ -325,27 +316,20 @@ Options parse(int argc, char** argv) {
     }
     o.duration_s = *d;
   }
-  if (auto d = a.number_in("after-goal-s", 0.0, 1e4, "--after-goal-s must be in [0, 1e4]")) {
-    o.after_goal_s = *d;
-  }
+  number_into(a, o.after_goal_s, "after-goal-s", 0.0, 1e4, "--after-goal-s must be in [0, 1e4]");
   if (auto s = a.integer_in("seed", 0, std::numeric_limits<std::int64_t>::max(), "--seed must be >= 0")) {
     o.seed = static_cast<std::uint64_t>(*s);
   }
-  if (auto r = a.number_in("rate-hz", 1.0, 1000.0, "--rate-hz must be 1..1000")) {
-    o.rate_hz = *r;
-  }
+  number_into(a, o.rate_hz, "rate-hz", 1.0, 1000.0, "--rate-hz must be 1..1000");
   if (auto x = a.number_in("time-scale", 0.01, 1000.0, "--time-scale must be 0.01..1000")) {
     if (o.mode != Mode::kCan && o.mode != Mode::kReplay) {
       throw uavcli::UsageError("--time-scale is for --can and --replay (lockstep runs as fast as the CPU allows)");
     }
     o.time_scale = *x;
   }
-  if (auto m = a.number_in("replay-tolerance-m", 0.0, 10000.0, "--replay-tolerance-m must be 0..10000")) {
-    o.replay_tolerance_m = *m;
-  }
-  if (auto m = a.number_in("replay-start-tolerance-m", 0.0, 10000.0, "--replay-start-tolerance-m must be 0..10000")) {
-    o.replay_start_tolerance_m = *m;
-  }
+  number_into(a, o.replay_tolerance_m, "replay-tolerance-m", 0.0, 10000.0, "--replay-tolerance-m must be 0..10000");
+  number_into(a, o.replay_start_tolerance_m, "replay-start-tolerance-m", 0.0, 10000.0,
+              "--replay-start-tolerance-m must be 0..10000");
   if (auto p = a.integer_in("sched-fifo", 1, 99, "--sched-fifo must be 1..99")) {
     if (o.mode != Mode::kCan) {
       throw uavcli::UsageError("--sched-fifo is for --can");
