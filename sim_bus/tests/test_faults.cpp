@@ -33,6 +33,26 @@ FaultSpec spec(FaultType t, double start_s, double end_s = -1.0) {
   return f;
 }
 
+// Runs `h` to `until_ns` with the one fault `f` (on f.message); returns the
+// frames of that message the planner received.
+std::vector<sim_harness::Received> run_message_fault(Harness& h, FaultSpec f, MsgId message, std::uint64_t until_ns) {
+  f.message = message;
+  h.sim.set_fault_schedule(one(f));
+  h.run_until(until_ns);
+  return h.of(message);
+}
+
+// A received frame decoded as message M.
+template <class M>
+::testing::AssertionResult decodes(const Harness& h, const sim_harness::Received& r, M& m) {
+  hn::DecodeInfo info;
+  const hn::DecodeStatus st = h.codec.decode(r.frame, m, info);
+  if (st == hn::DecodeStatus::kOk) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "decode status " << static_cast<int>(st);
+}
+
 std::size_t count_in(const std::vector<sim_harness::Received>& v, std::uint64_t from, std::uint64_t to) {
   std::size_t n = 0;
   for (const auto& r : v) {
@@ -43,11 +63,7 @@ std::size_t count_in(const std::vector<sim_harness::Received>& v, std::uint64_t 
 
 TEST(Faults, StopMessageSilencesOneMessageForItsInterval) {
   Harness h;
-  FaultSpec f = spec(FaultType::kStopMessage, 2.0, 4.0);
-  f.message = MsgId::kEngFast;
-  h.sim.set_fault_schedule(one(f));
-  h.run_until(6 * kS);
-  const auto frames = h.of(MsgId::kEngFast);
+  const auto frames = run_message_fault(h, spec(FaultType::kStopMessage, 2.0, 4.0), MsgId::kEngFast, 6 * kS);
   EXPECT_EQ(count_in(frames, 2 * kS, 4 * kS), 0U);
   EXPECT_EQ(count_in(frames, 0, 2 * kS), 40U);
   EXPECT_EQ(count_in(frames, 4 * kS, 6 * kS), 40U);
@@ -60,11 +76,7 @@ TEST(Faults, StopMessageSilencesOneMessageForItsInterval) {
 
 TEST(Faults, FreezeCounterRepeatsTheLastCounterInAuthenticFrames) {
   Harness h;
-  FaultSpec f = spec(FaultType::kFreezeCounter, 1.0, 2.0);
-  f.message = MsgId::kAirData;
-  h.sim.set_fault_schedule(one(f));
-  h.run_until(3 * kS);
-  const auto frames = h.of(MsgId::kAirData);
+  const auto frames = run_message_fault(h, spec(FaultType::kFreezeCounter, 1.0, 2.0), MsgId::kAirData, 3 * kS);
   int duplicates = 0;
   int in_sequence = 0;
   for (std::size_t i = 1; i < frames.size(); ++i) {
@@ -121,8 +133,7 @@ TEST(Faults, NotAvailableSendsTheNaPatternInAuthenticFrames) {
   int na = 0;
   for (const auto& r : h.of(MsgId::kEngFast)) {
     hn::EngFast e;
-    hn::DecodeInfo info;
-    ASSERT_EQ(h.codec.decode(r.frame, e, info), hn::DecodeStatus::kOk);
+    ASSERT_TRUE(decodes(h, r, e));
     const bool in = r.t_ns >= 1 * kS && r.t_ns < 2 * kS;
     EXPECT_EQ(std::isnan(e.shaft_power_w), in);
     EXPECT_FALSE(std::isnan(e.engine_speed_rpm));  // only the selected signal
@@ -131,8 +142,7 @@ TEST(Faults, NotAvailableSendsTheNaPatternInAuthenticFrames) {
   EXPECT_EQ(na, 20);
   for (const auto& r : h.of(MsgId::kAirData)) {
     hn::AirData a;
-    hn::DecodeInfo info;
-    ASSERT_EQ(h.codec.decode(r.frame, a, info), hn::DecodeStatus::kOk);
+    ASSERT_TRUE(decodes(h, r, a));
     const bool in = r.t_ns >= 1 * kS && r.t_ns < 2 * kS;
     EXPECT_EQ(std::isnan(a.static_pressure_pa), in);
     EXPECT_EQ(std::isnan(a.oat_k), in);

@@ -256,16 +256,24 @@ TEST(Simulation, RecordsHeartbeatChanges) {
   EXPECT_EQ(h.sim.summary().heartbeat_frames, 5U);
 }
 
+// Flies `h` along the straight route from the start to `until_ns`, its bus
+// recorded into `log` as a candump text log; false when the recorder could not
+// be tapped in. The recorder lives only for this flight: fly `h` no further.
+::testing::AssertionResult fly_logged(Harness& h, std::uint64_t until_ns, std::string& log) {
+  sim_bus::CandumpLogWriter w;
+  w.capture(&log, "vcan0");
+  const bool tapped = h.bus.add_tap(w);
+  h.send_route(1, sim_harness::straight_route_from_start());
+  h.run_until(until_ns);
+  return tapped ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << "add_tap failed";
+}
+
 std::string run_logged(std::uint64_t seed) {
   auto cfg = sim_harness::base_config();
   cfg.seed = seed;
   Harness h(cfg);
   std::string log;
-  sim_bus::CandumpLogWriter w;
-  w.capture(&log, "vcan0");
-  EXPECT_TRUE(h.bus.add_tap(w));
-  h.send_route(1, sim_harness::straight_route_from_start());
-  h.run_until(30 * kS);
+  EXPECT_TRUE(fly_logged(h, 30 * kS, log));
   return log;
 }
 
@@ -384,11 +392,7 @@ TEST(Simulation, SummaryJsonParsesAndCarriesTheRun) {
 TEST(Simulation, ARecordedLogReplaysTheSameFramesAtTheSameTimes) {
   Harness h;
   std::string log;
-  sim_bus::CandumpLogWriter w;
-  w.capture(&log, "vcan0");
-  ASSERT_TRUE(h.bus.add_tap(w));
-  h.send_route(1, sim_harness::straight_route_from_start());
-  h.run_until(10 * kS);
+  ASSERT_TRUE(fly_logged(h, 10 * kS, log));
   // What the planner's port saw, replayed from the text log into a fresh port.
   hal::ManualClock clock(0);
   sim_bus::CandumpReplayPort replay(sim_bus::parse_candump_log(log, "run"), clock, 0);
