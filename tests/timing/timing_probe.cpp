@@ -8,11 +8,27 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 
 #include "app_workload.hpp"
 #include "workload.hpp"
 
 namespace {
+
+// A workload's staging and measured entries, run in order: an entry that
+// returns an int (the staging ones) stops the probe unless it returns 0.
+template <class... Steps>
+bool run_steps(Steps... steps) {
+  const auto one = [](auto step) {
+    if constexpr (std::is_void_v<decltype(step())>) {
+      step();
+      return true;
+    } else {
+      return step() == 0;
+    }
+  };
+  return (one(steps) && ...);
+}
 
 bool run(const char* name) {
   using planner::PlanStatus;
@@ -45,54 +61,39 @@ bool run(const char* name) {
   // The application workloads (app_workload.hpp): staging runs outside the
   // measured entries.
   if (std::strcmp(name, "firmware_step_plan") == 0) {
-    if (uavw_app_prepare() != 0) {
+    if (!run_steps(uavw_app_prepare, uavw_firmware_step_plan, uavw_app_finish)) {
       return false;
     }
-    uavw_firmware_step_plan();
-    uavw_app_finish();
     const uavw::StepRecord& s = uavw::plan_step();
     return s.done && s.result == firmware::StepResult::kOk && s.planning_before && s.planning_after;
   }
   if (std::strcmp(name, "firmware_step") == 0) {
-    if (uavw_app_prepare() != 0) {
+    if (!run_steps(uavw_app_prepare, uavw_firmware_step_plan, uavw_app_stage_steady, uavw_firmware_step,
+                   uavw_app_finish)) {
       return false;
     }
-    uavw_firmware_step_plan();
-    if (uavw_app_stage_steady() != 0) {
-      return false;
-    }
-    uavw_firmware_step();
-    uavw_app_finish();
     const uavw::StepRecord& s = uavw::steady_step();
     return s.done && s.result == firmware::StepResult::kOk && !s.planning_after && s.route_valid_after;
   }
   if (std::strcmp(name, "telemetry_frame") == 0) {
-    if (uavw_app_prepare() != 0) {
+    if (!run_steps(uavw_app_prepare, uavw_telemetry_frame)) {
       return false;
     }
-    uavw_telemetry_frame();
     return uavw::telemetry_frame().status == engine_monitor::FrameStatus::kAccepted;
   }
   // The adversarial workloads (app_workload.hpp, worst_case.cpp).
   if (std::strcmp(name, "firmware_step_plan_crowded") == 0) {
-    if (uavw_crowded_prepare() != 0) {
+    if (!run_steps(uavw_crowded_prepare, uavw_firmware_step_plan_crowded, uavw_app_finish)) {
       return false;
     }
-    uavw_firmware_step_plan_crowded();
-    uavw_app_finish();
     const uavw::StepRecord& s = uavw::crowded_plan_step();
     return s.done && s.planning_before && s.planning_after && s.after.plan_steps == s.before.plan_steps + 1U;
   }
   if (std::strcmp(name, "firmware_step_finish_crowded") == 0) {
-    if (uavw_crowded_prepare() != 0) {
+    if (!run_steps(uavw_crowded_prepare, uavw_firmware_step_plan_crowded, uavw_crowded_stage_finish,
+                   uavw_firmware_step_finish_crowded, uavw_app_finish)) {
       return false;
     }
-    uavw_firmware_step_plan_crowded();
-    if (uavw_crowded_stage_finish() != 0) {
-      return false;
-    }
-    uavw_firmware_step_finish_crowded();
-    uavw_app_finish();
     const uavw::StepRecord& s = uavw::crowded_finish_step();
     return s.done && s.planning_before && !s.planning_after && s.route_valid_after &&
            s.after.check_evals > s.before.check_evals && s.after.plan_steps == s.before.plan_steps + 1U;
@@ -114,21 +115,18 @@ bool run(const char* name) {
     return !c.done_after && c.work_after - c.work_before >= c.budget;
   }
   if (std::strcmp(name, "glide_plan") == 0) {
-    if (uavw_glide_prepare() != 0) {
+    if (!run_steps(uavw_glide_prepare, uavw_glide_plan)) {
       return false;
     }
-    uavw_glide_plan();
     const glide::GlidePlan& p = uavw::glide_plan_result();
     std::printf("probe: glide plan %s, %u terrain evaluations, %u routes checked\n", glide::to_string(p.status),
                 static_cast<unsigned>(p.terrain_evals), static_cast<unsigned>(p.candidates_checked));
     return p.status == glide::GlideStatus::kSiteRoute;
   }
   if (std::strcmp(name, "firmware_step_engine_out") == 0) {
-    if (uavw_engine_out_prepare() != 0) {
+    if (!run_steps(uavw_engine_out_prepare, uavw_firmware_step_engine_out, uavw_engine_out_finish)) {
       return false;
     }
-    uavw_firmware_step_engine_out();
-    uavw_engine_out_finish();
     const uavw::StepRecord& s = uavw::engine_out_step();
     std::printf("probe: engine-out step, %llu glide plan(s), %llu terrain evaluations\n",
                 static_cast<unsigned long long>(s.after.glide_plans - s.before.glide_plans),
