@@ -21,28 +21,23 @@ struct State {
 // initial-exec: no allocation on first TLS access from inside malloc.
 __attribute__((tls_model("initial-exec"))) thread_local State g_state;
 
-inline void count_malloc(std::size_t n) noexcept {
+// An allocation of n bytes (counted in `calls`: mallocs or news) and a release
+// of p (frees or deletes; a null pointer is no release), while armed.
+inline void count_allocation(std::uint64_t alloc_probe::Counts::*calls, std::size_t n) noexcept {
   if (g_state.armed) {
-    ++g_state.c.mallocs;
+    ++(g_state.c.*calls);
     g_state.c.bytes += n;
   }
 }
-inline void count_free(const void* p) noexcept {
+inline void count_release(std::uint64_t alloc_probe::Counts::*calls, const void* p) noexcept {
   if (g_state.armed && p != nullptr) {
-    ++g_state.c.frees;
+    ++(g_state.c.*calls);
   }
 }
-inline void count_new(std::size_t n) noexcept {
-  if (g_state.armed) {
-    ++g_state.c.news;
-    g_state.c.bytes += n;
-  }
-}
-inline void count_delete(const void* p) noexcept {
-  if (g_state.armed && p != nullptr) {
-    ++g_state.c.deletes;
-  }
-}
+inline void count_malloc(std::size_t n) noexcept { count_allocation(&alloc_probe::Counts::mallocs, n); }
+inline void count_free(const void* p) noexcept { count_release(&alloc_probe::Counts::frees, p); }
+inline void count_new(std::size_t n) noexcept { count_allocation(&alloc_probe::Counts::news, n); }
+inline void count_delete(const void* p) noexcept { count_release(&alloc_probe::Counts::deletes, p); }
 }  // namespace
 
 namespace alloc_probe {
