@@ -76,21 +76,20 @@ std::vector<QgcItem> parse_qgc(const std::string& text) {
       throw std::runtime_error("line " + std::to_string(line_no) + ": " + std::to_string(f.size()) +
                                " fields, need 12");
     }
-    auto num = [&](std::size_t i) {
+    // Field i read whole by `parse` (std::stod, std::stoi); `what` names it in the error.
+    auto field = [&](std::size_t i, auto parse, const char* what) {
       std::size_t used = 0;
-      const double v = std::stod(f[i], &used);
+      const auto v = parse(f[i], &used);
       if (used != f[i].size()) {
-        throw std::runtime_error("line " + std::to_string(line_no) + ": bad number '" + f[i] + "'");
+        throw std::runtime_error("line " + std::to_string(line_no) + ": bad " + what + " '" + f[i] + "'");
       }
       return v;
     };
+    auto num = [&](std::size_t i) {
+      return field(i, [](const std::string& t, std::size_t* used) { return std::stod(t, used); }, "number");
+    };
     auto integer = [&](std::size_t i) {
-      std::size_t used = 0;
-      const int v = std::stoi(f[i], &used);
-      if (used != f[i].size()) {
-        throw std::runtime_error("line " + std::to_string(line_no) + ": bad integer '" + f[i] + "'");
-      }
-      return v;
+      return field(i, [](const std::string& t, std::size_t* used) { return std::stoi(t, used); }, "integer");
     };
     items.push_back({integer(0), integer(1), integer(2), integer(3), num(4), num(5), num(6), num(7), num(8), num(9),
                      num(10), integer(11), f[8], f[9]});

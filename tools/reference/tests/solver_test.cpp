@@ -36,12 +36,18 @@ void expect_valid_route(const uavcfg::Scenario& s, const SolveResult& r) {
   EXPECT_GE(r.cost_m, r.lower_bound.value_m - 1e-6) << s.path;
 }
 
+// The scenario file solved at quick effort; its route must be valid.
+SolveResult quick_route(const std::string& path) {
+  uavcfg::Scenario s;
+  SolveResult r = solve_file(path, Effort::kQuick, &s);
+  expect_valid_route(s, r);
+  return r;
+}
+
 }  // namespace
 
 TEST(ReferenceSolver, SeedScenarioQuickEffortIsWithinOnePercentOfTheBestKnownRoute) {
-  uavcfg::Scenario s;
-  const SolveResult r = solve_file("scenarios/paper-uav1.toml", Effort::kQuick, &s);
-  expect_valid_route(s, r);
+  const SolveResult r = quick_route("scenarios/paper-uav1.toml");
   EXPECT_LE(r.cost_m, 1.01 * reftest::kSeedBestKnownM);
   // No route can beat the lower bound, and the bound is below the best known route.
   EXPECT_LE(r.lower_bound.value_m, reftest::kSeedBestKnownM);
@@ -53,9 +59,7 @@ TEST(ReferenceSolver, EveryReportedRouteOnTheShippedScenariosPassesTheChecker) {
   // a high start.
   for (const char* f : {"scenarios/paper-uav2.toml", "scenarios/paper-nofly.toml", "scenarios/paper-uav1-profile.toml",
                         "scenarios/paper-uav1-high-start.toml"}) {
-    uavcfg::Scenario s;
-    const SolveResult r = solve_file(f, Effort::kQuick, &s);
-    expect_valid_route(s, r);
+    (void)quick_route(f);
   }
 }
 
@@ -79,11 +83,9 @@ TEST(ReferenceSolver, StartHeadingIntoTheWallIsProvenInfeasible) {
 }
 
 TEST(ReferenceSolver, FlatWorldStraightLineIsTheRoute) {
-  uavcfg::Scenario s;
   const std::string f = reftest::temp_file(
       "flat.toml", reftest::scenario_text("[1000, 1000, 500]", "[6000, 7000, 900]", 20.0, 40.0, 1000.0));
-  const SolveResult r = solve_file(f, Effort::kQuick, &s);
-  expect_valid_route(s, r);
+  const SolveResult r = quick_route(f);
   EXPECT_EQ(r.route.size(), 2U);
   EXPECT_NEAR(r.cost_m, std::sqrt(5000.0 * 5000.0 + 6000.0 * 6000.0 + 400.0 * 400.0), 1e-6);
   EXPECT_NEAR(r.lower_bound.value_m, r.cost_m, 1e-6);
@@ -93,11 +95,9 @@ TEST(ReferenceSolver, ClimbLimitedFlatWorldComesCloseToTheClimbBound) {
   // 1600 m up at 12 deg needs 7527 m of horizontal path; the straight line has
   // 5657 m: the route must detour, and the best routes climb at 12 deg all along
   // (length 1600 / sin 12 deg = 7695.5 m).
-  uavcfg::Scenario s;
   const std::string f = reftest::temp_file(
       "climb.toml", reftest::scenario_text("[1000, 1000, 200]", "[5000, 5000, 1800]", 12.0, 45.0, 800.0));
-  const SolveResult r = solve_file(f, Effort::kQuick, &s);
-  expect_valid_route(s, r);
+  const SolveResult r = quick_route(f);
   const double bound = 1600.0 / std::sin(12.0 * std::numbers::pi / 180.0);
   EXPECT_NEAR(r.lower_bound.value_m, bound, 1e-6);
   EXPECT_LE(r.cost_m, 1.01 * bound);
