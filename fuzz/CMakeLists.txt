@@ -36,4 +36,6 @@ endfunction()
 
 uav_fuzz_target(scenario_plan fuzz_scenario_plan.cpp MAX_LEN 8192 LIBS uav_tools_common)
 uav_fuzz_target(telemetry fuzz_telemetry.cpp MAX_LEN 1024 LIBS engine_monitor)  # ~80 frames
+# The unit tests' telemetry configuration (engine_monitor/tests/telemetry_test_support.hpp).
+target_include_directories(fuzz_telemetry PRIVATE ${CMAKE_SOURCE_DIR}/engine_monitor/tests)
 uav_fuzz_target(app_step fuzz_app_step.cpp MAX_LEN 2048 LIBS firmware_setup)     # ~160 frames, ~8 s

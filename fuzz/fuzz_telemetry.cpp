@@ -13,6 +13,7 @@
 #include "engine_monitor/telemetry_config.hpp"
 #include "engine_monitor/telemetry_monitor.hpp"
 #include "frame_stream.hpp"
+#include "telemetry_test_support.hpp"
 
 namespace {
 
@@ -21,16 +22,6 @@ using engine_monitor::TelemetryConfig;
 using engine_monitor::TelemetryFaultSummary;
 using engine_monitor::TelemetryMonitor;
 using engine_monitor::TelemetryState;
-
-TelemetryConfig make_config() {
-  TelemetryConfig c;
-  c.port_count = 2;
-  c.ports[0] = {true, true, false};
-  c.ports[1] = {false, false, true};
-  c.dronecan.rated_power_w = 60000.0;
-  c.j1939.reference_torque_nm = 250.0;
-  return c;
-}
 
 bool in_range(double v, const engine_monitor::QuantityRange& r) { return v >= r.min && v <= r.max; }
 
@@ -102,7 +93,8 @@ void check_monotonic(const TelemetryFaultSummary& a, const TelemetryFaultSummary
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const TelemetryConfig cfg = make_config();
+  // The unit tests' two-bus configuration (telemetry_test_support.hpp).
+  static const TelemetryConfig cfg = telemetry_test::two_bus_config();
   static TelemetryMonitor mon;  // large: static storage, re-initialised per input
   UAV_FUZZ_CHECK(mon.init(cfg) == engine_monitor::ConfigStatus::kOk);
   std::uint64_t now = 10'000'000'000ULL;
