@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "mini_cursor.hpp"
+
 namespace minijson {
 
 struct Value {
@@ -65,12 +67,12 @@ struct Value {
   [[nodiscard]] std::size_t size() const { return type == Type::kArray ? a.size() : o.size(); }
 };
 
-class Parser {
+class Parser : minitext::Cursor {
  public:
-  explicit Parser(const std::string& t) : t_(t) {}
+  explicit Parser(const std::string& t) : Cursor(t, "JSON") {}
   Value parse() {
     Value v = value();
-    ws();
+    skip_ws();
     if (p_ != t_.size()) {
       fail("trailing characters");
     }
@@ -78,22 +80,6 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& why) const {
-    throw std::runtime_error("JSON error at offset " + std::to_string(p_) + ": " + why);
-  }
-  void ws() {
-    while (p_ < t_.size() && (t_[p_] == ' ' || t_[p_] == '\n' || t_[p_] == '\t' || t_[p_] == '\r')) {
-      ++p_;
-    }
-  }
-  bool lit(const char* w) {
-    const std::string s(w);
-    if (t_.compare(p_, s.size(), s) == 0) {
-      p_ += s.size();
-      return true;
-    }
-    return false;
-  }
   // The character a one-letter escape stands for ('\0' for 'u' and bad escapes).
   static char unescaped(char e) {
     static constexpr std::pair<char, char> kEscapes[] = {{'"', '"'},  {'\\', '\\'}, {'/', '/'},  {'b', '\b'},
@@ -110,14 +96,14 @@ class Parser {
   template <class Member>
   void members(char close, Member member) {
     ++p_;
-    ws();
+    skip_ws();
     if (t_[p_] == close) {
       ++p_;
       return;
     }
     for (;;) {
       member();
-      ws();
+      skip_ws();
       if (t_[p_] == ',') {
         ++p_;
         continue;
@@ -186,7 +172,7 @@ class Parser {
     return out;
   }
   Value value() {
-    ws();
+    skip_ws();
     if (p_ >= t_.size()) {
       fail("unexpected end");
     }
@@ -195,9 +181,9 @@ class Parser {
     if (c == '{') {
       v.type = Value::Type::kObject;
       members('}', [&] {
-        ws();
+        skip_ws();
         std::string k = string();
-        ws();
+        skip_ws();
         if (t_[p_] != ':') {
           fail("expected ':'");
         }
@@ -216,16 +202,16 @@ class Parser {
       v.s = string();
       return v;
     }
-    if (lit("true")) {
+    if (take("true")) {
       v.type = Value::Type::kBool;
       v.b = true;
       return v;
     }
-    if (lit("false")) {
+    if (take("false")) {
       v.type = Value::Type::kBool;
       return v;
     }
-    if (lit("null")) {
+    if (take("null")) {
       return v;
     }
     // Number: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?
@@ -258,8 +244,6 @@ class Parser {
     v.n = std::strtod(t_.substr(b, p_ - b).c_str(), nullptr);
     return v;
   }
-  const std::string& t_;
-  std::size_t p_ = 0;
 };
 
 inline Value parse(const std::string& text) {

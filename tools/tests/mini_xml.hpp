@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "mini_cursor.hpp"
+
 namespace minixml {
 
 struct Element {
@@ -81,14 +83,14 @@ struct Element {
   }
 };
 
-class Parser {
+class Parser : minitext::Cursor {
  public:
-  explicit Parser(const std::string& s) : s_(s) {}
+  explicit Parser(const std::string& s) : Cursor(s, "XML") {}
 
   std::unique_ptr<Element> parse() {
     skip_ws();
     if (starts("<?xml")) {
-      const auto e = s_.find("?>", p_);
+      const auto e = t_.find("?>", p_);
       if (e == std::string::npos) {
         fail("unterminated XML declaration");
       }
@@ -97,22 +99,13 @@ class Parser {
     skip_misc();
     auto root = element();
     skip_misc();
-    if (p_ != s_.size()) {
+    if (p_ != t_.size()) {
       fail("content after the root element");
     }
     return root;
   }
 
  private:
-  [[noreturn]] void fail(const std::string& why) const {
-    throw std::runtime_error("XML error at offset " + std::to_string(p_) + ": " + why);
-  }
-  bool starts(const char* t) const { return s_.compare(p_, std::char_traits<char>::length(t), t) == 0; }
-  void skip_ws() {
-    while (p_ < s_.size() && (s_[p_] == ' ' || s_[p_] == '\n' || s_[p_] == '\t' || s_[p_] == '\r')) {
-      ++p_;
-    }
-  }
   void skip_misc() {
     for (;;) {
       skip_ws();
@@ -124,11 +117,11 @@ class Parser {
     }
   }
   void comment() {
-    const auto e = s_.find("-->", p_ + 4);
+    const auto e = t_.find("-->", p_ + 4);
     if (e == std::string::npos) {
       fail("unterminated comment");
     }
-    if (s_.substr(p_ + 4, e - p_ - 4).find("--") != std::string::npos) {
+    if (t_.substr(p_ + 4, e - p_ - 4).find("--") != std::string::npos) {
       fail("'--' inside a comment");
     }
     p_ = e + 3;
@@ -138,13 +131,13 @@ class Parser {
   }
   std::string name() {
     const std::size_t b = p_;
-    while (p_ < s_.size() && name_char(s_[p_])) {
+    while (p_ < t_.size() && name_char(t_[p_])) {
       ++p_;
     }
     if (b == p_) {
       fail("expected a name");
     }
-    return s_.substr(b, p_ - b);
+    return t_.substr(b, p_ - b);
   }
   std::string unescape(const std::string& raw) const {
     std::string out;
@@ -179,7 +172,7 @@ class Parser {
     return out;
   }
   std::unique_ptr<Element> element() {
-    if (p_ >= s_.size() || s_[p_] != '<') {
+    if (p_ >= t_.size() || t_[p_] != '<') {
       fail("expected '<'");
     }
     ++p_;
@@ -187,40 +180,40 @@ class Parser {
     e->tag = name();
     for (;;) {
       skip_ws();
-      if (p_ >= s_.size()) {
+      if (p_ >= t_.size()) {
         fail("unterminated start tag");
       }
       if (starts("/>")) {
         p_ += 2;
         return e;
       }
-      if (s_[p_] == '>') {
+      if (t_[p_] == '>') {
         ++p_;
         break;
       }
       const std::string an = name();
       skip_ws();
-      if (p_ >= s_.size() || s_[p_] != '=') {
+      if (p_ >= t_.size() || t_[p_] != '=') {
         fail("expected '=' after attribute " + an);
       }
       ++p_;
       skip_ws();
-      if (p_ >= s_.size() || (s_[p_] != '"' && s_[p_] != '\'')) {
+      if (p_ >= t_.size() || (t_[p_] != '"' && t_[p_] != '\'')) {
         fail("attribute value must be quoted");
       }
-      const char q = s_[p_++];
-      const auto end = s_.find(q, p_);
+      const char q = t_[p_++];
+      const auto end = t_.find(q, p_);
       if (end == std::string::npos) {
         fail("unterminated attribute value");
       }
       if (e->attrs.count(an) != 0) {
         fail("duplicate attribute " + an);
       }
-      e->attrs[an] = unescape(s_.substr(p_, end - p_));
+      e->attrs[an] = unescape(t_.substr(p_, end - p_));
       p_ = end + 1;
     }
     for (;;) {
-      if (p_ >= s_.size()) {
+      if (p_ >= t_.size()) {
         fail("unterminated element <" + e->tag + ">");
       }
       if (starts("</")) {
@@ -230,7 +223,7 @@ class Parser {
           fail("</" + closing + "> closes <" + e->tag + ">");
         }
         skip_ws();
-        if (p_ >= s_.size() || s_[p_] != '>') {
+        if (p_ >= t_.size() || t_[p_] != '>') {
           fail("expected '>'");
         }
         ++p_;
@@ -240,21 +233,18 @@ class Parser {
         comment();
         continue;
       }
-      if (s_[p_] == '<') {
+      if (t_[p_] == '<') {
         e->children.push_back(element());
         continue;
       }
-      const auto lt = s_.find('<', p_);
+      const auto lt = t_.find('<', p_);
       if (lt == std::string::npos) {
         fail("text runs to the end of the document");
       }
-      e->text += unescape(s_.substr(p_, lt - p_));
+      e->text += unescape(t_.substr(p_, lt - p_));
       p_ = lt;
     }
   }
-
-  const std::string& s_;
-  std::size_t p_ = 0;
 };
 
 inline std::unique_ptr<Element> parse(const std::string& text) {
