@@ -23,6 +23,12 @@ class Cursor {
   [[nodiscard]] bool starts(const char* w) const {
     return t_.compare(p_, std::char_traits<char>::length(w), w) == 0;
   }
+  // The document must end here (nothing but what the caller skipped follows).
+  void expect_end(const std::string& why) const {
+    if (p_ != t_.size()) {
+      fail(why);
+    }
+  }
   // Steps over `w` when the text goes on with it.
   bool take(const char* w) {
     if (!starts(w)) {

@@ -73,9 +73,7 @@ class Parser : minitext::Cursor {
   Value parse() {
     Value v = value();
     skip_ws();
-    if (p_ != t_.size()) {
-      fail("trailing characters");
-    }
+    expect_end("trailing characters");
     return v;
   }
 

@@ -99,9 +99,7 @@ class Parser : minitext::Cursor {
     skip_misc();
     auto root = element();
     skip_misc();
-    if (p_ != t_.size()) {
-      fail("content after the root element");
-    }
+    expect_end("content after the root element");
     return root;
   }
 
