@@ -28,6 +28,18 @@ std::string path_of_loops(const std::vector<Polyline2>& loops, const MapTransfor
   return d.str();
 }
 
+// The thin dark outline of a box (the map, a chart's axes), after `lead`.
+void frame_rect(SvgDocument& svg, Attrs lead, double left, double top, double width, double height) {
+  lead.insert(lead.end(), {{"x", num(left)},
+                           {"y", num(top)},
+                           {"width", num(width)},
+                           {"height", num(height)},
+                           {"fill", "none"},
+                           {"stroke", "#222222"},
+                           {"stroke-width", "1"}});
+  svg.leaf("rect", lead);
+}
+
 }  // namespace
 
 std::string km_label(double metres) {
@@ -240,14 +252,7 @@ void draw_peaks(SvgDocument& svg, const WorldView& w, const MapTransform& t) {
 
 void draw_map_frame(SvgDocument& svg, const WorldView& w, const MapTransform& t) {
   svg.open("g", {{"id", "map-frame"}, {"font-size", "11"}, {"fill", "#222222"}});
-  svg.leaf("rect", {{"class", "map-frame"},
-                    {"x", num(t.left_px)},
-                    {"y", num(t.top_px)},
-                    {"width", num(t.width_px)},
-                    {"height", num(t.height_px)},
-                    {"fill", "none"},
-                    {"stroke", "#222222"},
-                    {"stroke-width", "1"}});
+  frame_rect(svg, {{"class", "map-frame"}}, t.left_px, t.top_px, t.width_px, t.height_px);
   const double bottom = t.top_px + t.height_px;
   const double sx = nice_step(w.x_max_m - w.x_min_m, 8);
   PathData tick_d;
@@ -360,13 +365,7 @@ void draw_chart_axes(SvgDocument& svg, const ChartAxes& a, double x_step, double
   if (!grid.empty()) {
     svg.leaf("path", {{"d", grid.str()}, {"stroke", "#000000"}, {"stroke-opacity", "0.1"}, {"stroke-width", "1"}});
   }
-  svg.leaf("rect", {{"x", num(a.left_px)},
-                    {"y", num(a.top_px)},
-                    {"width", num(a.width_px)},
-                    {"height", num(a.height_px)},
-                    {"fill", "none"},
-                    {"stroke", "#222222"},
-                    {"stroke-width", "1"}});
+  frame_rect(svg, {}, a.left_px, a.top_px, a.width_px, a.height_px);
   if (draw_x_labels && !x_label.empty()) {
     svg.text_element("text",
                      {{"x", num(a.left_px + 0.5 * a.width_px)},
@@ -426,33 +425,47 @@ void legend_line(SvgDocument& svg, double x0, double x1, double cy, const std::s
   svg.leaf("line", a);
 }
 
-}  // namespace
+// A legend symbol's circle of radius r at the middle of the symbol box, then its `paint`.
+void legend_circle(SvgDocument& svg, double x0, double cy, const char* r, Attrs paint) {
+  Attrs a{{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", r}};
+  a.insert(a.end(), paint.begin(), paint.end());
+  svg.leaf("circle", a);
+}
 
-void draw_start_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip) {
-  svg.open("g", {{"class", "start"}});
+// The start or goal marker: a group of class `cls` with its tooltip, the
+// `shape` and the marker's letter on it.
+void draw_marker(SvgDocument& svg, const char* cls, const std::string& tooltip, std::string_view shape,
+                 const Attrs& shape_attrs, double x_px, double y_px, const char* letter) {
+  svg.open("g", {{"class", cls}});
   svg.text_element("title", {}, tooltip);
-  svg.leaf("circle", {{"cx", num(x_px)},
-                      {"cy", num(y_px)},
-                      {"r", "8"},
-                      {"fill", "#2b8a3e"},
-                      {"stroke", "#ffffff"},
-                      {"stroke-width", "1.5"}});
-  marker_letter(svg, x_px, y_px, "S");
+  svg.leaf(shape, shape_attrs);
+  marker_letter(svg, x_px, y_px, letter);
   svg.close("g");
 }
 
+}  // namespace
+
+void draw_start_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip) {
+  draw_marker(svg, "start", tooltip, "circle",
+              {{"cx", num(x_px)},
+               {"cy", num(y_px)},
+               {"r", "8"},
+               {"fill", "#2b8a3e"},
+               {"stroke", "#ffffff"},
+               {"stroke-width", "1.5"}},
+              x_px, y_px, "S");
+}
+
 void draw_goal_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip) {
-  svg.open("g", {{"class", "goal"}});
-  svg.text_element("title", {}, tooltip);
-  svg.leaf("rect", {{"x", num(x_px - 8.0)},
-                    {"y", num(y_px - 8.0)},
-                    {"width", "16"},
-                    {"height", "16"},
-                    {"fill", "#c92a2a"},
-                    {"stroke", "#ffffff"},
-                    {"stroke-width", "1.5"}});
-  marker_letter(svg, x_px, y_px, "G");
-  svg.close("g");
+  draw_marker(svg, "goal", tooltip, "rect",
+              {{"x", num(x_px - 8.0)},
+               {"y", num(y_px - 8.0)},
+               {"width", "16"},
+               {"height", "16"},
+               {"fill", "#c92a2a"},
+               {"stroke", "#ffffff"},
+               {"stroke-width", "1.5"}},
+              x_px, y_px, "G");
 }
 
 void legend_heading(SvgDocument& svg, double x_px, double y_px, const std::string& text) {
@@ -474,7 +487,7 @@ double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, con
       break;
     case Symbol::kFaint:
       legend_line(svg, x0, x1, cy, colour, {{"stroke-width", "1"}, {"stroke-opacity", "0.5"}});
-      svg.leaf("circle", {{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", "1.8"}, {"fill", colour}});
+      legend_circle(svg, x0, cy, "1.8", {{"fill", colour}});
       break;
     case Symbol::kArc: {
       PathData d;
@@ -483,15 +496,10 @@ double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, con
       break;
     }
     case Symbol::kDot:
-      svg.leaf("circle", {{"cx", num(x0 + 13.0)},
-                          {"cy", num(cy)},
-                          {"r", "6"},
-                          {"fill", "#ffffff"},
-                          {"stroke", colour},
-                          {"stroke-width", "1.5"}});
+      legend_circle(svg, x0, cy, "6", {{"fill", "#ffffff"}, {"stroke", colour}, {"stroke-width", "1.5"}});
       break;
     case Symbol::kStart:
-      svg.leaf("circle", {{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", "6"}, {"fill", "#2b8a3e"}});
+      legend_circle(svg, x0, cy, "6", {{"fill", "#2b8a3e"}});
       break;
     case Symbol::kDiamond: {
       PathData d;
@@ -500,8 +508,7 @@ double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, con
       break;
     }
     case Symbol::kRing:
-      svg.leaf("circle", {{"cx", num(x0 + 13.0)}, {"cy", num(cy)}, {"r", "6"}, {"fill", "none"}, {"stroke", colour},
-                          {"stroke-width", "2"}});
+      legend_circle(svg, x0, cy, "6", {{"fill", "none"}, {"stroke", colour}, {"stroke-width", "2"}});
       break;
     case Symbol::kGoal:
       svg.leaf("rect",
@@ -514,13 +521,8 @@ double legend_entry(SvgDocument& svg, double x_px, double y_px, Symbol kind, con
       break;
     }
     case Symbol::kNoFly:
-      svg.leaf("circle", {{"cx", num(x0 + 13.0)},
-                          {"cy", num(cy)},
-                          {"r", "7"},
-                          {"fill", "#e03131"},
-                          {"fill-opacity", "0.18"},
-                          {"stroke", "#c92a2a"},
-                          {"stroke-dasharray", "3 2"}});
+      legend_circle(svg, x0, cy, "7",
+                    {{"fill", "#e03131"}, {"fill-opacity", "0.18"}, {"stroke", "#c92a2a"}, {"stroke-dasharray", "3 2"}});
       break;
     case Symbol::kCross: {
       PathData d;
