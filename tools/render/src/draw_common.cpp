@@ -445,6 +445,16 @@ void draw_marker(SvgDocument& svg, const char* cls, const std::string& tooltip, 
 
 }  // namespace
 
+void draw_polyline(SvgDocument& svg, const char* cls, const std::vector<std::pair<double, double>>& pts,
+                   const std::string& colour, const char* width) {
+  svg.leaf("polyline", {{"class", cls},
+                        {"points", points_attr(pts)},
+                        {"fill", "none"},
+                        {"stroke", colour},
+                        {"stroke-width", width},
+                        {"stroke-linejoin", "round"}});
+}
+
 void draw_start_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip) {
   draw_marker(svg, "start", tooltip, "circle",
               {{"cx", num(x_px)},

@@ -82,6 +82,10 @@ void legend_heading(SvgDocument& svg, double x_px, double y_px, const std::strin
 // the halo colour underneath, then the text itself.
 void halo_text(SvgDocument& svg, const Attrs& attrs, const std::string& text, const char* halo = "#ffffff");
 
+// An open line through `pts` of class `cls`: stroke `colour`, `width` px, round joins.
+void draw_polyline(SvgDocument& svg, const char* cls, const std::vector<std::pair<double, double>>& pts,
+                   const std::string& colour, const char* width);
+
 void draw_start_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip);
 void draw_goal_marker(SvgDocument& svg, double x_px, double y_px, const std::string& tooltip);
 

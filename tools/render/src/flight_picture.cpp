@@ -335,12 +335,7 @@ void draw_limits(SvgDocument& svg, const FlightScene& s, const FlightPictureOpti
                             {"r", "2"},
                             {"fill", Q.colour}});
       } else if (run.size() > 1) {
-        svg.leaf("polyline", {{"class", "limits-series"},
-                              {"points", points_attr(run)},
-                              {"fill", "none"},
-                              {"stroke", Q.colour},
-                              {"stroke-width", "1.8"},
-                              {"stroke-linejoin", "round"}});
+        detail::draw_polyline(svg, "limits-series", run, Q.colour, "1.8");
       }
       run.clear();
     };

@@ -137,12 +137,7 @@ RouteStats draw_route(SvgDocument& svg, const PlanScene& s, const MapTransform& 
   for (const Point3& p : r) {
     pts.emplace_back(t.px(p.x_m), t.py(p.y_m));
   }
-  svg.leaf("polyline", {{"class", "route"},
-                        {"points", points_attr(pts)},
-                        {"fill", "none"},
-                        {"stroke", kRouteColour},
-                        {"stroke-width", "2"},
-                        {"stroke-linejoin", "round"}});
+  detail::draw_polyline(svg, "route", pts, kRouteColour, "2");
   if (std::isfinite(s.turn_radius_m)) {
     const double rpx = s.turn_radius_m * t.px_per_m;
     for (const TurnArc& a : fly_by_arcs(r, s.turn_radius_m)) {
@@ -381,12 +376,7 @@ void draw_profile(SvgDocument& svg, const PlanScene& s, const PlanPictureOptions
     }
     route_pts.emplace_back(a.px(d), a.py(s.route[i].z_m));
   }
-  svg.leaf("polyline", {{"class", "profile-route"},
-                        {"points", points_attr(route_pts)},
-                        {"fill", "none"},
-                        {"stroke", kRouteColour},
-                        {"stroke-width", "2.2"},
-                        {"stroke-linejoin", "round"}});
+  detail::draw_polyline(svg, "profile-route", route_pts, kRouteColour, "2.2");
   for (std::size_t i = 0; i < route_pts.size(); ++i) {
     const bool end = i == 0 || i + 1 == route_pts.size();
     const std::string label = i == 0 ? "S" : (i + 1 == route_pts.size() ? "G" : std::to_string(i));
