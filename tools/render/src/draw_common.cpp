@@ -408,14 +408,7 @@ namespace {
 
 // The white letter on a start or goal marker.
 void marker_letter(SvgDocument& svg, double x_px, double y_px, const char* letter) {
-  svg.text_element("text",
-                   {{"x", num(x_px)},
-                    {"y", num(y_px + 4.0)},
-                    {"text-anchor", "middle"},
-                    {"font-size", "11"},
-                    {"font-weight", "bold"},
-                    {"fill", "#ffffff"}},
-                   letter);
+  centred_label(svg, x_px, y_px + 4.0, "11", "#ffffff", letter);
 }
 
 // A legend's line sample from x0 to x1 at height cy, plus the style in `extra`.
@@ -444,6 +437,18 @@ void draw_marker(SvgDocument& svg, const char* cls, const std::string& tooltip, 
 }
 
 }  // namespace
+
+void centred_label(SvgDocument& svg, double x_px, double baseline_px, const char* font_size, const std::string& fill,
+                   const std::string& text) {
+  svg.text_element("text",
+                   {{"x", num(x_px)},
+                    {"y", num(baseline_px)},
+                    {"text-anchor", "middle"},
+                    {"font-size", font_size},
+                    {"font-weight", "bold"},
+                    {"fill", fill}},
+                   text);
+}
 
 void draw_polyline(SvgDocument& svg, const char* cls, const std::vector<std::pair<double, double>>& pts,
                    const std::string& colour, const char* width) {

@@ -82,6 +82,10 @@ void legend_heading(SvgDocument& svg, double x_px, double y_px, const std::strin
 // the halo colour underneath, then the text itself.
 void halo_text(SvgDocument& svg, const Attrs& attrs, const std::string& text, const char* halo = "#ffffff");
 
+// Bold text centred on x_px (a marker's letter, a waypoint's number).
+void centred_label(SvgDocument& svg, double x_px, double baseline_px, const char* font_size, const std::string& fill,
+                   const std::string& text);
+
 // An open line through `pts` of class `cls`: stroke `colour`, `width` px, round joins.
 void draw_polyline(SvgDocument& svg, const char* cls, const std::vector<std::pair<double, double>>& pts,
                    const std::string& colour, const char* width);

@@ -197,14 +197,7 @@ RouteStats draw_route(SvgDocument& svg, const PlanScene& s, const MapTransform& 
                         {"fill", "#ffffff"},
                         {"stroke", kRouteColour},
                         {"stroke-width", "1.5"}});
-    svg.text_element("text",
-                     {{"x", num(x)},
-                      {"y", num(y + 3.8)},
-                      {"text-anchor", "middle"},
-                      {"font-size", "10"},
-                      {"font-weight", "bold"},
-                      {"fill", kRouteColour}},
-                     std::to_string(i));
+    detail::centred_label(svg, x, y + 3.8, "10", kRouteColour, std::to_string(i));
     svg.close("g");
   }
   svg.close("g");
