@@ -385,20 +385,13 @@ int run_lockstep(const Options& o, const sim_runner::Mission& mission, uavcli::O
   const double cpu0 = cpu_seconds();
   const auto wall0 = std::chrono::steady_clock::now();
   sim_runner::LockstepRunner runner(mission, lo);  // LogError / invalid_argument -> 2
-  const sim_runner::StopReason why = runner.run();
+  runner.run();  // its stop reason goes into the report
   runner.close_log();
   if (!runner.close_app_log()) {
     std::cerr << "uav-sim: error: writing the application log " << *o.app_log << " failed\n";
     return 2;
   }
-  sim_runner::ReportInputs in;
-  in.mission = &mission;
-  in.summary = &runner.sim().summary();
-  in.recorder = &runner.recorder();
-  in.routes = &runner.routes();
-  in.app = &runner.app();
-  in.mode = "lockstep";
-  in.stop = sim_runner::to_string(why);
+  sim_runner::ReportInputs in = sim_runner::lockstep_report_inputs(runner, mission);
   in.cpu_time_s = cpu_seconds() - cpu0;
   in.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const sim_runner::MissionReport r = sim_runner::build_report(in);

@@ -9,6 +9,7 @@
 #include "export/json_writer.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/flyability.hpp"
+#include "sim_runner/lockstep.hpp"
 
 namespace sim_runner {
 
@@ -110,6 +111,18 @@ const char* health_name(hn::NodeHealth h) {
   return sim_bus::value_name(hn::MsgId::kPlnHeartbeat, "Health", static_cast<int>(h));
 }
 }  // namespace
+
+ReportInputs lockstep_report_inputs(const LockstepRunner& runner, const Mission& mission) {
+  ReportInputs in;
+  in.mission = &mission;
+  in.summary = &runner.sim().summary();
+  in.recorder = &runner.recorder();
+  in.routes = &runner.routes();
+  in.app = &runner.app();
+  in.mode = "lockstep";
+  in.stop = to_string(runner.stop_reason());
+  return in;
+}
 
 MissionReport build_report(const ReportInputs& in) {
   MissionReport r;

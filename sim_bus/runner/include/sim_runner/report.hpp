@@ -195,6 +195,11 @@ struct ReportInputs {
 
 [[nodiscard]] MissionReport build_report(const ReportInputs& in);
 
+class LockstepRunner;
+// The inputs of a lockstep run's report: `mission` flown by `runner`, mode
+// "lockstep", the runner's stop reason (the times are the caller's).
+[[nodiscard]] ReportInputs lockstep_report_inputs(const LockstepRunner& runner, const Mission& mission);
+
 // The human-readable summary (uav-sim's stdout).
 void write_report_text(const MissionReport& r, std::ostream& os);
 // The JSON summary (stable key order, units in the key names).
