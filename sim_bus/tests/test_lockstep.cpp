@@ -60,26 +60,33 @@ double truth_max_climb_deg(const sim_runner::Mission& m, double z_m, double isa_
   return std::asin(std::clamp(best, -1.0, 1.0)) * kRadToDeg;
 }
 
-std::string run_log(const sim_runner::Mission& m) {
-  std::string log;
+sim_runner::LockstepOptions capturing(std::string* log) {
   sim_runner::LockstepOptions o;
-  o.log_capture = &log;
-  sim_runner::LockstepRunner r(m, o);
+  o.log_capture = log;
+  return o;
+}
+
+// A lockstep run of a mission with its candump log captured in `log`.
+struct LoggedRun {
+  std::string log;
+  sim_runner::LockstepRunner runner;
+  explicit LoggedRun(const sim_runner::Mission& m) : runner(m, capturing(&log)) {}
+  // Flies the mission to its end and closes the log; why it stopped.
+  sim_runner::StopReason run() {
+    const sim_runner::StopReason why = runner.run();
+    runner.close_log();
+    return why;
+  }
+};
+
+std::string run_log(const sim_runner::Mission& m) {
+  LoggedRun r(m);
   EXPECT_EQ(r.run(), sim_runner::StopReason::kGoalReached);
-  r.close_log();
-  return log;
+  return r.log;
 }
 
 sim_runner::MissionReport report_of(const sim_runner::LockstepRunner& r, const sim_runner::Mission& m) {
-  sim_runner::ReportInputs in;
-  in.mission = &m;
-  in.summary = &r.sim().summary();
-  in.recorder = &r.recorder();
-  in.routes = &r.routes();
-  in.app = &r.app();
-  in.mode = "lockstep";
-  in.stop = sim_runner::to_string(r.stop_reason());
-  return sim_runner::build_report(in);
+  return sim_runner::build_report(sim_runner::lockstep_report_inputs(r, m));
 }
 
 const sim_bus::LimitsSample* first_limits_after(const sim_bus::Summary& s, std::uint64_t t_ns, std::uint8_t epoch_not) {
@@ -371,13 +378,10 @@ TEST(Lockstep, FromAHighStartTheDescentLimitedMissionIsPlannedAtOnceAndFlown) {
 
 TEST(Lockstep, AReplayOfTheRecordingIntoAFreshApplicationYieldsTheSameRoutes) {
   const sim_runner::Mission m = lockstep_fixture::seed_mission("scenarios/faults/hot-day-power-loss.toml");
-  std::string log;
-  sim_runner::LockstepOptions o;
-  o.log_capture = &log;
-  sim_runner::LockstepRunner r(m, o);
-  ASSERT_EQ(r.run(), sim_runner::StopReason::kGoalReached);
-  r.close_log();
-  const auto records = sim_bus::parse_candump_log(log, "lockstep");
+  LoggedRun logged(m);
+  ASSERT_EQ(logged.run(), sim_runner::StopReason::kGoalReached);
+  const sim_runner::LockstepRunner& r = logged.runner;
+  const auto records = sim_bus::parse_candump_log(logged.log, "lockstep");
   const sim_runner::ReplayResult res = sim_runner::replay_log(records, m.app);
   ASSERT_GE(res.recorded_routes.size(), 2U);
   EXPECT_GT(res.planner_frames, 1000U);
