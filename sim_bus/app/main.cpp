@@ -273,15 +273,8 @@ Options parse(int argc, char** argv) {
   if (a.flag("no-climb-transition")) {
     throw uavcli::UsageError("--no-climb-transition is for --campaign");
   }
-  const auto need = [&a](const char* name) {
-    auto v = a.value(name);
-    if (!v || v->empty()) {
-      throw uavcli::UsageError(std::string("--") + name + " is required");
-    }
-    return *v;
-  };
-  o.scenario = need("scenario");
-  o.profile = need("profile");
+  o.scenario = a.required("scenario");
+  o.profile = a.required("profile");
   if (auto v = a.value("faults")) {
     if (v->empty()) {
       throw uavcli::UsageError("--faults needs a file");

@@ -48,6 +48,14 @@ Args::Args(int argc, char** argv, std::set<std::string> value_options, std::set<
 
 bool Args::flag(const std::string& name) const { return flags_set_.count(name) != 0U; }
 
+std::string Args::required(const std::string& name) const {
+  auto v = value(name);
+  if (!v || v->empty()) {
+    throw UsageError("--" + name + " is required");
+  }
+  return *v;
+}
+
 std::optional<std::string> Args::value(const std::string& name) const {
   std::optional<std::string> out;
   int seen = 0;

@@ -25,6 +25,8 @@ class Args {
   [[nodiscard]] bool help_requested() const { return help_; }
   [[nodiscard]] bool flag(const std::string& name) const;
   [[nodiscard]] std::optional<std::string> value(const std::string& name) const;
+  // The value of an option that must be given, and not empty ("--name is required").
+  [[nodiscard]] std::string required(const std::string& name) const;
   [[nodiscard]] std::optional<double> number(const std::string& name) const;
   [[nodiscard]] std::optional<std::int64_t> integer(const std::string& name) const;
   // The option's value when given; throws UsageError(message) unless it lies
