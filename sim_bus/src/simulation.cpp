@@ -79,6 +79,18 @@ bool same_limits(const hn::PlnLimitsB& a, const hn::PlnLimitsB& b) noexcept {
 
 // Angle in [-pi, pi]; NaN for a non-finite input (no unbounded loop).
 double wrap_pi(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// Decodes a frame of the planner's into `m`; a frame that does not decode as
+// authentic counts as a bad frame.
+template <class M>
+bool authentic(const hn::Codec& codec, const hal::CanFrame& f, M& m, Summary& summary) noexcept {
+  hn::DecodeInfo info;
+  if (!hn::is_authentic(codec.decode(f, m, info))) {
+    ++summary.bad_frames;
+    return false;
+  }
+  return true;
+}
 }  // namespace
 
 void apply_truth_options(SimConfig& cfg, const TruthOptions& truth) {
@@ -496,16 +508,7 @@ void Simulation::apply_bus_faults(std::uint64_t now_ns) noexcept {
       rt.active = true;
       rt.next_emit_ns = now_ns;
       if (f.type == FaultType::kBusOff) {
-        if (planner_port_ != nullptr) {
-          planner_port_->enter_bus_off();
-        } else {
-          hal::CanFrame e;
-          e.id = hal::kCanErrFlag | hal::kCanErrBusOff;
-          e.len = 8;
-          if (port_->send(e) == hal::TxStatus::kOk) {
-            ++r.frames_injected;
-          }
-        }
+        bus_off_edge(r, true);
       } else if (f.type == FaultType::kTxBusy && planner_port_ != nullptr) {
         tx_busy_fault_ = i;
         planner_port_->set_tx_fault_hook(this);
@@ -517,22 +520,32 @@ void Simulation::apply_bus_faults(std::uint64_t now_ns) noexcept {
       r.ended_ns = mission_ns;
       rt.active = false;
       if (f.type == FaultType::kBusOff) {
-        if (planner_port_ != nullptr) {
-          planner_port_->restart();
-        } else {
-          hal::CanFrame e;
-          e.id = hal::kCanErrFlag | hal::kCanErrRestarted | hal::kCanErrCrtl;
-          e.len = 8;
-          e.data[1] = hal::kCanErrCrtlActive;
-          if (port_->send(e) == hal::TxStatus::kOk) {
-            ++r.frames_injected;
-          }
-        }
+        bus_off_edge(r, false);
       } else if (f.type == FaultType::kTxBusy && planner_port_ != nullptr && tx_busy_fault_ == i) {
         planner_port_->set_tx_fault_hook(nullptr);
         tx_busy_fault_ = SIZE_MAX;
       }
     }
+  }
+}
+
+void Simulation::bus_off_edge(FaultRecord& r, bool entering) noexcept {
+  if (planner_port_ != nullptr) {
+    if (entering) {
+      planner_port_->enter_bus_off();
+    } else {
+      planner_port_->restart();
+    }
+    return;
+  }
+  // Another port: the error frames a controller reports on entering bus-off
+  // and on its restart (back to error-active).
+  hal::CanFrame e;
+  e.id = hal::kCanErrFlag | (entering ? hal::kCanErrBusOff : hal::kCanErrRestarted | hal::kCanErrCrtl);
+  e.len = 8;
+  e.data[1] = entering ? std::uint8_t{0} : hal::kCanErrCrtlActive;
+  if (port_->send(e) == hal::TxStatus::kOk) {
+    ++r.frames_injected;
   }
 }
 
@@ -730,11 +743,9 @@ void Simulation::record_limits(std::uint64_t mission_ns) noexcept {
 
 void Simulation::on_limits(const hal::CanFrame& f, hn::MsgId id, std::uint64_t now_ns) noexcept {
   const std::uint64_t mission_ns = now_ns - t0_ns_;
-  hn::DecodeInfo info;
   if (id == hn::MsgId::kPlnLimitsA) {
     hn::PlnLimitsA a;
-    if (!hn::is_authentic(codec_.decode(f, a, info))) {
-      ++summary_.bad_frames;
+    if (!authentic(codec_, f, a, summary_)) {
       return;
     }
     ++summary_.limits_frames;
@@ -754,8 +765,7 @@ void Simulation::on_limits(const hal::CanFrame& f, hn::MsgId id, std::uint64_t n
     }
   } else {
     hn::PlnLimitsB b;
-    if (!hn::is_authentic(codec_.decode(f, b, info))) {
-      ++summary_.bad_frames;
+    if (!authentic(codec_, f, b, summary_)) {
       return;
     }
     ++summary_.limits_frames;
@@ -772,9 +782,7 @@ void Simulation::on_limits(const hal::CanFrame& f, hn::MsgId id, std::uint64_t n
 void Simulation::on_heartbeat(const hal::CanFrame& f, std::uint64_t now_ns) noexcept {
   const std::uint64_t mission_ns = now_ns - t0_ns_;
   hn::PlnHeartbeat hb;
-  hn::DecodeInfo info;
-  if (!hn::is_authentic(codec_.decode(f, hb, info))) {
-    ++summary_.bad_frames;
+  if (!authentic(codec_, f, hb, summary_)) {
     return;
   }
   ++summary_.heartbeat_frames;
@@ -988,105 +996,73 @@ bool Simulation::build_frame(hn::MsgId m, std::uint8_t counter, hal::CanFrame& f
   const EngineOutputs& eo = engine_.outputs();
   hn::EncodeStatus st = hn::EncodeStatus::kInvalidValue;
   switch (m) {
-    case hn::MsgId::kEngFast: {
-      hn::EngFast v;
-      v.engine_speed_rpm = eo.rpm;
-      v.shaft_power_w = eo.shaft_power_w;
-      v.throttle_pct = eo.throttle * 100.0;
-      v.engine_state = static_cast<hn::EngineState>(eo.state);
-      v.power_source = cfg_.publish.power_source;
-      v.general_error = eo.general_error;
-      v.overheat = eo.overheat;
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kEngFast:
+      st = codec_.encode(hn::EngFast{.engine_speed_rpm = eo.rpm,
+                                     .shaft_power_w = eo.shaft_power_w,
+                                     .throttle_pct = eo.throttle * 100.0,
+                                     .engine_state = static_cast<hn::EngineState>(eo.state),
+                                     .power_source = cfg_.publish.power_source,
+                                     .general_error = eo.general_error,
+                                     .overheat = eo.overheat},
+                         counter, f);
       break;
-    }
-    case hn::MsgId::kEngTemp: {
-      hn::EngTemp v;
-      v.cht_max_k = eo.cht_k;
-      v.egt_max_k = eo.egt_k;
-      v.oil_temp_k = eo.oil_k;
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kEngTemp:
+      st = codec_.encode(hn::EngTemp{.cht_max_k = eo.cht_k, .egt_max_k = eo.egt_k, .oil_temp_k = eo.oil_k}, counter, f);
       break;
-    }
-    case hn::MsgId::kEngAux: {
-      hn::EngAux v;
-      v.max_available_power_w = eo.max_available_power_w;
-      v.fuel_flow_cm3pm = eo.fuel_flow_cm3pmin;
-      v.coolant_temp_k = NAN;  // air-cooled: not available
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kEngAux:
+      st = codec_.encode(hn::EngAux{.max_available_power_w = eo.max_available_power_w,
+                                    .fuel_flow_cm3pm = eo.fuel_flow_cm3pmin,
+                                    .coolant_temp_k = NAN},  // air-cooled: not available
+                         counter, f);
       break;
-    }
-    case hn::MsgId::kFuelState: {
-      hn::FuelState v;
-      v.fuel_remaining_kg = s.fuel_kg;
-      v.fuel_source = cfg_.publish.fuel_source;
-      v.fuel_low = s.fuel_kg < cfg_.publish.fuel_low_fraction * fuel_at_start_kg_;
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kFuelState:
+      st = codec_.encode(hn::FuelState{.fuel_remaining_kg = s.fuel_kg,
+                                       .fuel_source = cfg_.publish.fuel_source,
+                                       .fuel_low = s.fuel_kg < cfg_.publish.fuel_low_fraction * fuel_at_start_kg_},
+                         counter, f);
       break;
-    }
-    case hn::MsgId::kAirData: {
+    case hn::MsgId::kAirData:
       last_air_sample_ = air_data_.sample(atmosphere_.at(s.u_m), s.airspeed_mps);
-      hn::AirData v;
-      v.static_pressure_pa = last_air_sample_.static_pressure_pa;
-      v.oat_k = last_air_sample_.oat_k;
-      v.oat_source = cfg_.publish.oat_source;
-      st = codec_.encode(v, counter, f);
+      st = codec_.encode(hn::AirData{.static_pressure_pa = last_air_sample_.static_pressure_pa,
+                                     .oat_k = last_air_sample_.oat_k,
+                                     .oat_source = cfg_.publish.oat_source},
+                         counter, f);
       break;
-    }
     case hn::MsgId::kAirSpeed: {
       const AirDataSample a = air_data_.sample(atmosphere_.at(s.u_m), s.airspeed_mps);
-      hn::AirSpeed v;
-      v.tas_mps = a.tas_mps;
-      v.ias_mps = a.ias_mps;
-      v.wind_east_mps = cfg_.wind_east_mps;
-      v.wind_north_mps = cfg_.wind_north_mps;
-      st = codec_.encode(v, counter, f);
+      st = codec_.encode(hn::AirSpeed{.tas_mps = a.tas_mps,
+                                      .ias_mps = a.ias_mps,
+                                      .wind_east_mps = cfg_.wind_east_mps,
+                                      .wind_north_mps = cfg_.wind_north_mps},
+                         counter, f);
       break;
     }
-    case hn::MsgId::kNavPos: {
-      hn::NavPos v;
-      v.east_m = s.e_m;
-      v.north_m = s.n_m;
-      st = codec_.encode(v, counter, f);
-      break;
-    }
+    case hn::MsgId::kNavPos: st = codec_.encode(hn::NavPos{.east_m = s.e_m, .north_m = s.n_m}, counter, f); break;
     case hn::MsgId::kNavAlt: {
-      hn::NavAlt v;
-      v.up_m = s.u_m;
       double hdg = (std::isfinite(s.track_rad) ? s.track_rad : s.heading_rad) * kRadToDeg;  // ground track
       hdg = std::fmod(hdg, 360.0);
       if (hdg < 0.0) {
         hdg += 360.0;
       }
-      v.heading_deg = hdg;
-      v.nav_status = hn::NavStatus::kValid;
-      st = codec_.encode(v, counter, f);
+      st = codec_.encode(hn::NavAlt{.up_m = s.u_m, .heading_deg = hdg, .nav_status = hn::NavStatus::kValid}, counter,
+                         f);
       break;
     }
     case hn::MsgId::kNavVel: {
       const double vh = s.airspeed_mps * std::cos(s.gamma_rad);
-      hn::NavVel v;
-      v.vel_east_mps = vh * std::sin(s.heading_rad) + cfg_.wind_east_mps;
-      v.vel_north_mps = vh * std::cos(s.heading_rad) + cfg_.wind_north_mps;
-      v.vel_up_mps = s.airspeed_mps * std::sin(s.gamma_rad);
-      st = codec_.encode(v, counter, f);
+      st = codec_.encode(hn::NavVel{.vel_east_mps = vh * std::sin(s.heading_rad) + cfg_.wind_east_mps,
+                                    .vel_north_mps = vh * std::cos(s.heading_rad) + cfg_.wind_north_mps,
+                                    .vel_up_mps = s.airspeed_mps * std::sin(s.gamma_rad)},
+                         counter, f);
       break;
     }
-    case hn::MsgId::kMsnGoalH: {
-      hn::MsnGoalH v;
-      v.east_m = cfg_.goal.e_m;
-      v.north_m = cfg_.goal.n_m;
-      v.goal_id = cfg_.goal.goal_id;
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kMsnGoalH:
+      st = codec_.encode(
+          hn::MsnGoalH{.east_m = cfg_.goal.e_m, .north_m = cfg_.goal.n_m, .goal_id = cfg_.goal.goal_id}, counter, f);
       break;
-    }
-    case hn::MsgId::kMsnGoalV: {
-      hn::MsnGoalV v;
-      v.up_m = cfg_.goal.u_m;
-      v.goal_id = cfg_.goal.goal_id;
-      st = codec_.encode(v, counter, f);
+    case hn::MsgId::kMsnGoalV:
+      st = codec_.encode(hn::MsnGoalV{.up_m = cfg_.goal.u_m, .goal_id = cfg_.goal.goal_id}, counter, f);
       break;
-    }
     case hn::MsgId::kPlnRouteAck: st = codec_.encode(pending_ack_, counter, f); break;
     case hn::MsgId::kPlnRouteReq: st = codec_.encode(pending_req_, counter, f); break;
     default: break;

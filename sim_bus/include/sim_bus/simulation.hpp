@@ -332,6 +332,10 @@ class Simulation final : private TxFaultHook {
   void apply_bus_faults(std::uint64_t now_ns) noexcept;
   void run_generators(std::uint64_t now_ns) noexcept;
   void emit_due(std::size_t i, std::uint64_t now_ns) noexcept;
+  // A bus-off fault r begins (entering) or ends: the planner's VirtualPort goes
+  // bus-off or restarts; on any other port the simulator sends the error frame
+  // (counted as injected by r).
+  void bus_off_edge(FaultRecord& r, bool entering) noexcept;
   void update_cruise_command() noexcept;
   void receive_all(std::uint64_t now_ns) noexcept;
   void on_route_decision(std::uint64_t now_ns) noexcept;
