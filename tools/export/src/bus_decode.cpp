@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <stdexcept>
 
@@ -77,20 +78,26 @@ bool parse_int(const std::string& s, std::int64_t& out) {
   return true;
 }
 
+// Each signal kind: the protocol table's, the decoder's, and its name.
+struct KindNames {
+  hal::proto::SignalKind native;
+  SignalKind kind;
+  const char* name;
+};
+constexpr KindNames kKinds[] = {
+    {hal::proto::SignalKind::kValue, SignalKind::kValue, "value"},
+    {hal::proto::SignalKind::kInteger, SignalKind::kInteger, "integer"},
+    {hal::proto::SignalKind::kEnum, SignalKind::kEnum, "enum"},
+    {hal::proto::SignalKind::kFlag, SignalKind::kFlag, "flag"},
+    {hal::proto::SignalKind::kCounter, SignalKind::kCounter, "counter"},
+    {hal::proto::SignalKind::kCrc8, SignalKind::kCrc8, "crc8"},
+};
+
 SignalKind native_kind(hal::proto::SignalKind k) {
-  switch (k) {
-    case hal::proto::SignalKind::kValue:
-      return SignalKind::kValue;
-    case hal::proto::SignalKind::kInteger:
-      return SignalKind::kInteger;
-    case hal::proto::SignalKind::kEnum:
-      return SignalKind::kEnum;
-    case hal::proto::SignalKind::kFlag:
-      return SignalKind::kFlag;
-    case hal::proto::SignalKind::kCounter:
-      return SignalKind::kCounter;
-    case hal::proto::SignalKind::kCrc8:
-      return SignalKind::kCrc8;
+  for (const KindNames& n : kKinds) {
+    if (n.native == k) {
+      return n.kind;
+    }
   }
   return SignalKind::kValue;
 }
@@ -104,50 +111,46 @@ void raw_range(const SignalSpec& s, std::int64_t& lo, std::int64_t& hi) {
 }
 
 const char* kind_name(SignalKind k) {
-  switch (k) {
-    case SignalKind::kValue:
-      return "value";
-    case SignalKind::kInteger:
-      return "integer";
-    case SignalKind::kEnum:
-      return "enum";
-    case SignalKind::kFlag:
-      return "flag";
-    case SignalKind::kCounter:
-      return "counter";
-    case SignalKind::kCrc8:
-      return "crc8";
+  for (const KindNames& n : kKinds) {
+    if (n.kind == k) {
+      return n.name;
+    }
   }
   return "value";
+}
+
+// A bit of an error frame's class (or of its controller status) and its text.
+struct ErrorBit {
+  std::uint32_t bit;
+  const char* text;
+};
+
+// The texts of the bits of `bits` that are set, in table order.
+void add_set_bits(std::uint32_t bits, std::initializer_list<ErrorBit> table, std::vector<std::string>& out) {
+  for (const ErrorBit& b : table) {
+    if ((bits & b.bit) != 0U) {
+      out.emplace_back(b.text);
+    }
+  }
 }
 
 std::string error_frame_text(const hal::CanFrame& f) {
   const std::uint32_t cls = f.id & hal::kCanEffMask;
   std::vector<std::string> parts;
-  if ((cls & hal::kCanErrTxTimeout) != 0U) {
-    parts.emplace_back("tx timeout");
-  }
-  if ((cls & hal::kCanErrLostArb) != 0U) {
-    parts.emplace_back("lost arbitration");
-  }
+  add_set_bits(cls, {{hal::kCanErrTxTimeout, "tx timeout"}, {hal::kCanErrLostArb, "lost arbitration"}}, parts);
   if ((cls & hal::kCanErrCrtl) != 0U) {
     std::string c = "controller";
     const std::uint8_t d1 = f.len > 1 ? f.data[1] : 0U;
     std::vector<std::string> st;
-    if ((d1 & hal::kCanErrCrtlRxOverflow) != 0U)
-      st.emplace_back("rx overflow");
-    if ((d1 & hal::kCanErrCrtlTxOverflow) != 0U)
-      st.emplace_back("tx overflow");
-    if ((d1 & hal::kCanErrCrtlRxWarning) != 0U)
-      st.emplace_back("rx warning");
-    if ((d1 & hal::kCanErrCrtlTxWarning) != 0U)
-      st.emplace_back("tx warning");
-    if ((d1 & hal::kCanErrCrtlRxPassive) != 0U)
-      st.emplace_back("rx passive");
-    if ((d1 & hal::kCanErrCrtlTxPassive) != 0U)
-      st.emplace_back("tx passive");
-    if ((d1 & hal::kCanErrCrtlActive) != 0U)
-      st.emplace_back("back to error-active");
+    add_set_bits(d1,
+                 {{hal::kCanErrCrtlRxOverflow, "rx overflow"},
+                  {hal::kCanErrCrtlTxOverflow, "tx overflow"},
+                  {hal::kCanErrCrtlRxWarning, "rx warning"},
+                  {hal::kCanErrCrtlTxWarning, "tx warning"},
+                  {hal::kCanErrCrtlRxPassive, "rx passive"},
+                  {hal::kCanErrCrtlTxPassive, "tx passive"},
+                  {hal::kCanErrCrtlActive, "back to error-active"}},
+                 st);
     for (std::size_t i = 0; i < st.size(); ++i) {
       c += (i == 0 ? " (" : ", ") + st[i];
     }
@@ -156,18 +159,14 @@ std::string error_frame_text(const hal::CanFrame& f) {
     }
     parts.push_back(c);
   }
-  if ((cls & hal::kCanErrProt) != 0U)
-    parts.emplace_back("protocol violation");
-  if ((cls & hal::kCanErrTrx) != 0U)
-    parts.emplace_back("transceiver");
-  if ((cls & hal::kCanErrAck) != 0U)
-    parts.emplace_back("no ACK");
-  if ((cls & hal::kCanErrBusOff) != 0U)
-    parts.emplace_back("bus-off");
-  if ((cls & hal::kCanErrBusError) != 0U)
-    parts.emplace_back("bus error");
-  if ((cls & hal::kCanErrRestarted) != 0U)
-    parts.emplace_back("controller restarted");
+  add_set_bits(cls,
+               {{hal::kCanErrProt, "protocol violation"},
+                {hal::kCanErrTrx, "transceiver"},
+                {hal::kCanErrAck, "no ACK"},
+                {hal::kCanErrBusOff, "bus-off"},
+                {hal::kCanErrBusError, "bus error"},
+                {hal::kCanErrRestarted, "controller restarted"}},
+               parts);
   if ((cls & hal::kCanErrCnt) != 0U) {
     parts.push_back(std::string("error counters tx ") + std::to_string(f.len > 6 ? f.data[6] : 0) + " rx " +
                     std::to_string(f.len > 7 ? f.data[7] : 0));
