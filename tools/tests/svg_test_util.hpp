@@ -100,6 +100,24 @@ struct MapTransform {
   [[nodiscard]] double wy(double py_) const { return y_max_m - (py_ - top_px) / px_per_m; }
 };
 
+// The pixel box a chart panel declares (uav:left-px, uav:top-px, uav:width-px, uav:height-px).
+struct PanelBox {
+  double left_px, top_px, width_px, height_px;
+  explicit PanelBox(const minixml::Element& panel)
+      : left_px(std::stod(panel.attr("uav:left-px"))),
+        top_px(std::stod(panel.attr("uav:top-px"))),
+        width_px(std::stod(panel.attr("uav:width-px"))),
+        height_px(std::stod(panel.attr("uav:height-px"))) {}
+  // The value at pixel row py of an axis from lo (bottom) to hi (top), and at
+  // pixel column px of an axis from lo (left) to hi (right).
+  [[nodiscard]] double value_at_row(double py, double lo, double hi) const {
+    return hi - (py - top_px) / height_px * (hi - lo);
+  }
+  [[nodiscard]] double value_at_column(double px, double lo, double hi) const {
+    return lo + (px - left_px) / width_px * (hi - lo);
+  }
+};
+
 // Elements and presentation attributes of SVG 1.1 (W3C REC 2011-08-16, chapters 5-17)
 // that a picture may use; anything else must be in the uav: metadata namespace.
 inline std::string non_svg11(const minixml::Element& e) {

@@ -193,16 +193,13 @@ TEST(FlightPicture, AltitudePanelShowsFlownPlannedTerrainAndClearance) {
   const auto root = minixml::parse(render::render_flight_svg(s));
   const minixml::Element* alt = root->by_id("altitude");
   ASSERT_NE(alt, nullptr);
-  const double top = std::stod(alt->attr("uav:top-px"));
-  const double h = std::stod(alt->attr("uav:height-px"));
+  const svgtest::PanelBox box(*alt);
   const double zmin = std::stod(alt->attr("uav:value-min"));
   const double zmax = std::stod(alt->attr("uav:value-max"));
-  const double left = std::stod(alt->attr("uav:left-px"));
-  const double w = std::stod(alt->attr("uav:width-px"));
   const double t0 = std::stod(root->by_id("limits")->attr("uav:time-min-s"));
   const double t1 = std::stod(root->by_id("limits")->attr("uav:time-max-s"));
-  const auto z_of = [&](double py) { return zmax - (py - top) / h * (zmax - zmin); };
-  const auto t_of = [&](double px) { return t0 + (px - left) / w * (t1 - t0); };
+  const auto z_of = [&](double py) { return box.value_at_row(py, zmin, zmax); };
+  const auto t_of = [&](double px) { return box.value_at_column(px, t0, t1); };
 
   const auto flown = alt->all("polyline", "flown-altitude");
   ASSERT_EQ(flown.size(), 1U);

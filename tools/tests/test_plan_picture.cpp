@@ -206,15 +206,12 @@ TEST(PlanPicture, ProfileShowsRouteTerrainAndClearanceLine) {
   const Rendered r = render_scene(scene, seed_options());
   const minixml::Element* prof = r.root->by_id("profile");
   ASSERT_NE(prof, nullptr);
-  const double left = std::stod(prof->attr("uav:left-px"));
-  const double top = std::stod(prof->attr("uav:top-px"));
-  const double width = std::stod(prof->attr("uav:width-px"));
-  const double height = std::stod(prof->attr("uav:height-px"));
+  const svgtest::PanelBox box(*prof);
   const double dmax = std::stod(prof->attr("uav:distance-max-m"));
   const double zlo = std::stod(prof->attr("uav:altitude-min-m"));
   const double zhi = std::stod(prof->attr("uav:altitude-max-m"));
-  auto to_d = [&](double px) { return (px - left) / width * dmax; };
-  auto to_z = [&](double py) { return zhi - (py - top) / height * (zhi - zlo); };
+  auto to_d = [&](double px) { return (px - box.left_px) / box.width_px * dmax; };
+  auto to_z = [&](double py) { return box.value_at_row(py, zlo, zhi); };
 
   double total = 0.0;
   for (std::size_t i = 1; i < scene.route.size(); ++i) {
