@@ -229,8 +229,6 @@ double arc_loss(const Ctx& c, int side, double phi) noexcept {
   return t[i] + f * (t[i + 1U] - t[i]);
 }
 
-// The arc keeps the clearance: sampled every kLegCheckStepM of arc length
-// with the height it loses (arc_loss).
 // One arc of the turn `t` (its centre moved to radius r along the same
 // side) sampled every kLegCheckStepM with the height arc_loss gives at each
 // angle: above the terrain + clearance, and inside the box when in_box.
