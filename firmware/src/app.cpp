@@ -52,6 +52,7 @@ const char* to_string(InitStatus s) noexcept {
     case InitStatus::kBadRouteTx: return "route transmitter configuration out of range";
     case InitStatus::kBadEngineOut: return "engine-out configuration out of range";
     case InitStatus::kBadClimbTransition: return "climb transition configuration out of range";
+    case InitStatus::kBadHold: return "hold configuration out of range";
   }
   return "unknown";
 }
@@ -116,6 +117,9 @@ InitStatus check_config(const AppConfig& cfg) noexcept {
   }
   if (!valid(cfg.climb_transition)) {
     return InitStatus::kBadClimbTransition;
+  }
+  if (!valid(cfg.hold)) {
+    return InitStatus::kBadHold;
   }
   return InitStatus::kOk;
 }
@@ -328,6 +332,11 @@ void App::decide_and_plan(std::uint64_t now_ns) noexcept {
     p.transition = make_climb_transition(cfg_.profile, limits_.flight_limits(), limits_.filtered_tas_mps(),
                                          p.limits.min_segment_m, cfg_.planning_margin.theta_rad,
                                          cfg_.climb_transition);
+    const perf_model::FlightLimits& fl = limits_.flight_limits();
+    // The turn from the heading to a hold point: at the sustained-turn
+    // radius; without a sustained turn, as wide as the loiter itself.
+    p.turn_radius_m = fl.sustained_turn && fl.r_min_m < cfg_.hold.loiter_radius_m ? fl.r_min_m
+                                                                                   : cfg_.hold.loiter_radius_m;
     session_.begin(reasons, p, now_ns);
   }
   if (session_.planning()) {

@@ -33,6 +33,7 @@ const char* to_string(LogEvent e) noexcept {
     case LogEvent::kTx: return "tx";
     case LogEvent::kClock: return "clock";
     case LogEvent::kEngineOut: return "engine_out";
+    case LogEvent::kHold: return "hold";
     case LogEvent::kCount: break;
   }
   return "unknown";

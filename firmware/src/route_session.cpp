@@ -66,6 +66,8 @@ void RouteSession::reset(const AppConfig& cfg, RouteSender& sender, AppCounters&
   check_flown_ = false;
   leg_ = 0;
   failed_why_ = "";
+  turn_radius_m_ = 600.0;
+  hold_bounds_.build(cfg.world);
   routes_[0].valid = false;
   routes_[1].valid = false;
   active_ = 0;
@@ -86,6 +88,7 @@ void RouteSession::begin(std::uint16_t reasons, const PlanInputs& in, std::uint6
   plan_epoch_ = in.epoch;
   plan_reasons_ = reasons;
   plan_begin_ns_ = now_ns;
+  turn_radius_m_ = in.turn_radius_m;
 
   plan_query_ = planner::Query{};
   planner::Vec3 start = in.position_m;
@@ -156,6 +159,7 @@ void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch,
   r.refined = false;
   r.plan_ops = 0;
   r.emergency = true;
+  r.hold = false;
   r.valid = route.count >= 2U;
   active_ = next;
   if (!r.valid || !sender_->load(r)) {
@@ -228,7 +232,7 @@ double RouteSession::clearance_floor_m(const planner::Vec3& p) const noexcept {
 
 bool RouteSession::below_route() const noexcept {
   const ActiveRoute& r = routes_[active_];
-  if (!r.valid || r.emergency || leg_ + 1U >= r.route.count) {
+  if (!r.valid || r.emergency || r.hold || leg_ + 1U >= r.route.count) {
     return false;
   }
   const planner::Vec3& a = r.route.points[leg_];
@@ -420,7 +424,10 @@ void RouteSession::on_check_done(std::uint64_t now_ns) noexcept {
   const CheckKind kind = check_;
   check_ = CheckKind::kNone;
   if (kind == CheckKind::kKept) {
-    after_kept_check(remaining_fits(), now_ns);
+    constexpr std::uint32_t kUnsafe = planner::kViolationClimb | planner::kViolationClearance |
+                                      planner::kViolationClearanceUnproven | planner::kViolationNoFly |
+                                      planner::kViolationOutsideBox;
+    after_kept_check(remaining_fits(), (check_result_.violations & kUnsafe) != 0U, now_ns);
     return;
   }
   if (kind != CheckKind::kNewRoute) {
@@ -459,10 +466,12 @@ void RouteSession::plan_failed(const char* why, std::uint64_t now_ns) noexcept {
     begin_remaining_check(CheckKind::kKept, plan_limits_);  // step() runs it, this step if the budget allows
     return;
   }
-  after_kept_check(false, now_ns);
+  // No route at all is as unsafe as one that cannot be flown: the autopilot
+  // would hold blind. A route for another goal (or a hold) stays in force.
+  after_kept_check(false, !routes_[active_].valid, now_ns);
 }
 
-void RouteSession::after_kept_check(bool fits, std::uint64_t now_ns) noexcept {
+void RouteSession::after_kept_check(bool fits, bool unsafe, std::uint64_t now_ns) noexcept {
   const char* why = failed_why_;
   if (fits) {
     ++counters_->routes_kept;
@@ -495,6 +504,83 @@ void RouteSession::after_kept_check(bool fits, std::uint64_t now_ns) noexcept {
     log_->text().str("; retry on the next change");
     log_->commit();
   }
+  if (unsafe && !routes_[active_].hold) {
+    enter_hold(now_ns);
+  }
+}
+
+void RouteSession::enter_hold(std::uint64_t now_ns) noexcept {
+  const AppConfig& cfg = *cfg_;
+  // Climb to the highest point still needed: the goal, and what the route in
+  // force had left to climb (its own height when the goal lies lower).
+  double hold_z = position_m_.z() > plan_query_.goal_m.z() ? position_m_.z() : plan_query_.goal_m.z();
+  const ActiveRoute& now_in_force = routes_[active_];
+  if (now_in_force.valid) {
+    for (std::size_t i = leg_ + 1U; i < now_in_force.route.count; ++i) {
+      hold_z = now_in_force.route.points[i].z() > hold_z ? now_in_force.route.points[i].z() : hold_z;
+    }
+  }
+  const HoldSearch h = find_hold(cfg.world, hold_bounds_, position_m_, direct_query_.start_heading_rad, hold_z, turn_radius_m_,
+                                 cfg.planner.clearance_margin_m, cfg.hold);
+  if (h.status != HoldStatus::kFound) {
+    if (h.status != HoldStatus::kDisabled) {
+      ++counters_->hold_search_failures;
+      if (log_->begin(LogLevel::kError, LogEvent::kHold, now_ns)) {
+        log_->text().str("no escape hold (").str(to_string(h.status)).str(")");
+        log_->commit();
+      }
+    }
+    return;
+  }
+  AppRoute hold{};
+  hold.points[0] = position_m_;
+  hold.points[1] = h.point_m;
+  hold.count = 2;
+  hold.cost_m = (h.point_m - position_m_).norm();
+  const std::size_t prev = active_;
+  const std::size_t next = 1U - active_;
+  ActiveRoute& r = routes_[next];
+  stage(r, hold, next_route_id_);
+  r.planned_limits = plan_limits_;
+  r.planned_mode = plan_mode_;
+  r.limits_epoch = plan_epoch_;
+  r.reasons = plan_reasons_;
+  r.bus_reason = hal::native::ReplanReason::kHold;
+  r.has_start_heading = false;
+  r.start_heading_rad = 0.0;
+  r.goal_m = h.point_m;  // not the mission's goal: a failed plan never keeps the hold as "still fits"
+  r.activated_ns = now_ns;
+  r.plan_time_s = 0.0;
+  r.plan_status = planner::PlanStatus::kOk;
+  r.refined = false;
+  r.plan_ops = 0;
+  r.emergency = false;
+  r.hold = true;
+  r.valid = true;
+  active_ = next;
+  if (!sender_->load(r)) {
+    keep_previous(r, prev);  // inside the box that init() checked: cannot happen
+    return;
+  }
+  activated(now_ns);
+  no_solution_ = true;  // still no route to the goal: the retries go on
+  ++counters_->holds_entered;
+  if (log_->begin(LogLevel::kWarning, LogEvent::kHold, now_ns)) {
+    log_->text()
+        .str("escape hold: route ")
+        .u64(r.route_id)
+        .str(" to [")
+        .fixed(h.point_m.x(), 0)
+        .str(", ")
+        .fixed(h.point_m.y(), 0)
+        .str(", ")
+        .fixed(h.point_m.z(), 0)
+        .str("], footprint ")
+        .fixed(h.footprint_radius_m, 0)
+        .str(" m, candidate ")
+        .u64(h.candidate);
+    log_->commit();
+  }
 }
 
 void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcept {
@@ -516,6 +602,7 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
   r.refined = planner_.result().refined;
   r.plan_ops = planner_.result().work.ops;
   r.emergency = false;
+  r.hold = false;
   r.valid = true;
   // The swap: one index flip once the standby copy is complete.
   active_ = next;

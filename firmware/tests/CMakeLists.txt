@@ -6,7 +6,7 @@ target_include_directories(firmware_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(firmware_test_support PUBLIC firmware_setup sim_bus)
 uav_host_target(firmware_test_support)
 
-uav_add_gtest(NAME firmware_unit_test SOURCES unit_test.cpp LIBS firmware_core LABELS unit)
+uav_add_gtest(NAME firmware_unit_test SOURCES unit_test.cpp escape_hold_test.cpp LIBS firmware_core LABELS unit)
 # Engine-out detection: debounce, one indication, spurious episodes, partial loss, stale inputs, restart.
 uav_add_gtest(NAME firmware_engine_out_test SOURCES engine_out_test.cpp LIBS firmware_core LABELS unit)
 # Both build an AppConfig from the seed's UAV1 profile (support/seed_profile.hpp).

@@ -895,7 +895,10 @@ void Simulation::on_route_decision(std::uint64_t now_ns) noexcept {
                          (b.u_m - a.u_m) * (b.u_m - a.u_m));
       }
       rec.length_m = len;
-      if (cfg_.autopilot.check_limits && !hdr.emergency && route_breaks_limits(route_buf_)) {
+      // A glide route and an escape hold (circle the last point, climbing as
+      // it can) are not routes within the planning limits.
+      const bool outside_limits = hdr.emergency || hdr.replan_reason == hn::ReplanReason::kHold;
+      if (cfg_.autopilot.check_limits && !outside_limits && route_breaks_limits(route_buf_)) {
         pending_ack_.ack_status = hn::RouteAckStatus::kRejectedLimits;
       } else if (follower_.set_route(route_buf_, aircraft_.state(), hdr.emergency) != GuidanceStatus::kOk) {
         pending_ack_.ack_status = hn::RouteAckStatus::kRejectedFormat;

@@ -502,3 +502,32 @@ TEST(Campaign, EngineFailureAboveBestGlideSpeedStillReachesTheSite) {
   EXPECT_FALSE(ea.ground_contact);
   EXPECT_GE(lowest, 100.0);  // the scenario's required clearance, kept to the gate
 }
+
+// Mission 250 of the 1000-mission campaign: a power loss of 34 % at 38 s,
+// 1064 m below a goal 3.5 km away. Under the live limits (11.9 deg of climb,
+// 41.7 deg of turn per waypoint with l_min 1200 m) the planner finds no
+// route from the aircraft, and the route in force climbs more than the
+// aircraft can: flown on, it ended on the rising ground before the goal.
+// The App's escape hold (escape_hold.hpp) circles over clear ground,
+// climbing, until a plan from the hold fits. Oracle: the simulator's truth
+// (the routes its autopilot accepted, with their reason; the flight over the
+// terrain).
+TEST(Campaign, ClimbDeficitWithoutARouteEscapesIntoAHoldAndReachesTheGoal) {
+  sim_runner::CampaignSetup s = setup(1, 1000);
+  s.options.engine_failure_share = sim_runner::CampaignOptions{}.engine_failure_share;  // the campaign's draw
+  const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 250);
+  ASSERT_FALSE(d.mission.faults.engine_failure);
+  sim_runner::MissionTraces tr;
+  const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, 250, &tr);
+  const sim_runner::PolicyOutcome& ea = r.outcome[static_cast<std::size_t>(Policy::kEngineAware)];
+  EXPECT_GE(ea.holds, 1U);
+  EXPECT_GE(ea.plans_without_route, 1U);
+  EXPECT_TRUE(ea.goal_reached);
+  EXPECT_FALSE(ea.ground_contact);
+  EXPECT_FALSE(ea.clearance_violation);
+  double lowest = 1e9;
+  for (const sim_runner::TrackSample& t : tr.policy[static_cast<std::size_t>(Policy::kEngineAware)].track) {
+    lowest = std::min(lowest, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
+  }
+  EXPECT_GE(lowest, 100.0);  // the scenario's required clearance
+}

@@ -10,6 +10,7 @@
 #include "engine_monitor/telemetry_config.hpp"
 #include "firmware/climb_transition.hpp"
 #include "firmware/config.hpp"
+#include "firmware/escape_hold.hpp"
 #include "firmware/replan_policy.hpp"
 #include "glide/glide_planner.hpp"
 #include "hal/protocol/native.hpp"
@@ -115,6 +116,9 @@ struct AppConfig {
   // A climbing route begins with a lead-in while the aircraft slows to its
   // climb speed (climb_transition.hpp).
   ClimbTransitionConfig climb_transition{};
+  // The escape hold after a failed plan when the route in force cannot be
+  // flown safely (escape_hold.hpp).
+  HoldConfig hold{};
 };
 
 enum class InitStatus : std::uint8_t {
@@ -137,6 +141,7 @@ enum class InitStatus : std::uint8_t {
   kBadRouteTx,         // frames_per_pump 0 or backoff 0
   kBadEngineOut,       // engine_out configuration out of range
   kBadClimbTransition, // climb_transition configuration out of range
+  kBadHold,            // hold configuration out of range
 };
 [[nodiscard]] const char* to_string(InitStatus s) noexcept;
 
@@ -171,6 +176,7 @@ struct ActiveRoute {
   bool refined = false;
   std::uint64_t plan_ops = 0;
   bool emergency = false;  // an engine-out glide route (PLN_ROUTE_HDR.EmergencyRoute)
+  bool hold = false;       // an escape hold (ReplanReason HOLD, escape_hold.hpp)
 };
 
 struct AppCounters {
@@ -217,6 +223,8 @@ struct AppCounters {
   std::uint64_t check_evals = 0;       // route-check evaluations (RouteCheckSession::work)
   std::uint64_t violations_found = 0;
   std::uint64_t flown_checks = 0;  // remaining-route checks made from the aircraft (below the route)
+  std::uint64_t holds_entered = 0;         // escape holds sent (escape_hold.hpp)
+  std::uint64_t hold_search_failures = 0;  // a hold was wanted and no candidate was clear
   // engine out
   std::uint64_t engine_out_detections = 0;
   std::uint64_t engine_out_restarts = 0;

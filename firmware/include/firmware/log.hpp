@@ -44,6 +44,7 @@ enum class LogEvent : std::uint8_t {
   kTx,             // periodic frame dropped or failed
   kClock,          // time went backwards
   kEngineOut,      // engine failure confirmed / rejected / restarted, glide plans
+  kHold,           // escape hold entered, or none clear
   kCount
 };
 inline constexpr std::size_t kLogEventCount = static_cast<std::size_t>(LogEvent::kCount);

@@ -4,8 +4,8 @@
 // with the independent route checker, the route in force (a double buffer:
 // the new route is complete before one index flip makes it active), the
 // outcome of a failed plan (keep a route that still fits, or NO_SOLUTION),
-// and the route sender
-// it hands every new route to.
+// the escape hold when no route fits and the route in force cannot be flown
+// safely (escape_hold.hpp), and the route sender it hands every new route to.
 //
 //   session.reset(cfg, sender, counters, log);   // init (after init_planner())
 //   session.new_step(position);                   // every step, first: the step's check budget
@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "firmware/app_types.hpp"
+#include "firmware/escape_hold.hpp"
 #include "firmware/logger.hpp"
 #include "firmware/route_sender.hpp"
 #include "planner/route_checker.hpp"
@@ -42,12 +43,16 @@ struct PlanInputs {
   // The lead-in a climbing route starts with while the aircraft slows to its
   // climb speed (climb_transition.hpp); status kOk when one is defined.
   ClimbTransition transition{};
+  // The aircraft's turn radius, for an escape hold's footprint (escape_hold.hpp).
+  double turn_radius_m = 600.0;
 };
 
 class RouteSession {
  public:
   // Resets the planner onto the configured roadmap (kNotStarted = success).
   [[nodiscard]] planner::PlanStatus init_planner(const AppConfig& cfg) noexcept;
+  // Builds the escape hold's terrain grid from cfg.world: kHoldBoundCells^2
+  // det::exp per peak, once.
   void reset(const AppConfig& cfg, RouteSender& sender, AppCounters& counters, Logger& log) noexcept;
 
   // A new control step: the check budget is check_evals_per_step again; the
@@ -109,12 +114,20 @@ class RouteSession {
   // A plan produced no usable route: check whether the route in force still
   // fits (kept), else NO_SOLUTION.
   void plan_failed(const char* why, std::uint64_t now_ns) noexcept;
+  // `unsafe`: the route in force cannot be flown safely (the kept check found
+  // a climb, clearance, zone or box violation), or there is none; with
+  // NO_SOLUTION that starts an escape hold (enter_hold()).
+  void after_kept_check(bool fits, bool unsafe, std::uint64_t now_ns) noexcept;
+  // No route fits and the route in force cannot be flown: the first clear
+  // hold (find_hold) replaces it, sent with ReplanReason HOLD; the session
+  // stays NO_SOLUTION and the decision's retries plan from the hold. A hold
+  // in force is kept. Cost: find_hold() plus one route encode (2 points).
+  void enter_hold(std::uint64_t now_ns) noexcept;
   // The new route r (at routes_[active_]) could not be loaded into the sender:
   // count it, mark it invalid and keep the route prev in force.
   void keep_previous(ActiveRoute& r, std::size_t prev) noexcept;
   // The route at routes_[active_] is loaded: a new id, counted, sending starts.
   void activated(std::uint64_t now_ns) noexcept;
-  void after_kept_check(bool fits, std::uint64_t now_ns) noexcept;
   void activate(const AppRoute& route, std::uint64_t now_ns) noexcept;
   // Starts a check of the active route's remaining part (from the segment
   // nearest the aircraft) against `limits`; O(waypoints).
@@ -164,6 +177,8 @@ class RouteSession {
   bool check_flown_ = false;          // the remaining route is checked from the aircraft
   std::size_t leg_ = 0;               // the leg of the route in force being flown (new_step)
   const char* failed_why_ = "";      // the failed plan waiting for the kept check
+  double turn_radius_m_ = 600.0;      // PlanInputs::turn_radius_m of the plan in progress
+  HoldTerrainBounds hold_bounds_{};    // the escape hold's terrain grid, built at reset()
 
   // routes: double buffer, routes_[active_] is in force
   std::array<ActiveRoute, 2> routes_{};

@@ -581,7 +581,14 @@ class OutcomeMonitor final : public SimObserver {
     o.ground_contact_at_s = s.terrain_impact ? s.mission_time_s : kNaN;
     o.routes_flown = static_cast<std::uint32_t>(s.routes_activated);
     o.replans = static_cast<std::uint32_t>(s.replans);
-    o.route = s.routes_activated > 0;
+    // A hold is not a route to the goal: a flight with holds only had none.
+    std::uint32_t to_goal = 0;
+    for (const sim_bus::RouteRecord& rr : s.routes) {
+      if (rr.activated) {
+        (rr.reason == hal::native::ReplanReason::kHold ? o.holds : to_goal) += 1U;
+      }
+    }
+    o.route = to_goal > 0U || (s.routes_activated > 0U && o.holds == 0U);
     o.max_vertical_m = s.tracking.max_vertical_m;
     o.max_cross_track_m = s.tracking.max_cross_track_m;
     // Engine out: the simulator's engine-out record.

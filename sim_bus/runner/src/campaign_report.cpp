@@ -347,6 +347,7 @@ void outcome_json(uavexport::JsonWriter& j, const PolicyOutcome& o) {
   j.key("replans").unsigned_integer(o.replans);
   j.key("plans_without_route").unsigned_integer(o.plans_without_route);
   j.key("routes_kept").unsigned_integer(o.routes_kept);
+  j.key("holds").unsigned_integer(o.holds);
   j.key("fallback_entries").unsigned_integer(o.fallback_entries);
   j.key("first_route_m").number(o.first_route_m, 1);
   j.key("planned_theta_deg").number(o.planned_theta_deg, 2);
@@ -797,7 +798,8 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
        << ". "
        << describe_mission(setup, r.mission) << ".\n  - engine-aware: " << describe_outcome(e) << "; "
        << e.replans << " replans, " << e.plans_without_route
-       << " plans without a route, " << e.routes_kept << " kept, " << e.fallback_entries << " fallback entries.\n";
+       << " plans without a route, " << e.routes_kept << " kept, " << e.holds << " holds, " << e.fallback_entries
+       << " fallback entries.\n";
     if (std::isfinite(e.onset.t_s)) {
       os << "  - below the clearance from " << moment_text(e.onset) << ".\n";
     }

@@ -116,6 +116,11 @@ enum class ReplanReason : std::uint8_t {
   kFallbackEntered = 4,
   kOperatorRequest = 5,
   kEngineOut = 6,  // an emergency glide route (PLN_ROUTE_HDR.EmergencyRoute = 1)
+  // An escape hold: no route to the goal fits, and the route in force cannot
+  // be flown safely. The route ends at a hold point the autopilot circles at
+  // its loiter radius and the point's height, climbing as it can; it is not
+  // held to the planning limits (docs/firmware.md, "the escape hold").
+  kHold = 7,
 };
 enum class CoordFrame : std::uint8_t { kScenarioLocal = 0, kEnuFromOrigin = 1 };
 enum class PlannerState : std::uint8_t {

@@ -65,7 +65,7 @@ inline constexpr auto kVtFuelSource = numbered("GAUGED", "FLOW_INTEGRATED", "EST
 inline constexpr auto kVtOatSource = numbered("EXTERNAL_PROBE", "SENSOR_DIE", "ISA_ASSUMED", "NOT_AVAILABLE");
 inline constexpr auto kVtNavStatus = numbered("INVALID", "DEGRADED", "VALID");
 inline constexpr auto kVtReplanReason = numbered("START_OF_FLIGHT", "LIMITS_CHANGED", "ROUTE_VIOLATES_LIMITS",
-    "NEW_GOAL", "FALLBACK_ENTERED", "OPERATOR_REQUEST", "ENGINE_OUT");
+    "NEW_GOAL", "FALLBACK_ENTERED", "OPERATOR_REQUEST", "ENGINE_OUT", "HOLD");
 inline constexpr auto kVtCoordFrame = numbered("SCENARIO_LOCAL", "ENU_FROM_ORIGIN");
 inline constexpr auto kVtPlannerState = numbered("INIT", "NOMINAL", "REPLANNING", "DEGRADED", "NO_SOLUTION", "FAULT",
     "ENGINE_OUT");

@@ -260,6 +260,7 @@ struct PolicyOutcome {
   std::uint32_t replans = 0;            // routes flown after the first
   std::uint32_t plans_without_route = 0;  // engine-aware: NO_SOLUTION outcomes of the App
   std::uint32_t routes_kept = 0;          // engine-aware: failed replans whose route in force still fit
+  std::uint32_t holds = 0;                // escape holds the autopilot flew (ReplanReason HOLD)
   std::uint32_t fallback_entries = 0;     // engine-aware: entries into the fallback table
   double first_route_m = 0.0;           // length of the first route (0: none)
   double planned_theta_deg = 0.0;       // climb limit of the first route (engine-aware: at the start)
