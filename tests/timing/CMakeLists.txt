@@ -25,7 +25,7 @@ endif()
 set(UAV_TIMING_WORKLOADS plan_full replan_limits plan_family_worst compute_limits encode_frame decode_frame
     firmware_step firmware_step_plan telemetry_frame
     firmware_step_plan_crowded firmware_step_finish_crowded check_step_worst glide_plan
-    firmware_step_engine_out)
+    firmware_step_engine_out hold_search)
 
 if(UAV_SANITIZE)
   message(STATUS "timing: sanitizer build: callgrind budget tests not registered (valgrind and ASan do not mix)")

@@ -123,6 +123,15 @@ bool run(const char* name) {
                 static_cast<unsigned>(p.terrain_evals), static_cast<unsigned>(p.candidates_checked));
     return p.status == glide::GlideStatus::kSiteRoute;
   }
+  if (std::strcmp(name, "hold_search") == 0) {
+    if (!run_steps(uavw_hold_prepare, uavw_hold_search)) {
+      return false;
+    }
+    const firmware::HoldSearch& h = uavw::hold_search_result();
+    std::printf("probe: hold search %s, %u cells read\n", firmware::to_string(h.status),
+                static_cast<unsigned>(h.cells_read));
+    return h.status == firmware::HoldStatus::kNoClearHold && h.cells_read > 0U;
+  }
   if (std::strcmp(name, "firmware_step_engine_out") == 0) {
     if (!run_steps(uavw_engine_out_prepare, uavw_firmware_step_engine_out, uavw_engine_out_finish)) {
       return false;
@@ -146,7 +155,7 @@ int main(int argc, char** argv) {
                  "usage: uav_timing_probe plan_full|replan_limits|plan_family_worst|compute_limits|encode_frame|decode_frame|\n"
                  "                        firmware_step|firmware_step_plan|telemetry_frame|\n"
                  "                        firmware_step_plan_crowded|firmware_step_finish_crowded|check_step_worst|\n"
-                 "                        glide_plan|firmware_step_engine_out\n"
+                 "                        glide_plan|firmware_step_engine_out|hold_search\n"
                  "       uav_timing_probe check_step_at=K   (the adversarial check's step K: to find the costliest)\n");
     return argc == 2 ? 0 : 2;
   }

@@ -246,6 +246,14 @@ void section_engine_out(Text& t, Checks& c) noexcept {
   check(t, c, g.status == glide::GlideStatus::kSiteRoute && g.terrain_evals <= glide::kMaxTerrainEvalsPerPlan,
         "glide plan: a site route within the terrain-evaluation bound");
 
+  check(t, c, uavw_hold_prepare() == 0, "escape hold: the seed world's hold grid built");
+  measure(t, "hold_search", [] { uavw_hold_search(); });
+  const firmware::HoldSearch& h = uavw::hold_search_result();
+  t.str("hold_search: status=").str(firmware::to_string(h.status));
+  kv(t, "cells_read", static_cast<std::uint64_t>(h.cells_read)).nl();
+  check(t, c, h.status == firmware::HoldStatus::kNoClearHold && h.cells_read > 0U,
+        "hold search: every candidate read and refused");
+
   check(t, c, uavw_engine_out_prepare() == 0, "engine out: the failure staged at the step that confirms it");
   measure(t, "firmware_step_engine_out", [] { uavw_firmware_step_engine_out(); });
   uavw_engine_out_finish();

@@ -58,6 +58,19 @@ extern "C" {
 int uavw_glide_prepare(void);
 void uavw_glide_plan(void);
 }
+#include "firmware/escape_hold.hpp"
+
+// The escape-hold search: uavw_hold_prepare() builds the hold's terrain grid
+// of the seed world; uavw_hold_search() (measured) is one firmware::find_hold
+// that refuses all 17 candidates. hold_workload.cpp.
+extern "C" {
+int uavw_hold_prepare(void);
+void uavw_hold_search(void);
+}
+namespace uavw {
+[[nodiscard]] const firmware::HoldSearch& hold_search_result() noexcept;
+}  // namespace uavw
+
 namespace uavw {
 [[nodiscard]] const glide::GlidePlan& glide_plan_result() noexcept;
 // Adds scenarios/paper-uav1.toml's three landing sites; false when the world refuses one.
