@@ -828,6 +828,31 @@ void write_campaign_markdown(const CampaignSetup& setup, const std::vector<Missi
     os << "None.\n";
   }
 
+  // Escape holds: the App's way out when no route fits and the route in
+  // force cannot be flown (docs/firmware.md).
+  std::size_t held = 0;
+  std::size_t held_goal = 0;
+  std::size_t held_unsafe = 0;
+  std::string held_list;
+  for (const MissionResult& r : results) {
+    const PolicyOutcome& e = r.outcome[kEa];
+    if (e.holds == 0U) {
+      continue;
+    }
+    ++held;
+    held_goal += e.goal_reached ? 1U : 0U;
+    held_unsafe += unsafe(e) ? 1U : 0U;
+    held_list += (held_list.empty() ? "" : ", ") + std::to_string(r.mission.index);
+  }
+  os << "\n### Engine-aware escape holds\n\n";
+  if (held == 0) {
+    os << "None.\n";
+  } else {
+    os << held << " powered missions flew an escape hold (ReplanReason HOLD: no route fitted and the route in "
+       << "force could not be flown): " << held_goal << " reached the goal afterwards, " << held_unsafe
+       << " went below the clearance. Missions: " << held_list << ".\n";
+  }
+
   // Examples.
   if (!examples.empty()) {
     os << "\n### Example flights\n\n";
