@@ -26,13 +26,10 @@ std::uint8_t Reassembler::skipped_ids(const Slot& s, std::uint8_t tid) noexcept 
 }
 
 IdStatus parse_message_id(std::uint32_t can_id, MessageId& out) noexcept {
-  if ((can_id & (hal::kCanRtrFlag | hal::kCanErrFlag)) != 0U) {
-    return IdStatus::kRemoteOrError;
+  std::uint32_t id = 0;
+  if (const IdStatus s = hal::extended_data_id<IdStatus>(can_id, id); s != IdStatus::kOk) {
+    return s;
   }
-  if ((can_id & hal::kCanEffFlag) == 0U) {
-    return IdStatus::kNotExtended;
-  }
-  const std::uint32_t id = can_id & hal::kCanEffMask;
   if ((id & 0x80U) != 0U) {
     return IdStatus::kService;
   }

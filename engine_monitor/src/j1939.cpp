@@ -62,13 +62,10 @@ template <class Msg, class Fill>
 }  // namespace
 
 IdStatus parse_id(std::uint32_t can_id, Id& out) noexcept {
-  if ((can_id & (hal::kCanRtrFlag | hal::kCanErrFlag)) != 0U) {
-    return IdStatus::kRemoteOrError;
+  std::uint32_t id = 0;
+  if (const IdStatus s = hal::extended_data_id<IdStatus>(can_id, id); s != IdStatus::kOk) {
+    return s;
   }
-  if ((can_id & hal::kCanEffFlag) == 0U) {
-    return IdStatus::kNotExtended;
-  }
-  const std::uint32_t id = can_id & hal::kCanEffMask;
   const std::uint32_t pf = (id >> 16U) & 0xFFU;
   const std::uint32_t ps = (id >> 8U) & 0xFFU;
   const std::uint32_t edp_dp = (id >> 24U) & 0x3U;

@@ -49,6 +49,22 @@ struct CanFrame {
   }
 };
 
+// The 29-bit identifier of an extended data frame, for the protocols that
+// read only those (DroneCAN, J1939): Status::kOk with `out` set, or
+// Status::kRemoteOrError (RTR or error frame), Status::kNotExtended (11-bit).
+// `can_id` has the kCan*Flag bits.
+template <typename Status>
+[[nodiscard]] constexpr Status extended_data_id(std::uint32_t can_id, std::uint32_t& out) noexcept {
+  if ((can_id & (kCanRtrFlag | kCanErrFlag)) != 0U) {
+    return Status::kRemoteOrError;
+  }
+  if ((can_id & kCanEffFlag) == 0U) {
+    return Status::kNotExtended;
+  }
+  out = can_id & kCanEffMask;
+  return Status::kOk;
+}
+
 // Payload and identifier equality; timestamps are ignored.
 [[nodiscard]] constexpr bool same_content(const CanFrame& a, const CanFrame& b) noexcept {
   if (a.id != b.id || a.len != b.len) {
