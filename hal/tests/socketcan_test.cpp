@@ -75,16 +75,25 @@ struct FakeKernel {
 };
 FakeKernel* g = nullptr;
 
+// One faked syscall: recorded in the call order, then failing with `err`
+// (errno set, -1) unless it is 0; otherwise fill() gives the answer and the
+// call returns `ok`.
+template <typename Fill>
+int answer(const char* call, int err, Fill fill, int ok = 0) {
+  g->calls.push_back(call);
+  if (err != 0) {
+    errno = err;
+    return -1;
+  }
+  fill();
+  return ok;
+}
+
 int f_socket(int d, int t, int p) {
-  g->calls.push_back("socket");
   g->socket_domain = d;
   g->socket_type = t;
   g->socket_proto = p;
-  if (g->socket_errno != 0) {
-    errno = g->socket_errno;
-    return -1;
-  }
-  return 42;
+  return answer("socket", g->socket_errno, [] {}, 42);
 }
 int f_setsockopt(int, int level, int name, const void* v, socklen_t len) {
   g->calls.push_back("setsockopt");
@@ -99,44 +108,21 @@ int f_setsockopt(int, int level, int name, const void* v, socklen_t len) {
 int f_ioctl(int, unsigned long req, void* arg) {
   auto* ifr = static_cast<ifreq*>(arg);
   if (req == SIOCGIFINDEX) {
-    g->calls.push_back("SIOCGIFINDEX");
     g->ifname = ifr->ifr_name;
-    if (g->ifindex_errno != 0) {
-      errno = g->ifindex_errno;
-      return -1;
-    }
-    ifr->ifr_ifindex = 7;
-    return 0;
+    return answer("SIOCGIFINDEX", g->ifindex_errno, [ifr] { ifr->ifr_ifindex = 7; });
   }
   if (req == SIOCGIFFLAGS) {
-    g->calls.push_back("SIOCGIFFLAGS");
-    if (g->flags_errno != 0) {
-      errno = g->flags_errno;
-      return -1;
-    }
-    ifr->ifr_flags = g->flags;
-    return 0;
+    return answer("SIOCGIFFLAGS", g->flags_errno, [ifr] { ifr->ifr_flags = g->flags; });
   }
   if (req == SIOCGIFMTU) {
-    g->calls.push_back("SIOCGIFMTU");
-    if (g->mtu_errno != 0) {
-      errno = g->mtu_errno;
-      return -1;
-    }
-    ifr->ifr_mtu = g->mtu;
-    return 0;
+    return answer("SIOCGIFMTU", g->mtu_errno, [ifr] { ifr->ifr_mtu = g->mtu; });
   }
   errno = EINVAL;
   return -1;
 }
 int f_bind(int, const sockaddr* a, socklen_t len) {
-  g->calls.push_back("bind");
   if (len == sizeof(sockaddr_can)) std::memcpy(&g->bound, a, sizeof g->bound);
-  if (g->bind_errno != 0) {
-    errno = g->bind_errno;
-    return -1;
-  }
-  return 0;
+  return answer("bind", g->bind_errno, [] {});
 }
 ssize_t f_recvmsg(int, msghdr* m, int flags) {
   EXPECT_NE(flags & MSG_DONTWAIT, 0);
