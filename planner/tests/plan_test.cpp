@@ -29,6 +29,17 @@ bool same_work(const WorkCounters& a, const WorkCounters& b) {
          a.refine_accepted == b.refine_accepted && a.refine_removed == b.refine_removed && a.ops == b.ops;
 }
 
+// The seed mission planned by p under UAV 1's limits: status ok, and a route
+// the independent checker certifies on w.
+template <class P, class W>
+::testing::AssertionResult plans_seed_mission(P& p, const W& w) {
+  const auto& r = p.plan(seed_query(), uav1_limits());
+  if (r.status != PlanStatus::kOk) {
+    return ::testing::AssertionFailure() << "status " << to_string(r.status);
+  }
+  return checked_route(w, r, uav1_limits(), seed_query());
+}
+
 // Plans q under l after a fresh reset with each seed 1..seeds: every route
 // is found and passes the independent checker; more(route, seed) adds the
 // case's own expectations.
@@ -77,9 +88,7 @@ TEST(Plan, SeedScenarioBothUavs) {
 TEST(Plan, ConstinitPlannerIsUsable) {
   const auto w = seed_world();
   ASSERT_EQ(g_static_planner.reset(w, config(3)), PlanStatus::kNotStarted);
-  const auto& r = g_static_planner.plan(seed_query(), uav1_limits());
-  ASSERT_EQ(r.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w, r, uav1_limits(), seed_query()));
+  EXPECT_TRUE(plans_seed_mission(g_static_planner, w));
 }
 
 TEST(Plan, SameSeedGivesBitIdenticalRoutesAndWork) {
@@ -190,9 +199,7 @@ TEST(Plan, InvalidStartAndGoal) {
   q.start_heading_rad = INFINITY;
   EXPECT_EQ(p->plan(q, uav1_limits()).status, PlanStatus::kStartInvalid);
   // The planner stays usable: a valid query still plans.
-  const auto& ok = p->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(ok.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w, ok, uav1_limits(), seed_query()));
+  EXPECT_TRUE(plans_seed_mission(*p, w));
 }
 
 TEST(Plan, GoalWalledOffByNoFlyZones) {
@@ -348,9 +355,7 @@ TEST(Plan, InvalidInputsAreNamed) {
   // A bad world update keeps the old world: planning still works.
   EXPECT_EQ(p->update_world(empty), PlanStatus::kInvalidWorld);
   EXPECT_EQ(p->faults().invalid_world, 2U);
-  const auto& ok = p->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(ok.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w, ok, uav1_limits(), seed_query()));
+  EXPECT_TRUE(plans_seed_mission(*p, w));
 }
 
 TEST(Plan, StartHeadingAwayFromTheGoalForcesATurningDetour) {
@@ -529,9 +534,7 @@ TEST(Plan, WorldUpdate) {
   DefaultWorld w2 = w;
   ASSERT_EQ(w2.add_no_fly({mid.x(), mid.y(), 400, 2500}), WorldStatus::kOk);
   ASSERT_EQ(p->update_world(w2), PlanStatus::kOk);
-  const auto& r = p->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(r.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w2, r, uav1_limits(), seed_query()));
+  ASSERT_TRUE(plans_seed_mission(*p, w2));
   // The old route breaks the new zone; the new one does not (checked above).
   {
     planner::RouteCheck<kDefaultMaxWaypoints> chk{};
@@ -546,9 +549,7 @@ TEST(Plan, WorldUpdate) {
   DefaultWorld w3 = w;
   ASSERT_EQ(w3.add_peak({7000, 2000, 500, 600}), WorldStatus::kOk);
   ASSERT_EQ(p->update_world(w3), PlanStatus::kOk);
-  const auto& moved = p->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(moved.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w3, moved, uav1_limits(), seed_query()));
+  EXPECT_TRUE(plans_seed_mission(*p, w3));
 }
 
 TEST(Plan, FewAndManyLabels) {
@@ -565,9 +566,7 @@ TEST(Plan, FewAndManyLabels) {
   }
   auto large = std::make_unique<LargePlanner>();
   ASSERT_EQ(large->reset(w, config(1)), PlanStatus::kNotStarted);
-  const auto& rl = large->plan(seed_query(), uav1_limits());
-  ASSERT_EQ(rl.status, PlanStatus::kOk);
-  EXPECT_TRUE(checked_route(w, rl, uav1_limits(), seed_query()));
+  EXPECT_TRUE(plans_seed_mission(*large, w));
 }
 
 TEST(Plan, RefinementVariantsKeepEveryLimit) {
