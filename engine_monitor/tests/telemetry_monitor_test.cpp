@@ -103,6 +103,18 @@ class MonitorTest : public telemetry_test::MonitorFixture {
     EXPECT_EQ(feed(make(air_data(), MsgId::kAirData)), FrameStatus::kAccepted);
   }
   const MessageCounters& c(TelemetryMessage m) const { return mon.counters(m); }
+  // Re-initialises the monitor with two_bus_config() as change(cfg) leaves it.
+  template <typename Change>
+  ConfigStatus init_changed(Change change) {
+    TelemetryConfig cfg = two_bus_config();
+    change(cfg);
+    return mon.init(cfg);
+  }
+  // The outside air temperature the monitor holds, and its source.
+  void expect_oat(double k, TelemetrySource source) {
+    EXPECT_DOUBLE_EQ(mon.state().oat_k, k);
+    EXPECT_EQ(mon.state().info(Quantity::kOat).source, source);
+  }
 };
 
 }  // namespace
@@ -307,9 +319,7 @@ TEST_F(MonitorTest, IsaAssumedOatIsNotAMeasurementUnlessConfigured) {
   feed(make(air_data(70121.0, 268.0, hal::native::OatSource::kIsaAssumed), MsgId::kAirData));
   update();
   EXPECT_EQ(mon.state().info(Quantity::kOat).validity, QuantityValidity::kNotAvailable);
-  TelemetryConfig cfg = two_bus_config();
-  cfg.native.accept_isa_assumed_oat = true;
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) { c.native.accept_isa_assumed_oat = true; }), ConfigStatus::kOk);
   feed(make(air_data(70121.0, 268.0, hal::native::OatSource::kIsaAssumed), MsgId::kAirData));
   update();
   EXPECT_DOUBLE_EQ(mon.state().oat_k, 268.0);
@@ -325,8 +335,7 @@ TEST_F(MonitorTest, SourcePriorityNativeThenDroneCanThenJ1939) {
   EXPECT_EQ(feed(dc_temperature(0x5C81, 0)), FrameStatus::kAccepted);
   EXPECT_EQ(feed(j1939_amb(8416), 1), FrameStatus::kAccepted);
   update();
-  EXPECT_DOUBLE_EQ(mon.state().oat_k, 280.0);
-  EXPECT_EQ(mon.state().info(Quantity::kOat).source, TelemetrySource::kNative);
+  expect_oat(280.0, TelemetrySource::kNative);
   // Native stops; DroneCAN continues every 100 ms.
   std::uint8_t tid = 1;
   for (std::uint64_t t = 100; t <= 200; t += 100) {
@@ -339,31 +348,28 @@ TEST_F(MonitorTest, SourcePriorityNativeThenDroneCanThenJ1939) {
   // DroneCAN stops too (stale after 300 ms); J1939 AMB (1 s period, 3 s stale) fills in.
   clock.set_ns(t0 + 600 * kMs);
   update();
-  EXPECT_DOUBLE_EQ(mon.state().oat_k, 263.15);
-  EXPECT_EQ(mon.state().info(Quantity::kOat).source, TelemetrySource::kJ1939);
+  expect_oat(263.15, TelemetrySource::kJ1939);
   // Native comes back: it wins immediately.
   feed(make(air_data(89874.6, 280.5), MsgId::kAirData));
   update();
-  EXPECT_DOUBLE_EQ(mon.state().oat_k, 280.5);
-  EXPECT_EQ(mon.state().info(Quantity::kOat).source, TelemetrySource::kNative);
+  expect_oat(280.5, TelemetrySource::kNative);
 }
 
 TEST_F(MonitorTest, SourcePriorityIsConfigurable) {
-  TelemetryConfig cfg = two_bus_config();
-  cfg.source_priority = {TelemetrySource::kJ1939, TelemetrySource::kNative, TelemetrySource::kDroneCan};
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) {
+    c.source_priority = {TelemetrySource::kJ1939, TelemetrySource::kNative, TelemetrySource::kDroneCan};
+  }), ConfigStatus::kOk);
   feed(make(air_data(89874.6, 280.0), MsgId::kAirData));
   feed(dc_temperature(0x5C81, 0));
   feed(j1939_amb(8416), 1);
   update();
-  EXPECT_DOUBLE_EQ(mon.state().oat_k, 263.15);
-  EXPECT_EQ(mon.state().info(Quantity::kOat).source, TelemetrySource::kJ1939);
+  expect_oat(263.15, TelemetrySource::kJ1939);
 }
 
 TEST_F(MonitorTest, CoarseBarometersAreFallbacksOnlyForStaticPressure) {
-  TelemetryConfig cfg = two_bus_config();
-  cfg.source_priority = {TelemetrySource::kJ1939, TelemetrySource::kDroneCan, TelemetrySource::kNative};
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) {
+    c.source_priority = {TelemetrySource::kJ1939, TelemetrySource::kDroneCan, TelemetrySource::kNative};
+  }), ConfigStatus::kOk);
   // ECU barometers only: DroneCAN 1120 atmospheric 90 kPa, J1939 AMB 97.5 kPa.
   for (const hal::CanFrame& f : appendix_a_ice_status()) {
     feed(f);
@@ -412,10 +418,10 @@ TEST_F(MonitorTest, DroneCanTransfersThroughTheMonitor) {
 }
 
 TEST_F(MonitorTest, DroneCanNodeAndEcuFilters) {
-  TelemetryConfig cfg = two_bus_config();
-  cfg.dronecan.engine_node_id = 20;
-  cfg.dronecan.ecu_index = 1;
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) {
+    c.dronecan.engine_node_id = 20;
+    c.dronecan.ecu_index = 1;
+  }), ConfigStatus::kOk);
   const auto frames = appendix_a_ice_status();  // node 20, ecu_index 0
   FrameStatus last = FrameStatus::kAccepted;
   for (const hal::CanFrame& f : frames) {
@@ -543,9 +549,7 @@ TEST_F(MonitorTest, FloodOfDroneCanStartFramesIsBoundedBySlots) {
   EXPECT_EQ(mon.dronecan_counters(0).slots_exhausted, 127U - kDroneCanRxSlots);
   EXPECT_EQ(mon.fault_summary().dronecan_slots_exhausted, 127U - kDroneCanRxSlots);
   // With the engine node configured, the same flood cannot touch reassembly.
-  TelemetryConfig cfg = two_bus_config();
-  cfg.dronecan.engine_node_id = 20;
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) { c.dronecan.engine_node_id = 20; }), ConfigStatus::kOk);
   for (std::uint8_t node = 1; node <= 127; ++node) {
     if (node == 20) {
       continue;
@@ -681,9 +685,7 @@ TEST_F(MonitorTest, DegradedUntilEveryRequiredInputIsFresh) {
   update();
   EXPECT_FALSE(mon.degraded());
   // Only what is required counts.
-  TelemetryConfig cfg = two_bus_config();
-  cfg.required = degraded_reason::kStaticPressure;
-  ASSERT_EQ(mon.init(cfg), ConfigStatus::kOk);
+  ASSERT_EQ(init_changed([](TelemetryConfig& c) { c.required = degraded_reason::kStaticPressure; }), ConfigStatus::kOk);
   feed(make(air_data(), MsgId::kAirData));
   update();
   EXPECT_FALSE(mon.degraded());
