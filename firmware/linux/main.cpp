@@ -157,10 +157,10 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
                    ull(c.limits_b_sent), ull(c.heartbeats_sent), ull(c.tx_dropped), ull(c.tx_failed),
                    ull(c.bus_off_entries), ull(c.link_down_entries));
   sink.host_printf(LogLevel::kInfo,
-                   "summary: %llu replans, %llu routes, %llu no-solution, %llu kept, %llu route transfers, %llu ACK accepted, "
-                   "%llu rejected; route %s id %u %.1f m; limits %s epoch %u",
+                   "summary: %llu replans, %llu routes, %llu no-solution, %llu kept, %llu holds (%llu none clear), "
+                   "%llu route transfers, %llu ACK accepted, %llu rejected; route %s id %u %.1f m; limits %s epoch %u",
                    ull(c.replans_started), ull(c.routes_activated), ull(c.no_solution), ull(c.routes_kept),
-                   ull(c.route_transfers),
+                   ull(c.holds_entered), ull(c.hold_search_failures), ull(c.route_transfers),
                    ull(c.acks_accepted), ull(c.acks_rejected), r.valid ? "active" : "none",
                    static_cast<unsigned>(r.route_id), r.valid ? r.cost_m : 0.0,
                    firmware::to_string(g_app.limits_mode()), static_cast<unsigned>(g_app.limits_epoch()));
@@ -211,6 +211,8 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
   j.key("routes_activated").unsigned_integer(c.routes_activated);
   j.key("no_solution").unsigned_integer(c.no_solution);
   j.key("routes_kept").unsigned_integer(c.routes_kept);
+  j.key("holds_entered").unsigned_integer(c.holds_entered);
+  j.key("hold_search_failures").unsigned_integer(c.hold_search_failures);
   j.key("route_transfers").unsigned_integer(c.route_transfers);
   j.key("acks_accepted").unsigned_integer(c.acks_accepted);
   j.key("acks_rejected").unsigned_integer(c.acks_rejected);

@@ -14,6 +14,7 @@ planner::RouteCheck<firmware::kMaxRouteWaypoints> g_check;
 
 using report::Checks;
 using report::check;
+using report::finish;
 using report::kb;
 using report::kv;
 using report::measure;
@@ -284,10 +285,7 @@ int run_app_harness(Sink& sink) noexcept {
   section_telemetry(t, c);
   section_worst(t, c);
   section_engine_out(t, c);
-  t.str("harness: ").str(c.failed == 0U ? "ok" : "FAILED");
-  kv(t, "checks", static_cast<std::uint64_t>(c.run));
-  kv(t, "failed", static_cast<std::uint64_t>(c.failed)).nl();
-  return c.failed == 0U ? 0 : 1;
+  return finish(t, c);
 }
 
 }  // namespace uavmcu

@@ -19,6 +19,7 @@ planner::RouteCheck<planner::kDefaultMaxWaypoints> g_check;
 
 using report::Checks;
 using report::check;
+using report::finish;
 using report::kv;
 using report::measure;
 using report::put_frame;
@@ -219,10 +220,7 @@ int run_harness(Sink& sink) noexcept {
   section_limits(t, c);
   section_frames(t, c);
   section_plan(t, c);
-  t.str("harness: ").str(c.failed == 0U ? "ok" : "FAILED");
-  kv(t, "checks", static_cast<std::uint64_t>(c.run));
-  kv(t, "failed", static_cast<std::uint64_t>(c.failed)).nl();
-  return c.failed == 0U ? 0 : 1;
+  return finish(t, c);
 }
 
 }  // namespace uavmcu

@@ -10,6 +10,13 @@ void check(Text& t, Checks& c, bool ok, const char* what) noexcept {
   }
 }
 
+int finish(Text& t, const Checks& c) noexcept {
+  t.str("harness: ").str(c.failed == 0U ? "ok" : "FAILED");
+  kv(t, "checks", static_cast<std::uint64_t>(c.run));
+  kv(t, "failed", static_cast<std::uint64_t>(c.failed)).nl();
+  return c.failed == 0U ? 0 : 1;
+}
+
 Text& kv(Text& t, const char* key, double v) noexcept { return t.str(" ").str(key).str("=").hex_double(v); }
 Text& kv(Text& t, const char* key, std::uint64_t v) noexcept { return t.str(" ").str(key).str("=").u64(v); }
 Text& kv(Text& t, const char* key, std::uint32_t v) noexcept { return kv(t, key, static_cast<std::uint64_t>(v)); }

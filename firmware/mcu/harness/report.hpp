@@ -18,6 +18,9 @@ struct Checks {
 };
 
 void check(Text& t, Checks& c, bool ok, const char* what) noexcept;
+// The last line ("harness: ok|FAILED checks=<n> failed=<n>"); returns the
+// harness's exit status: 0 when no check failed, else 1.
+[[nodiscard]] int finish(Text& t, const Checks& c) noexcept;
 
 // "measure <name>", then fn() between the instruction-window markers.
 template <typename Fn>
