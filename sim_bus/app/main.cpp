@@ -641,17 +641,6 @@ int run(int argc, char** argv, uavcli::OutputFiles& files) {
 
 int main(int argc, char** argv) {
   uavcli::OutputFiles files("uav-sim", std::cerr);
-  int status = 2;
-  try {
-    status = run(argc, argv, files);
-  } catch (const uavcli::UsageError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n(see uav-sim --help)\n";
-  } catch (const uavcfg::ConfigError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  } catch (const sim_bus::LogError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  }
+  const int status = uavcli::run_reporting_errors("uav-sim", [&] { return run(argc, argv, files); });
   return files.finish_with(status);
 }

@@ -23,7 +23,6 @@
 #include "reference/report.hpp"
 #include "reference/scenario.hpp"
 #include "reference/solver.hpp"
-#include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
 
 namespace {
@@ -280,18 +279,7 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   for (const Subcommand& s : kSubcommands) {
     if (name == s.name) {
-      try {
-        return s.fn(argc - 2, argv + 2);
-      } catch (const uavcli::UsageError& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n(see uav-ref " << name << " --help)\n";
-        return 2;
-      } catch (const uavcfg::ConfigError& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n";
-        return 2;
-      } catch (const std::exception& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n";
-        return 2;
-      }
+      return uavcli::run_reporting_errors("uav-ref " + name, [&] { return s.fn(argc - 2, argv + 2); });
     }
   }
   std::cerr << "uav-ref: unknown command '" << name << "'\n" << kUsage;

@@ -3,11 +3,9 @@
 // (0 ok, 1 the command ran but its result is a failure, e.g. no route;
 // 2 bad usage or bad input file).
 #include <cstring>
-#include <exception>
 #include <iostream>
 #include <string>
 
-#include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
 #include "uavcli/outputs.hpp"
 
@@ -51,17 +49,8 @@ int main(int argc, char** argv) {
   for (const auto& s : kSubcommands) {
     if (name == s.name) {
       uavcli::OutputFiles files("uav-plan " + name, std::cerr);
-      int status = 2;
-      try {
-        status = s.fn(argc - 2, argv + 2, files);
-      } catch (const uavcli::UsageError& e) {
-        std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n(see uav-plan " << name
-                  << " --help)\n";
-      } catch (const uavcfg::ConfigError& e) {
-        std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n";
-      } catch (const std::exception& e) {
-        std::cerr << "uav-plan " << name << ": error: " << e.what() << "\n";
-      }
+      const int status = uavcli::run_reporting_errors("uav-plan " + name,
+                                                      [&] { return s.fn(argc - 2, argv + 2, files); });
       return files.finish_with(status);
     }
   }

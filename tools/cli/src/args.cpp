@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <iostream>
 
 namespace uavcli {
 
@@ -140,6 +142,17 @@ std::int64_t parse_integer(const std::string& text, const std::string& option) {
     throw UsageError(option + ": '" + text + "' is not an integer");
   }
   return static_cast<std::int64_t>(v);
+}
+
+int run_reporting_errors(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n(see " << program << " --help)\n";
+  } catch (const std::exception& e) {  // ConfigError, LogError and the rest: the message says it all
+    std::cerr << program << ": error: " << e.what() << "\n";
+  }
+  return 2;
 }
 
 }  // namespace uavcli

@@ -4,6 +4,7 @@
 // options, missing values and malformed numbers throw UsageError, which main()
 // turns into a one-line message and exit status 2.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -51,5 +52,10 @@ class Args {
 // Parses a finite double; throws UsageError naming the option.
 [[nodiscard]] double parse_number(const std::string& text, const std::string& option);
 [[nodiscard]] std::int64_t parse_integer(const std::string& text, const std::string& option);
+
+// Runs a program's body and reports what it throws the one way every host
+// tool does: "<program>: error: <what>" on stderr, a usage error followed by
+// "(see <program> --help)". Returns the body's status, or 2 after an error.
+[[nodiscard]] int run_reporting_errors(const std::string& program, const std::function<int()>& body);
 
 }  // namespace uavcli
