@@ -316,6 +316,15 @@ void draw_map_frame(SvgDocument& svg, const WorldView& w, const MapTransform& t)
   svg.close("g");
 }
 
+void close_map(SvgDocument& svg, const WorldView& w, const MapTransform& t, const Point3& start,
+               const std::string& start_tooltip, const Point3& goal, const std::string& goal_tooltip) {
+  draw_peaks(svg, w, t);
+  draw_start_marker(svg, t.px(start.x_m), t.py(start.y_m), start_tooltip);
+  draw_goal_marker(svg, t.px(goal.x_m), t.py(goal.y_m), goal_tooltip);
+  draw_map_frame(svg, w, t);
+  svg.close("g");
+}
+
 double draw_terrain_colour_bar(SvgDocument& svg, const TerrainLegend& legend, double x_px, double y_px,
                                double height_px) {
   const std::size_t bands = legend.levels_m.size();  // band k spans levels[k] .. levels[k+1] (or top)

@@ -64,6 +64,11 @@ void draw_no_fly(SvgDocument& svg, const WorldView& w, const MapTransform& t);
 void draw_peaks(SvgDocument& svg, const WorldView& w, const MapTransform& t);
 // Frame, km ticks on both axes, axis titles, scale bar and north arrow.
 void draw_map_frame(SvgDocument& svg, const WorldView& w, const MapTransform& t);
+// The map's top layers, over whatever the picture drew on the terrain: peaks,
+// the start and goal markers with their tooltips, the frame; then closes the
+// map group that open_map_page() opened.
+void close_map(SvgDocument& svg, const WorldView& w, const MapTransform& t, const Point3& start,
+               const std::string& start_tooltip, const Point3& goal, const std::string& goal_tooltip);
 // Vertical colour bar with level labels; returns the y just below it.
 double draw_terrain_colour_bar(SvgDocument& svg, const TerrainLegend& legend, double x_px, double y_px,
                                double height_px);

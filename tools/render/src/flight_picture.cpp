@@ -609,11 +609,7 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
     svg.close("g");
   }
   svg.close("g");
-  detail::draw_peaks(svg, s.world, t);
-  detail::draw_start_marker(svg, t.px(s.start.x_m), t.py(s.start.y_m), "start");
-  detail::draw_goal_marker(svg, t.px(s.goal.x_m), t.py(s.goal.y_m), "goal");
-  detail::draw_map_frame(svg, s.world, t);
-  svg.close("g");
+  detail::close_map(svg, s.world, t, s.start, "start", s.goal, "goal");
 
   svg.open("g", {{"id", "legend"}});
   const double bar_h = std::min(150.0, std::max(100.0, t.height_px - 380.0));

@@ -445,11 +445,7 @@ std::string render_plan_svg(const PlanScene& s, const PlanPictureOptions& o) {
   if (s.route.size() >= 2) {
     rs = draw_route(svg, s, t);
   }
-  detail::draw_peaks(svg, s.world, t);
-  detail::draw_start_marker(svg, t.px(s.start.x_m), t.py(s.start.y_m), point_tooltip("start", s.start));
-  detail::draw_goal_marker(svg, t.px(s.goal.x_m), t.py(s.goal.y_m), point_tooltip("goal", s.goal));
-  detail::draw_map_frame(svg, s.world, t);
-  svg.close("g");
+  detail::close_map(svg, s.world, t, s.start, point_tooltip("start", s.start), s.goal, point_tooltip("goal", s.goal));
 
   // Legend column.
   svg.open("g", {{"id", "legend"}});
