@@ -438,6 +438,11 @@ std::string day(double dt) {
   return dt == 0.0 ? "ISA" : "ISA" + std::string(dt > 0.0 ? "+" : "") + uavexport::fixed(dt, 0);
 }
 
+// A turn's "bank limit / r / arc offset" cell text (the largest turn, the addendum's start turn).
+std::string turn_cell(const TurnGeometry& g) {
+  return f1(g.bank_limit_deg) + " / " + uavexport::fixed(g.radius_m, 0) + " / " + f1(g.arc_offset_m);
+}
+
 void row_md(std::ostream& os, const FlyabilityRow& r, const std::string& label) {
   os << "| " << uavexport::fixed(r.c.start_altitude_m, 0) << " m | " << day(r.c.isa_offset_k) << " | " << label << " | "
      << f1(r.theta_max_deg) << " / " << f1(r.beta_max_deg) << " | ";
@@ -447,11 +452,8 @@ void row_md(std::ostream& os, const FlyabilityRow& r, const std::string& label) 
   }
   const FlightMetrics& m = r.flight;
   os << uavexport::fixed(r.route_cost_m, 0) << " m, " << r.waypoints << " wp, " << f1(r.route_max_climb_deg) << " / "
-     << f1(r.route_max_turn_deg) << " | " << f1(r.turn.bank_limit_deg) << " / " << uavexport::fixed(r.turn.radius_m, 0)
-     << " / " << f1(r.turn.arc_offset_m)
-     << (r.addendum ? "; start turn " + f1(r.start_turn_deg) + " deg: " + f1(r.start_turn.bank_limit_deg) + " / " +
-                          uavexport::fixed(r.start_turn.radius_m, 0) + " / " + f1(r.start_turn.arc_offset_m)
-                    : std::string())
+     << f1(r.route_max_turn_deg) << " | " << turn_cell(r.turn)
+     << (r.addendum ? "; start turn " + f1(r.start_turn_deg) + " deg: " + turn_cell(r.start_turn) : std::string())
      << " | " << f1(m.max_cross_track_m) << " | " << f2(m.mean_cross_track_m) << " | "
      << f1(m.max_vertical_m) << " | " << f1(m.min_clearance_m)
      << (m.time_below_clearance_s > 0.0 ? " (" + f1(m.time_below_clearance_s) + " s below)" : "")
@@ -522,7 +524,14 @@ void write_flyability_json(const FlyabilityStudy& s, std::ostream& os) {
   j.begin_object();
   j.key("scenario").string(s.scenario_path);
   j.key("scenario_ceiling_m").number(s.scenario_ceiling_m, 1);
-  const auto rows = [&j](const char* key, const std::vector<FlyabilityRow>& v) {
+  // The figures the start turn and the largest turn both give.
+  const auto turn_figures = [&j](const TurnGeometry& g) {
+    j.key("bank_limit_deg").number(g.bank_limit_deg, 2);
+    j.key("radius_m").number(g.radius_m, 1);
+    j.key("speed_mps").number(g.speed_mps, 2);
+    j.key("arc_offset_m").number(g.arc_offset_m, 2);
+  };
+  const auto rows = [&j, &turn_figures](const char* key, const std::vector<FlyabilityRow>& v) {
     j.key(key).begin_array();
     for (const FlyabilityRow& r : v) {
       j.begin_object();
@@ -541,19 +550,13 @@ void write_flyability_json(const FlyabilityStudy& s, std::ostream& os) {
         j.key("start_heading_deg").number(r.start_heading_deg, 3);
         j.key("start_turn_deg").number(r.start_turn_deg, 3);
         j.key("start_turn").begin_object(true);
-        j.key("bank_limit_deg").number(r.start_turn.bank_limit_deg, 2);
-        j.key("radius_m").number(r.start_turn.radius_m, 1);
-        j.key("speed_mps").number(r.start_turn.speed_mps, 2);
-        j.key("arc_offset_m").number(r.start_turn.arc_offset_m, 2);
+        turn_figures(r.start_turn);
         j.end_object();
       }
       j.key("largest_turn").begin_object(true);
       j.key("waypoint").unsigned_integer(r.turn.waypoint);
       j.key("turn_deg").number(r.turn.turn_deg, 2);
-      j.key("bank_limit_deg").number(r.turn.bank_limit_deg, 2);
-      j.key("radius_m").number(r.turn.radius_m, 1);
-      j.key("speed_mps").number(r.turn.speed_mps, 2);
-      j.key("arc_offset_m").number(r.turn.arc_offset_m, 2);
+      turn_figures(r.turn);
       j.end_object();
       j.key("route").begin_array();
       for (const auto& w : r.route) {
