@@ -281,6 +281,18 @@ std::uint32_t as_u32(const DecodedFrame& f, const char* name) {
   return s == nullptr ? 0U : static_cast<std::uint32_t>(s->raw);
 }
 
+// The integrity counters the log's summary and each message's statistics both
+// keep (under the same names), in the order both objects give them.
+template <class Counters>
+void integrity_json(JsonWriter& w, const Counters& c) {
+  w.key("bad_crc").unsigned_integer(c.bad_crc);
+  w.key("wrong_dlc").unsigned_integer(c.wrong_dlc);
+  w.key("counter_gaps").unsigned_integer(c.counter_gaps);
+  w.key("frames_lost").unsigned_integer(c.frames_lost);
+  w.key("counter_repeats").unsigned_integer(c.counter_repeats);
+  w.key("stale_periods").unsigned_integer(c.stale_periods);
+}
+
 }  // namespace
 
 const MessageSpec* MessageSet::find(const hal::CanFrame& f) const {
@@ -867,12 +879,7 @@ void write_summary_json(JsonWriter& w, const Summary& s) {
   w.key("frames").unsigned_integer(s.frames);
   w.key("decoded").unsigned_integer(s.decoded);
   w.key("duration_s").number(s.frames > 0 ? static_cast<double>(s.last_us - s.first_us) / 1e6 : 0.0, 6);
-  w.key("bad_crc").unsigned_integer(s.bad_crc);
-  w.key("wrong_dlc").unsigned_integer(s.wrong_dlc);
-  w.key("counter_gaps").unsigned_integer(s.counter_gaps);
-  w.key("frames_lost").unsigned_integer(s.frames_lost);
-  w.key("counter_repeats").unsigned_integer(s.counter_repeats);
-  w.key("stale_periods").unsigned_integer(s.stale_periods);
+  integrity_json(w, s);
   w.key("error_frames").unsigned_integer(s.error_frames);
   w.key("remote_frames").unsigned_integer(s.remote_frames);
   w.key("unknown_id_frames").unsigned_integer(s.unknown_ids);
@@ -891,12 +898,7 @@ void write_summary_json(JsonWriter& w, const Summary& s) {
     w.begin_object(true);
     w.key("name").string(m.name);
     w.key("frames").unsigned_integer(m.frames);
-    w.key("bad_crc").unsigned_integer(m.bad_crc);
-    w.key("wrong_dlc").unsigned_integer(m.wrong_dlc);
-    w.key("counter_gaps").unsigned_integer(m.counter_gaps);
-    w.key("frames_lost").unsigned_integer(m.frames_lost);
-    w.key("counter_repeats").unsigned_integer(m.counter_repeats);
-    w.key("stale_periods").unsigned_integer(m.stale_periods);
+    integrity_json(w, m);
     w.key("stale_at_end").boolean(m.stale_at_end);
     w.key("longest_gap_ms").number(static_cast<double>(m.longest_gap_us) / 1000.0, 3);
     w.end_object();
