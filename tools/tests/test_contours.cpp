@@ -7,6 +7,7 @@
 #include "render/world.hpp"
 #include "seed_scenario.hpp"
 #include "svg_test_util.hpp"
+#include "test_lcg.hpp"
 
 namespace {
 
@@ -18,14 +19,6 @@ constexpr double kPi = 3.14159265358979323846;
 // Even-odd point-in-polygon over all loops (ray casting), the tests' own.
 bool inside(const std::vector<Polyline2>& loops, double x, double y) { return svgtest::inside_evenodd(loops, x, y); }
 
-// Deterministic pseudo-random numbers for sample points (no std::rand).
-struct Lcg {
-  std::uint64_t s = 0x9E3779B97F4A7C15ULL;
-  double next() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 TEST(Contours, RegionLoopsPaintExactlyTheTerrainAboveEachLevel) {
   const render::WorldView w = seed::world();
@@ -33,14 +26,14 @@ TEST(Contours, RegionLoopsPaintExactlyTheTerrainAboveEachLevel) {
   // Away from a level by more than the interpolation error can reach: the
   // steepest slope of these peaks is about 2.2 m/m, over 1.5 cells.
   const double margin = 2.2 * 75.0;
-  Lcg rng;
+  uavtest::Lcg rng;
   int checked = 0;
   for (double level : {200.0, 750.0, 1500.0, 2500.0, 3200.0}) {
     const std::vector<Polyline2> loops = render::region_loops(g, level);
     ASSERT_FALSE(loops.empty()) << level;
     for (int i = 0; i < 3000; ++i) {
-      const double x = 8000.0 * rng.next();
-      const double y = 8000.0 * rng.next();
+      const double x = 8000.0 * rng.uniform();
+      const double y = 8000.0 * rng.uniform();
       const double z = w.terrain_at(x, y);
       if (std::fabs(z - level) < margin) {
         continue;

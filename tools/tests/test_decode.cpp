@@ -14,6 +14,7 @@
 #include "hal/protocol/route_transfer.hpp"
 #include "mini_json.hpp"
 #include "seed_scenario.hpp"
+#include "test_lcg.hpp"
 
 namespace {
 
@@ -293,7 +294,7 @@ TEST(Decode, TextLinesAndDbcModeAgree) {
 TEST(Decode, GenericDecoderAgreesWithTheFlightCodecOnArbitraryPayloads) {
   Codec c;
   const auto set = uavexport::bus::native_message_set();
-  std::uint64_t s = 12345;
+  uavtest::Lcg rng{12345};
   int compared = 0;
   for (std::size_t m = 0; m < kMessageCount; ++m) {
     const auto id = static_cast<MsgId>(m);
@@ -302,8 +303,7 @@ TEST(Decode, GenericDecoderAgreesWithTheFlightCodecOnArbitraryPayloads) {
       f.id = c.can_id(id);
       f.len = message_def(id).dlc;
       for (auto& b : f.data) {
-        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-        b = static_cast<std::uint8_t>(s >> 56U);
+        b = static_cast<std::uint8_t>(rng.next_bits() >> 56U);
       }
       if (n % 10 == 0) {  // sprinkle not-available patterns: all ones everywhere
         f.data.fill(0xFF);

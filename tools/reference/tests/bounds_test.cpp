@@ -6,26 +6,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 #include <numbers>
 
 #include "reference/lower_bound.hpp"
 #include "reference/scenario.hpp"
 #include "reference/solver.hpp"
+#include "test_lcg.hpp"
 #include "test_util.hpp"
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Small seeded generator (test-local).
-struct Lcg {
-  std::uint64_t s;
-  double uniform() {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(s >> 11U) * (1.0 / 9007199254740992.0);
-  }
-};
+using uavtest::Lcg;
 
 }  // namespace
 
