@@ -16,6 +16,9 @@ import sys
 
 import can
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "support"))
+from hil_checks import Checks  # noqa: E402 (after the path)
+
 # (arbitration id, extended, remote, data) in the order the guest sent them;
 # written from the cansend arguments in tests/hil/guest/smoke.sh.
 EXPECTED = [
@@ -33,14 +36,7 @@ def main() -> int:
         print("usage: check_smoke.py OUT_DIR", file=sys.stderr)
         return 2
     out = pathlib.Path(sys.argv[1])
-    failures = 0
-
-    def check(ok: bool, what: str) -> None:
-        nonlocal failures
-        print(("PASS: " if ok else "FAIL: ") + what)
-        if not ok:
-            failures += 1
-
+    check = Checks()
     blob = out / "blob.bin"
     sums = out / "blob.sha256"
     if blob.is_file() and sums.is_file():
@@ -65,7 +61,7 @@ def main() -> int:
     stamps = [m.timestamp for m in msgs]
     check(stamps == sorted(stamps) and all(t > 1e9 for t in stamps),
           "timestamps are epoch seconds and non-decreasing")
-    return 1 if failures else 0
+    return 1 if check.failures else 0
 
 
 if __name__ == "__main__":

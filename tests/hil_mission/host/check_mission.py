@@ -44,6 +44,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(77)
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[3] / "tests" / "support"))
+from hil_checks import Checks  # noqa: E402 (after the path)
 from uav_crc import crc16_ccitt_false, native_e2e_crc  # noqa: E402 (after the path)
 
 
@@ -143,13 +144,7 @@ def main():
     uav_sim = sys.argv[3]
     tol = float(sys.argv[4]) if len(sys.argv) >= 5 else 25.0
     start_tol = float(sys.argv[5]) if len(sys.argv) >= 6 else 60.0
-    failures = 0
-
-    def check(ok, what):
-        nonlocal failures
-        print(("PASS: " if ok else "FAIL: ") + what)
-        if not ok:
-            failures += 1
+    check = Checks()
 
     params = dict(line.split("=", 1) for line in (out / "params.txt").read_text().split())
     scale = float(params["time_scale"])
@@ -233,8 +228,8 @@ def main():
     ok, detail = compare(recorded, fresh_routes, tol, start_tol)
     check(ok, "canplayer into a fresh uav-planner: %d routes as recorded; %s" % (len(fresh_routes), detail))
 
-    print("host check: %s" % ("all passed" if failures == 0 else "%d failed" % failures))
-    return 0 if failures == 0 else 1
+    print("host check: %s" % ("all passed" if check.failures == 0 else "%d failed" % check.failures))
+    return 0 if check.failures == 0 else 1
 
 
 if __name__ == "__main__":
