@@ -302,21 +302,8 @@ MissionReport build_report(const ReportInputs& in) {
   }
 
   if (in.app != nullptr) {
-    const firmware::AppCounters& c = in.app->counters();
     FirmwareReport fw;
-    fw.steps = c.steps;
-    fw.replans_started = c.replans_started;
-    fw.routes_activated = c.routes_activated;
-    fw.no_solution = c.no_solution;
-    fw.routes_kept = c.routes_kept;
-    fw.limits_epochs = c.limits_epochs;
-    fw.fallback_entries = c.fallback_entries;
-    fw.route_transfers = c.route_transfers;
-    fw.acks_accepted = c.acks_accepted;
-    fw.acks_rejected = c.acks_rejected;
-    fw.rx_frames = c.rx_frames;
-    fw.bus_off_entries = c.bus_off_entries;
-    fw.tx_dropped = c.tx_dropped;
+    fw.counters = in.app->counters();
     fw.input_faults = in.app->input_fault_count();
     fw.final_state = state_name(in.app->state());
     fw.final_health = health_name(in.app->health());
@@ -517,13 +504,14 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
   }
   if (r.firmware) {
     const FirmwareReport& fw = *r.firmware;
-    os << "  onboard application: " << fw.steps << " steps, " << fw.replans_started << " plans started, "
-       << fw.routes_activated << " routes, " << fw.no_solution << " without a solution, "
-       << fw.routes_kept << " kept the route in force, "
-       << fw.limits_epochs
+    const firmware::AppCounters& c = fw.counters;
+    os << "  onboard application: " << c.steps << " steps, " << c.replans_started << " plans started, "
+       << c.routes_activated << " routes, " << c.no_solution << " without a solution, "
+       << c.routes_kept << " kept the route in force, "
+       << c.limits_epochs
        << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
-    if (fw.limits_epochs >= 16U) {
-      os << "    (the bus numbers limits epochs mod 16: with " << fw.limits_epochs
+    if (c.limits_epochs >= 16U) {
+      os << "    (the bus numbers limits epochs mod 16: with " << c.limits_epochs
          << " epochs in this flight the epoch numbers above repeat)\n";
     }
   }
@@ -737,20 +725,21 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
   }
   if (r.firmware) {
     const FirmwareReport& fw = *r.firmware;
+    const firmware::AppCounters& c = fw.counters;
     j.key("firmware").begin_object();
-    j.key("steps").unsigned_integer(fw.steps);
-    j.key("replans_started").unsigned_integer(fw.replans_started);
-    j.key("routes_activated").unsigned_integer(fw.routes_activated);
-    j.key("no_solution").unsigned_integer(fw.no_solution);
-    j.key("routes_kept").unsigned_integer(fw.routes_kept);
-    j.key("limits_epochs").unsigned_integer(fw.limits_epochs);
-    j.key("fallback_entries").unsigned_integer(fw.fallback_entries);
-    j.key("route_transfers").unsigned_integer(fw.route_transfers);
-    j.key("acks_accepted").unsigned_integer(fw.acks_accepted);
-    j.key("acks_rejected").unsigned_integer(fw.acks_rejected);
-    j.key("rx_frames").unsigned_integer(fw.rx_frames);
-    j.key("bus_off_entries").unsigned_integer(fw.bus_off_entries);
-    j.key("tx_dropped").unsigned_integer(fw.tx_dropped);
+    j.key("steps").unsigned_integer(c.steps);
+    j.key("replans_started").unsigned_integer(c.replans_started);
+    j.key("routes_activated").unsigned_integer(c.routes_activated);
+    j.key("no_solution").unsigned_integer(c.no_solution);
+    j.key("routes_kept").unsigned_integer(c.routes_kept);
+    j.key("limits_epochs").unsigned_integer(c.limits_epochs);
+    j.key("fallback_entries").unsigned_integer(c.fallback_entries);
+    j.key("route_transfers").unsigned_integer(c.route_transfers);
+    j.key("acks_accepted").unsigned_integer(c.acks_accepted);
+    j.key("acks_rejected").unsigned_integer(c.acks_rejected);
+    j.key("rx_frames").unsigned_integer(c.rx_frames);
+    j.key("bus_off_entries").unsigned_integer(c.bus_off_entries);
+    j.key("tx_dropped").unsigned_integer(c.tx_dropped);
     j.key("input_faults").unsigned_integer(fw.input_faults);
     j.key("final_state").string(fw.final_state);
     j.key("final_health").string(fw.final_health);

@@ -112,19 +112,7 @@ struct EngineOutReport {
 };
 
 struct FirmwareReport {  // lockstep only
-  std::uint64_t steps = 0;
-  std::uint64_t replans_started = 0;
-  std::uint64_t routes_activated = 0;
-  std::uint64_t no_solution = 0;
-  std::uint64_t routes_kept = 0;  // failed replans whose route still fit
-  std::uint64_t limits_epochs = 0;
-  std::uint64_t fallback_entries = 0;
-  std::uint64_t route_transfers = 0;
-  std::uint64_t acks_accepted = 0;
-  std::uint64_t acks_rejected = 0;
-  std::uint64_t rx_frames = 0;
-  std::uint64_t bus_off_entries = 0;
-  std::uint64_t tx_dropped = 0;
+  firmware::AppCounters counters{};  // the application's own, as they stood at the end
   std::uint64_t input_faults = 0;
   std::string final_state;
   std::string final_health;
