@@ -281,6 +281,23 @@ std::uint32_t as_u32(const DecodedFrame& f, const char* name) {
   return s == nullptr ? 0U : static_cast<std::uint32_t>(s->raw);
 }
 
+// What the flight code's signal table and a DBC signal describe alike (under
+// the same names): name, bits, signedness, scaling, range and unit.
+template <class SignalDescription>
+SignalSpec layout_and_scaling(const SignalDescription& d) {
+  SignalSpec s;
+  s.name = d.name;
+  s.start_bit = d.start_bit;
+  s.length = d.length;
+  s.is_signed = d.is_signed;
+  s.factor = d.factor;
+  s.offset = d.offset;
+  s.min = d.min;
+  s.max = d.max;
+  s.unit = d.unit;
+  return s;
+}
+
 // The integrity counters the log's summary and each message's statistics both
 // keep (under the same names), in the order both objects give them.
 template <class Counters>
@@ -326,18 +343,9 @@ MessageSet native_message_set(std::uint16_t id_base) {
     spec.stale_timeout_us = static_cast<std::uint64_t>(md.stale_timeout_ms) * 1000U;
     spec.e2e = md.protected_e2e;
     for (const hal::proto::SignalDef& sd : hal::native::message_signals(m)) {
-      SignalSpec s;
-      s.name = sd.name;
-      s.start_bit = sd.start_bit;
-      s.length = sd.length;
-      s.is_signed = sd.is_signed;
+      SignalSpec s = layout_and_scaling(sd);
       s.kind = native_kind(sd.kind);
-      s.factor = sd.factor;
-      s.offset = sd.offset;
       s.has_range = sd.kind != hal::proto::SignalKind::kCounter && sd.kind != hal::proto::SignalKind::kCrc8;
-      s.min = sd.min;
-      s.max = sd.max;
-      s.unit = sd.unit;
       if (hal::proto::has_na(sd)) {
         s.na_bits = hal::proto::na_pattern(sd);
       }
@@ -387,18 +395,9 @@ MessageSet dbc_message_set(const DbcDatabase& db) {
                      " is E2E protected but lacks Counter 48|4 / Crc8 56|8 in an 8-byte standard frame");
     }
     for (const DbcSignal& ds : m.signals) {
-      SignalSpec s;
-      s.name = ds.name;
-      s.start_bit = ds.start_bit;
-      s.length = ds.length;
+      SignalSpec s = layout_and_scaling(ds);
       s.little_endian = ds.little_endian;
-      s.is_signed = ds.is_signed;
-      s.factor = ds.factor;
-      s.offset = ds.offset;
       s.has_range = !(ds.min == 0.0 && ds.max == 0.0);
-      s.min = ds.min;
-      s.max = ds.max;
-      s.unit = ds.unit;
       s.values = ds.values;
       s.value_type = ds.value_type;
       if (auto it = ds.attributes.find("NotAvailableRaw"); it != ds.attributes.end()) {
