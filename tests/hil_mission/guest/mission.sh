@@ -23,14 +23,32 @@ F="$HIL_FILES/scenarios/faults/hot-day-power-loss.toml"
 W=$(mktemp -d /tmp/hil-mission.XXXXXX) || hil_die "cannot create a work directory"
 printf "time_scale=%s\nreplay_flight_s=%s\n" "$X" "$REPLAY_S" >"$W/params.txt"
 
+# Both planners (the mission's, the replay's) start and stop the same way.
+# candump on IFACE into LOG, then a uav-planner on IFACE with its JSON and
+# stderr in $W/NAME.json, $W/NAME.err, once it has bound IFACE (WHO: the
+# planner in the failure message). Sets dump and planner_pid.
+start_recorded_planner() {  # IFACE LOG NAME WHO
+  hil_candump_start "$2" "$1" || hil_die "candump did not start on $1"
+  dump=$HIL_PID
+  _before=$(hil_receivers "$1")
+  uav-planner --can "$1" --profile "$P" --scenario "$S" --time-scale "$X" --log-level info \
+    --json "$W/$3.json" 2>"$W/$3.err" &
+  planner_pid=$!
+  hil_wait_receivers "$1" $((_before + 1)) 20 || hil_die "$4 did not bind $1"
+}
+# SIGTERM to that planner, which must stop cleanly (WHAT: the check's text),
+# then candump stopped once the last frames are written.
+stop_recorded_planner() {  # WHAT
+  kill -TERM "$planner_pid"
+  hil_wait_exit "$planner_pid" 10
+  _rc=$?
+  hil_check "$1 (exit $_rc)" test "$_rc" -eq 0
+  sleep 0.2
+  hil_stop "$dump"
+}
+
 # --- 1. the mission ------------------------------------------------------------
-hil_candump_start "$W/mission.log" vcan0 || hil_die "candump did not start on vcan0"
-dump=$HIL_PID
-before=$(hil_receivers vcan0)
-uav-planner --can vcan0 --profile "$P" --scenario "$S" --time-scale "$X" --log-level info \
-  --json "$W/planner.json" 2>"$W/planner.err" &
-planner=$!
-hil_wait_receivers vcan0 $((before + 1)) 20 || hil_die "uav-planner did not bind vcan0"
+start_recorded_planner vcan0 "$W/mission.log" planner uav-planner
 t0=$(hil_now_cs)
 uav-sim --can vcan0 --scenario "$S" --profile "$P" --faults "$F" --time-scale "$X" --duration-s 400 \
   --json "$W/sim.json" --log "$W/sim.log" >"$W/sim.out" 2>"$W/sim.err"
@@ -38,12 +56,7 @@ rc=$?
 t1=$(hil_now_cs)
 echo "mission_wall_cs=$((t1 - t0))" >>"$W/params.txt"
 hil_check "uav-sim flew the mission: goal reached, clearance kept (exit $rc)" test "$rc" -eq 0
-kill -TERM "$planner"
-hil_wait_exit "$planner" 10
-prc=$?
-hil_check "uav-planner stops cleanly on SIGTERM (exit $prc)" test "$prc" -eq 0
-sleep 0.2
-hil_stop "$dump"
+stop_recorded_planner "uav-planner stops cleanly on SIGTERM"
 hil_check "every candump line is well formed (6 decimals)" test -z "$(hil_bad_log_lines "$W/mission.log")"
 hil_check "route transfers on the bus" grep -q ' vcan0 320#' "$W/mission.log"
 hil_check "route ACKs on the bus" grep -q ' vcan0 309#' "$W/mission.log"
@@ -56,23 +69,12 @@ awk -v span="$REPLAY_S" -v x="$X" '
   /^\(/ { t = substr($1, 2, length($1) - 2) + 0; if (t0 == "") t0 = t; if ((t - t0) * x > span) exit }
   $3 !~ /^(300|301|32[0-3]|33F)#/ { print }' "$W/mission.log" >"$W/sim-side.log"
 hil_check "the simulator's side of the recording is not empty" test -s "$W/sim-side.log"
-hil_candump_start "$W/replay.log" vcan1 || hil_die "candump did not start on vcan1"
-dump=$HIL_PID
-before=$(hil_receivers vcan1)
-uav-planner --can vcan1 --profile "$P" --scenario "$S" --time-scale "$X" --log-level info \
-  --json "$W/replay-planner.json" 2>"$W/replay-planner.err" &
-fresh=$!
-hil_wait_receivers vcan1 $((before + 1)) 20 || hil_die "the fresh uav-planner did not bind vcan1"
+start_recorded_planner vcan1 "$W/replay.log" replay-planner "the fresh uav-planner"
 canplayer -I "$W/sim-side.log" vcan1=vcan0
 crc=$?
 hil_check "canplayer replayed the recording (exit $crc)" test "$crc" -eq 0
 sleep 0.5
-kill -TERM "$fresh"
-hil_wait_exit "$fresh" 10
-frc=$?
-hil_check "the fresh uav-planner stops cleanly (exit $frc)" test "$frc" -eq 0
-sleep 0.2
-hil_stop "$dump"
+stop_recorded_planner "the fresh uav-planner stops cleanly"
 hil_check "the fresh planner sent routes" grep -q ' vcan1 320#' "$W/replay.log"
 
 cp "$W"/* "$HIL_OUT"/ || hil_fail "cannot copy the logs to the host"
