@@ -298,10 +298,9 @@ SignalSpec layout_and_scaling(const SignalDescription& d) {
   return s;
 }
 
-// The integrity counters the log's summary and each message's statistics both
-// keep (under the same names), in the order both objects give them.
-template <class Counters>
-void integrity_json(JsonWriter& w, const Counters& c) {
+// The integrity counters of the log's summary and of each message's
+// statistics, in the order both objects give them.
+void integrity_json(JsonWriter& w, const FrameCounters& c) {
   w.key("bad_crc").unsigned_integer(c.bad_crc);
   w.key("wrong_dlc").unsigned_integer(c.wrong_dlc);
   w.key("counter_gaps").unsigned_integer(c.counter_gaps);
@@ -445,6 +444,11 @@ LogDecoder::LogDecoder(const MessageSet& set) : set_(set), state_(set.messages.s
     st.name = m.name;
     summary_.per_message.push_back(st);
   }
+}
+
+void LogDecoder::count(MessageStats& st, std::uint64_t FrameCounters::*counter, std::uint64_t n) {
+  st.*counter += n;
+  summary_.*counter += n;
 }
 
 void LogDecoder::fail_route(DecodedFrame* out, std::vector<std::string>* notes, const std::string& text) {
@@ -615,8 +619,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     out.problems |= kWrongDlc;
     out.notes.push_back("WRONG DLC: " + std::to_string(frame.len) + " bytes, " + m->name + " has " +
                         std::to_string(m->dlc));
-    ++st.wrong_dlc;
-    ++summary_.wrong_dlc;
+    count(st, &FrameCounters::wrong_dlc);
     if (is_route_transfer(m->name) && xfer_.open) {
       fail_route(&out, nullptr, "route " + std::to_string(xfer_.route_id) + ": malformed " + m->name + " frame");
     }
@@ -627,8 +630,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     if (want != frame.data[7]) {
       out.problems |= kBadCrc;
       out.notes.push_back("BAD CRC: byte 7 is 0x" + hex(frame.data[7], 2) + ", expected 0x" + hex(want, 2));
-      ++st.bad_crc;
-      ++summary_.bad_crc;
+      count(st, &FrameCounters::bad_crc);
       return out;
     }
   }
@@ -638,14 +640,12 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     DecodedSignal d = decode_signal(s, frame);
     if (d.not_available) {
       out.problems |= kNotAvailable;
-      ++st.not_available;
-      ++summary_.not_available;
+      count(st, &FrameCounters::not_available);
     }
     if (d.out_of_range) {
       out.problems |= kOutOfRange;
       out.notes.push_back("OUT OF RANGE: " + s.name + " = " + d.text);
-      ++st.out_of_range;
-      ++summary_.out_of_range;
+      count(st, &FrameCounters::out_of_range);
     }
     if (s.kind == SignalKind::kCounter) {
       const auto c = static_cast<std::uint8_t>(d.raw & 0x0FU);
@@ -656,16 +656,13 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
           repeat = true;
           out.problems |= kCounterRepeat;
           out.notes.push_back("COUNTER REPEAT: " + std::to_string(c) + " again (duplicate or frozen sender)");
-          ++st.counter_repeats;
-          ++summary_.counter_repeats;
+          count(st, &FrameCounters::counter_repeats);
         } else if (cc == hal::native::CounterCheck::kGap) {
           out.problems |= kCounterGap;
           out.notes.push_back("COUNTER GAP: " + std::to_string(ms.counter) + " -> " + std::to_string(c) + ", " +
                               std::to_string(lost) + (lost == 1 ? " frame" : " frames") + " lost");
-          ++st.counter_gaps;
-          st.frames_lost += lost;
-          ++summary_.counter_gaps;
-          summary_.frames_lost += lost;
+          count(st, &FrameCounters::counter_gaps);
+          count(st, &FrameCounters::frames_lost, lost);
         }
       }
       ms.have_counter = true;
@@ -683,8 +680,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
         out.problems |= kStale;
         out.notes.push_back("STALE: " + fixed_trim(static_cast<double>(gap) / 1000.0, 3) + " ms since the previous " +
                             m->name + " (timeout " + std::to_string(m->stale_timeout_us / 1000U) + " ms)");
-        ++st.stale_periods;
-        ++summary_.stale_periods;
+        count(st, &FrameCounters::stale_periods);
       }
     }
     ms.seen = true;
@@ -717,8 +713,7 @@ std::vector<std::string> LogDecoder::finish() {
     MessageStats& st = summary_.per_message[i];
     if (state_[i].seen && m.stale_timeout_us > 0 && summary_.last_us - state_[i].last_us > m.stale_timeout_us) {
       st.stale_at_end = true;
-      ++st.stale_periods;
-      ++summary_.stale_periods;
+      count(st, &FrameCounters::stale_periods);
       notes.push_back("STALE AT END: last " + m.name + " at " + format_time(state_[i].last_us) + ", " +
                       fixed_trim(static_cast<double>(summary_.last_us - state_[i].last_us) / 1000.0, 3) +
                       " ms before the end of the log (timeout " + std::to_string(m.stale_timeout_us / 1000U) + " ms)");

@@ -118,35 +118,32 @@ struct DecodedFrame {
   std::vector<RouteReport> routes;  // transfers that ended with this frame
 };
 
-struct MessageStats {
-  std::string name;
-  std::uint64_t frames = 0;
+// What a receiver would reject or notice in a known message's frames:
+// counted for each message and, as their sums, for the whole log.
+struct FrameCounters {
   std::uint64_t bad_crc = 0;
   std::uint64_t wrong_dlc = 0;
   std::uint64_t counter_gaps = 0;
   std::uint64_t frames_lost = 0;
   std::uint64_t counter_repeats = 0;
   std::uint64_t stale_periods = 0;
-  std::uint64_t longest_gap_us = 0;
   std::uint64_t not_available = 0;
   std::uint64_t out_of_range = 0;
+};
+
+struct MessageStats : FrameCounters {
+  std::string name;
+  std::uint64_t frames = 0;
+  std::uint64_t longest_gap_us = 0;
   bool stale_at_end = false;
 };
 
-struct Summary {
+struct Summary : FrameCounters {
   std::uint64_t frames = 0;
   std::uint64_t decoded = 0;  // frames of a known message that passed DLC and CRC
   std::uint64_t unknown_ids = 0;
   std::uint64_t error_frames = 0;
   std::uint64_t remote_frames = 0;
-  std::uint64_t bad_crc = 0;
-  std::uint64_t wrong_dlc = 0;
-  std::uint64_t counter_gaps = 0;
-  std::uint64_t frames_lost = 0;
-  std::uint64_t counter_repeats = 0;
-  std::uint64_t stale_periods = 0;
-  std::uint64_t not_available = 0;
-  std::uint64_t out_of_range = 0;
   std::uint64_t routes_complete = 0;
   std::uint64_t routes_failed = 0;
   std::uint64_t time_backwards = 0;
@@ -203,6 +200,8 @@ class LogDecoder {
   void route_frame(DecodedFrame& out);
   void route_timeout(std::uint64_t now_us, DecodedFrame* out, std::vector<std::string>* notes);
   void fail_route(DecodedFrame* out, std::vector<std::string>* notes, const std::string& text);
+  // Adds n to one counter of `st` and of the summary, which keeps their sums.
+  void count(MessageStats& st, std::uint64_t FrameCounters::*counter, std::uint64_t n = 1);
 
   const MessageSet& set_;
   std::vector<MsgState> state_;
