@@ -30,6 +30,7 @@
 
 #include "firmware_linux/setup.hpp"
 #include "render/flight_picture.hpp"
+#include "render/png.hpp"
 #include "sim_bus/candump_log.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/engine_out_study.hpp"
@@ -574,15 +575,8 @@ int write_outputs(const Options& o, const sim_runner::MissionReport& r, const si
       if (o.svg) {
         render::write_flight_picture(scene, files.temp_path(*o.svg), png);
       } else {
-        // PNG only: through a temporary SVG next to it.
-        const std::string tmp = png + ".svg";
-        try {
-          render::write_flight_picture(scene, tmp, png);
-        } catch (...) {
-          std::remove(tmp.c_str());
-          throw;
-        }
-        std::remove(tmp.c_str());
+        // PNG only: svg_text_to_png() goes through its own temporary SVG.
+        render::svg_text_to_png(render::render_flight_svg(scene), png);
       }
     } catch (const std::exception& e) {
       std::cerr << "uav-sim: error: picture: " << e.what() << "\n";
