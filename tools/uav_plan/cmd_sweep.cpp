@@ -142,17 +142,14 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
   progress.finish();
 
   std::vector<double> costs;
-  std::vector<double> times;
-  std::map<std::string, std::size_t> statuses;
-  std::size_t checker_failures = 0;
+  uavplan::SweepTally tally;
   for (const SeedResult& r : results) {
-    ++statuses[planner::to_string(r.status)];
-    times.push_back(r.time_us);
+    tally.add(r);
     if (r.has_route) {
       costs.push_back(r.cost_m);
-      checker_failures += r.checker_ok ? 0U : 1U;
     }
   }
+  const std::vector<double>& times = tally.times_us;
   const double best = costs.empty() ? std::nan("") : *std::min_element(costs.begin(), costs.end());
   const double reference = best_known ? *best_known : best;
   const double threshold = reference * 1.01;
@@ -163,7 +160,7 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
     sum += c;
   }
   const double mean = costs.empty() ? std::nan("") : sum / static_cast<double>(costs.size());
-  const bool ok = !costs.empty() && checker_failures == 0;
+  const bool ok = !costs.empty() && tally.checker_failures == 0;
 
   const bool json_stdout = json_path && *json_path == "-";
   if (json_path) {
@@ -175,8 +172,8 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
     w.key("runs").unsigned_integer(results.size());
     w.key("routes").unsigned_integer(costs.size());
     w.key("success_rate").number(static_cast<double>(costs.size()) / static_cast<double>(results.size()), 4);
-    w.key("checker_failures").unsigned_integer(checker_failures);
-    uavplan::counts_json(w, "statuses", statuses);
+    w.key("checker_failures").unsigned_integer(tally.checker_failures);
+    uavplan::counts_json(w, "statuses", tally.statuses);
     w.key("reference_cost_m").number(reference, 3);
     w.key("reference_is_best_known").boolean(best_known.has_value());
     w.key("within_1pct").unsigned_integer(within);
@@ -213,11 +210,11 @@ int cmd_sweep(int argc, char** argv, uavcli::OutputFiles& files) {
     os << "scenario         " << s.path << "\n";
     os << "seeds            " << seed_lo << ".." << seed_hi << " (" << results.size() << " runs)\n";
     os << "success          " << costs.size() << "/" << results.size();
-    for (const auto& [k, n] : statuses) {
+    for (const auto& [k, n] : tally.statuses) {
       os << "  " << k << " " << n;
     }
     os << "\n";
-    os << "checker failures " << checker_failures << "\n";
+    os << "checker failures " << tally.checker_failures << "\n";
     if (!costs.empty()) {
       os << "cost [m]         min " << quantile(costs, 0.0) << "  median " << quantile(costs, 0.5) << "  mean " << mean
          << "  p95 " << quantile(costs, 0.95) << "  max " << quantile(costs, 1.0) << "\n";

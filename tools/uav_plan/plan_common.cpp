@@ -152,6 +152,15 @@ SeedRun run_seed(planner::DefaultPlanner& p, uavcfg::Scenario& s, std::uint64_t 
   return r;
 }
 
+void SweepTally::add(const SeedRun& r) {
+  ++statuses[planner::to_string(r.status)];
+  times_us.push_back(r.time_us);
+  if (r.has_route) {
+    ++routes;
+    checker_failures += r.checker_ok ? 0U : 1U;
+  }
+}
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) {
     return std::nan("");

@@ -53,6 +53,16 @@ struct SeedRun {
 // the planner rejects the configuration.
 [[nodiscard]] SeedRun run_seed(planner::DefaultPlanner& p, uavcfg::Scenario& s, std::uint64_t seed);
 
+// What both sweeps (one scenario, --family) count over their runs: runs per
+// planner status, the plan times, the routes and those the checker rejected.
+struct SweepTally {
+  std::map<std::string, std::size_t> statuses;
+  std::vector<double> times_us;
+  std::size_t routes = 0;
+  std::size_t checker_failures = 0;
+  void add(const SeedRun& r);
+};
+
 // The nearest-rank quantile q (0..1) of `v`; NaN when `v` is empty.
 [[nodiscard]] double quantile(std::vector<double> v, double q);
 

@@ -162,22 +162,16 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
   progress.finish();
 
   // Summary.
-  std::size_t routes = 0;
-  std::size_t checker_failures = 0;
+  SweepTally tally;
   std::size_t ref_found_runs = 0;
   std::size_t ref_found_ok = 0;
   std::size_t ref_none_runs = 0;
   std::size_t ref_none_ok = 0;  // routes where the reference found none (the reference missed one)
   std::vector<double> ratios;
   std::vector<double> lb_ratios;
-  std::vector<double> times;
-  std::map<std::string, std::size_t> statuses;
   std::map<std::string, std::size_t> fails;  // scenario -> failed seeds (reference found a route)
   for (const Run& r : runs) {
-    ++statuses[planner::to_string(r.status)];
-    times.push_back(r.time_us);
-    routes += r.has_route ? 1U : 0U;
-    checker_failures += (r.has_route && !r.checker_ok) ? 1U : 0U;
+    tally.add(r);
     const bool ok = r.has_route && r.checker_ok;
     if (ok) {
       lb_ratios.push_back(r.cost_m / lower_bounds[r.scenario]);
@@ -199,6 +193,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
       ref_none_ok += ok ? 1U : 0U;
     }
   }
+  const std::vector<double>& times = tally.times_us;
   const double success = ref_found_runs > 0 ? static_cast<double>(ref_found_ok) / static_cast<double>(ref_found_runs)
                                             : std::nan("");
   const bool json_stdout = json_path && *json_path == "-";
@@ -209,8 +204,8 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     w.key("scenarios").unsigned_integer(files.size());
     w.key("seeds").begin_array(true).unsigned_integer(seed_lo).unsigned_integer(seed_hi).end_array();
     w.key("runs").unsigned_integer(runs.size());
-    w.key("routes").unsigned_integer(routes);
-    w.key("checker_failures").unsigned_integer(checker_failures);
+    w.key("routes").unsigned_integer(tally.routes);
+    w.key("checker_failures").unsigned_integer(tally.checker_failures);
     w.key("reference").string(have_ref ? ref_file : "");
     w.key("reference_found_runs").unsigned_integer(ref_found_runs);
     w.key("success_where_reference_found").unsigned_integer(ref_found_ok);
@@ -220,7 +215,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     quantiles_json(w, "cost_ratio", ratios, {{"median", 0.5}, {"p95", 0.95}, {"max", 1.0}}, 5);
     quantiles_json(w, "cost_over_lower_bound", lb_ratios, {{"median", 0.5}, {"p95", 0.95}}, 5);
     quantiles_json(w, "plan_time_us", times, {{"median", 0.5}, {"p95", 0.95}, {"p99", 0.99}, {"max", 1.0}}, 1);
-    counts_json(w, "statuses", statuses);
+    counts_json(w, "statuses", tally.statuses);
     w.key("per_run").begin_array();
     for (const Run& r : runs) {
       w.begin_object(true);
@@ -256,11 +251,11 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     os << std::fixed << std::setprecision(1);
     os << "family           " << dir << " (" << files.size() << " scenarios), seeds " << seed_lo << ".." << seed_hi
        << " (" << runs.size() << " runs)\n";
-    os << "routes           " << routes << "/" << runs.size();
-    for (const auto& [k, n] : statuses) {
+    os << "routes           " << tally.routes << "/" << runs.size();
+    for (const auto& [k, n] : tally.statuses) {
       os << "  " << k << " " << n;
     }
-    os << "\nchecker failures " << checker_failures << "\n";
+    os << "\nchecker failures " << tally.checker_failures << "\n";
     if (have_ref) {
       os << "reference        " << ref_file << "\n";
       os << "success          " << ref_found_ok << "/" << ref_found_runs << " runs where the reference found a route ("
@@ -281,7 +276,7 @@ int sweep_family(const std::string& dir, std::uint64_t seed_lo, std::uint64_t se
     os << std::setprecision(0) << "plan time [us]   median " << quantile(times, 0.5) << "  p95 "
        << quantile(times, 0.95) << "  p99 " << quantile(times, 0.99) << "  max " << quantile(times, 1.0) << "\n";
   }
-  const bool ok = checker_failures == 0 && routes > 0;
+  const bool ok = tally.checker_failures == 0 && tally.routes > 0;
   return ok ? 0 : 1;
 }
 
