@@ -9,6 +9,7 @@
 
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
+#include "glide_outcome.hpp"
 #include "firmware/app.hpp"
 #include "sim_runner/lockstep.hpp"
 #include "sim_runner/mission.hpp"
@@ -61,14 +62,8 @@ EngineOutCase fly(const perf_model::Profile& profile, const uavcfg::Scenario& sc
   const firmware::EngineOut& eo = run.app().engine_out();
   c.fail_at_s = fail_s;
   c.detected_at_s = eo.detected_ns() > 0U ? static_cast<double>(eo.detected_ns()) * 1e-9 : kNaN;
-  c.reached_gate = g.reached_gate;
-  c.gate_crossed = g.gate_crossed;
-  c.gate_lateral_error_m = g.gate_crossed ? g.gate_lateral_error_m : kNaN;
-  c.gate_height_error_m = g.gate_crossed ? g.gate_height_error_m : kNaN;
-  c.min_clearance_m = g.min_clearance_m;
-  c.ground_contact = g.ground_contact;
+  detail::take_gate_outcome(g, c);
   c.glide_s = run.sim().summary().mission_time_s - fail_s;
-  c.glide_routes = g.routes;
   c.site = g.site;
   c.margin_m = kNaN;
   c.status = "no_glide_route";
@@ -76,7 +71,7 @@ EngineOutCase fly(const perf_model::Profile& profile, const uavcfg::Scenario& sc
   if (eo.has_detection_plan()) {
     const glide::GlidePlan& p = eo.detection_plan();
     c.status = glide::to_string(p.status);
-    c.margin_m = p.status == glide::GlideStatus::kSiteRoute ? p.margin_m : kNaN;
+    c.margin_m = detail::site_margin_m(p);
     c.detection_terrain_evals = p.terrain_evals;
     const glide::GlideState& st = eo.detection_state();
     const glide::GlideModel& md = eo.detection_model();

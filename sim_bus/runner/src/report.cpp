@@ -7,6 +7,7 @@
 
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
+#include "glide_outcome.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/flyability.hpp"
 #include "sim_runner/lockstep.hpp"
@@ -316,13 +317,7 @@ MissionReport build_report(const ReportInputs& in) {
     e.failed_at_s = g.failed_at_s;
     e.detected_at_s = kNaN;
     e.site = g.emergency_route ? g.site : std::string();
-    e.reached_gate = g.reached_gate;
-    e.gate_crossed = g.gate_crossed;
-    e.gate_lateral_error_m = g.gate_crossed ? g.gate_lateral_error_m : kNaN;
-    e.gate_height_error_m = g.gate_crossed ? g.gate_height_error_m : kNaN;
-    e.min_clearance_m = g.min_clearance_m;
-    e.glide_routes = g.routes;
-    e.ground_contact = g.ground_contact;
+    detail::take_gate_outcome(g, e);
     e.margin_m = kNaN;
     e.status = !g.emergency_route ? "no_glide_route" : (e.site.empty() ? "no_reachable_site" : "site_route");
     e.gate = {g.gate_e_m, g.gate_n_m, g.gate_u_m};
@@ -339,7 +334,7 @@ MissionReport build_report(const ReportInputs& in) {
       }
       if (eo.has_detection_plan()) {
         const glide::GlidePlan& p0 = eo.detection_plan();
-        e.margin_m = p0.status == glide::GlideStatus::kSiteRoute ? p0.margin_m : kNaN;
+        e.margin_m = detail::site_margin_m(p0);
         for (std::size_t i = 0; i < glide::kFootprintDirections; ++i) {
           e.footprint.push_back({p0.footprint.end_e_m[i], p0.footprint.end_n_m[i]});
         }
