@@ -127,6 +127,20 @@ hal::RxStatus TapPort::receive(hal::CanFrame& out) noexcept {
   return st;
 }
 
+LimitsPoint limits_point(const sim_bus::LimitsSample& l, double t_s, double power_available_w) {
+  LimitsPoint p;
+  p.t_s = t_s;
+  p.theta_max_deg = l.a.theta_max_deg;
+  p.beta_max_deg = l.a.beta_max_deg;
+  p.l_min_m = l.a.l_min_m;
+  p.planning_airspeed_mps = l.has_b ? l.b.planning_airspeed_mps : kNaN;
+  p.power_available_w = power_available_w;
+  p.epoch = l.a.limits_epoch;
+  p.valid = l.a.limits_valid;
+  p.degraded = l.a.degraded;
+  return p;
+}
+
 // ---- FlightRecorder ------------------------------------------------------------------
 FlightRecorder::FlightRecorder(double period_s)
     : period_s_(period_s > 0.0 && std::isfinite(period_s) ? period_s : 1.0),
@@ -155,24 +169,17 @@ void FlightRecorder::take(const sim_bus::Simulation& sim) {
   s.power_available_w = power;
   track_.push_back(s);
 
-  LimitsPoint l;
-  l.t_s = t_s;
-  l.power_available_w = power;
   const auto& hist = sim.summary().limits;
+  LimitsPoint l;
   if (hist.empty()) {
+    l.t_s = t_s;
+    l.power_available_w = power;
     l.theta_max_deg = kNaN;
     l.beta_max_deg = kNaN;
     l.l_min_m = kNaN;
     l.planning_airspeed_mps = kNaN;
   } else {
-    const sim_bus::LimitsSample& last = hist.back();
-    l.theta_max_deg = last.a.theta_max_deg;
-    l.beta_max_deg = last.a.beta_max_deg;
-    l.l_min_m = last.a.l_min_m;
-    l.planning_airspeed_mps = last.has_b ? last.b.planning_airspeed_mps : kNaN;
-    l.epoch = last.a.limits_epoch;
-    l.valid = last.a.limits_valid;
-    l.degraded = last.a.degraded;
+    l = limits_point(hist.back(), t_s, power);
   }
   limits_.push_back(l);
   last_sample_ns_ = t_ns;

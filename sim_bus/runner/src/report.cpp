@@ -78,18 +78,11 @@ double power_at(const FlightRecorder* rec, double t_s, bool later) {
 
 LimitsSnapshot snap(const sim_bus::LimitsSample& l, const FlightRecorder* rec, bool later_power = false) {
   LimitsSnapshot s;
-  s.t_s = secs(l.t_ns);
-  s.theta_max_deg = l.a.theta_max_deg;
-  s.beta_max_deg = l.a.beta_max_deg;
-  s.l_min_m = l.a.l_min_m;
-  s.planning_airspeed_mps = l.has_b ? l.b.planning_airspeed_mps : kNaN;
+  const double t_s = secs(l.t_ns);
+  static_cast<LimitsPoint&>(s) = limits_point(l, t_s, power_at(rec, t_s, later_power));
   s.max_climb_rate_mps = l.has_b ? l.b.max_climb_rate_mps : kNaN;
   s.range_m = l.has_b ? l.b.range_m : kNaN;
-  s.epoch = l.a.limits_epoch;
-  s.valid = l.a.limits_valid;
-  s.degraded = l.a.degraded;
   s.source = sim_bus::value_name(hn::MsgId::kPlnLimitsA, "LimitsSource", static_cast<int>(l.a.limits_source));
-  s.power_available_w = power_at(rec, s.t_s, later_power);
   return s;
 }
 

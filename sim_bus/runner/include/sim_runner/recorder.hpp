@@ -129,6 +129,9 @@ struct LimitsPoint {
   bool valid = false;
   bool degraded = false;
 };
+// One LIMITS_A sample (with its LIMITS_B, if any) as a LimitsPoint at t_s,
+// with the truth's available power then.
+[[nodiscard]] LimitsPoint limits_point(const sim_bus::LimitsSample& l, double t_s, double power_available_w);
 
 // Samples a Simulation at a fixed period of mission time (and once more at
 // the end). Call observe() after every Simulation::step().

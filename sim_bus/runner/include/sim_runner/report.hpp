@@ -45,19 +45,11 @@ struct RouteReport {
   double beta_max_deg = 0.0;
 };
 
-// The published limits and the truth's available power at one time.
-struct LimitsSnapshot {
-  double t_s = 0.0;
-  double theta_max_deg = 0.0;
-  double beta_max_deg = 0.0;
-  double l_min_m = 0.0;
-  double planning_airspeed_mps = 0.0;
+// The published limits and the truth's available power at one time: the
+// recorder's LimitsPoint and what only the report gives.
+struct LimitsSnapshot : LimitsPoint {
   double max_climb_rate_mps = 0.0;
   double range_m = 0.0;
-  double power_available_w = 0.0;
-  std::uint8_t epoch = 0;
-  bool valid = false;
-  bool degraded = false;
   std::string source;  // LIVE | FALLBACK_TABLE | OVERRIDE
 };
 
