@@ -33,10 +33,7 @@ FlightMetrics metrics_of(const sim_bus::Summary& s) {
   m.flown = true;
   m.goal_reached = s.goal_reached;
   m.time_to_goal_s = s.goal_reached ? s.time_to_goal_s : kNaN;
-  m.max_cross_track_m = s.tracking.max_cross_track_m;
-  m.mean_cross_track_m = s.tracking.mean_cross_track_m;
-  m.max_vertical_m = s.tracking.max_vertical_m;
-  m.mean_vertical_m = s.tracking.mean_vertical_m;
+  static_cast<sim_bus::TrackingStats&>(m) = s.tracking;
   m.min_clearance_m = s.min_clearance_m;
   m.time_below_clearance_s = s.time_below_clearance_s;
   m.terrain_impact = s.terrain_impact;

@@ -116,14 +116,11 @@ struct TurnGeometry {
                                         std::span<const hal::native::RouteWaypoint> route,
                                         double start_heading_rad = std::numeric_limits<double>::quiet_NaN());
 
-struct FlightMetrics {
+// The flight's tracking figures as the simulator measured them, and the rest.
+struct FlightMetrics : sim_bus::TrackingStats {
   bool flown = false;        // a route existed and was flown
   bool goal_reached = false;
   double time_to_goal_s = 0.0;  // NaN when not reached
-  double max_cross_track_m = 0.0;
-  double mean_cross_track_m = 0.0;
-  double max_vertical_m = 0.0;
-  double mean_vertical_m = 0.0;
   double min_clearance_m = 0.0;
   double time_below_clearance_s = 0.0;
   bool terrain_impact = false;
