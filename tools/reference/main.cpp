@@ -77,22 +77,20 @@ constexpr const char* kTableHelp =
     "failures), 1 a scenario failed with an internal error, 2 bad usage or a bad\n"
     "scenario file (all files are read before any is solved).\n";
 
-uavref::Effort effort_option(const uavcli::Args& args) {
-  uavref::Effort e = uavref::Effort::kNormal;
+// --effort and --time-limit, which both commands take.
+uavref::SolveOptions solve_options(const uavcli::Args& args) {
+  uavref::SolveOptions opt;
   if (const auto v = args.value("effort")) {
-    if (!uavref::parse_effort(*v, e)) {
+    if (!uavref::parse_effort(*v, opt.effort)) {
       throw uavcli::UsageError("--effort must be quick, normal or large, not '" + *v + "'");
     }
   }
-  return e;
-}
-
-double time_limit_option(const uavcli::Args& args) {
   const std::optional<double> t = args.number("time-limit");
   if (t && !(*t > 0.0)) {
     throw uavcli::UsageError("--time-limit must be > 0 seconds");
   }
-  return t ? *t : 0.0;
+  opt.time_limit_s = t ? *t : 0.0;
+  return opt;
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -115,10 +113,8 @@ int cmd_solve(int argc, char** argv) {
     return 0;
   }
   args.expect_positional(1, 1, "one SCENARIO file");
-  const uavref::Effort effort = effort_option(args);
-  uavref::SolveOptions opt;
-  opt.effort = effort;
-  opt.time_limit_s = time_limit_option(args);
+  const uavref::SolveOptions opt = solve_options(args);
+  const uavref::Effort effort = opt.effort;
   const uavref::Problem pb = uavref::load_problem(args.positional()[0]);
   const uavref::SolveResult r = uavref::solve(pb, opt);
   const std::optional<std::string> json = args.value("json");
@@ -184,10 +180,8 @@ int cmd_table(int argc, char** argv) {
   if (jobs < 1 || jobs > 256) {
     throw uavcli::UsageError("--jobs must be 1..256");
   }
-  const uavref::Effort effort = effort_option(args);
-  uavref::SolveOptions opt;
-  opt.effort = effort;
-  opt.time_limit_s = time_limit_option(args);
+  const uavref::SolveOptions opt = solve_options(args);
+  const uavref::Effort effort = opt.effort;
 
   const std::vector<std::string> files = collect_files(args.positional());
   std::vector<uavref::Problem> problems;
