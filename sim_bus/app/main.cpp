@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <limits>
 #include <cmath>
 #include <ctime>
@@ -30,7 +29,6 @@
 
 #include "firmware_linux/setup.hpp"
 #include "render/flight_picture.hpp"
-#include "render/png.hpp"
 #include "sim_bus/candump_log.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/engine_out_study.hpp"
@@ -571,13 +569,8 @@ int write_outputs(const Options& o, const sim_runner::MissionReport& r, const si
   if (o.svg || o.png) {
     try {
       const render::FlightScene scene = sim_runner::make_flight_scene(r, m, rec);
-      const std::string png = o.png ? files.temp_path(*o.png) : std::string();
-      if (o.svg) {
-        render::write_flight_picture(scene, files.temp_path(*o.svg), png);
-      } else {
-        // PNG only: svg_text_to_png() goes through its own temporary SVG.
-        render::svg_text_to_png(render::render_flight_svg(scene), png);
-      }
+      render::write_flight_picture(scene, o.svg ? files.temp_path(*o.svg) : std::string(),
+                                   o.png ? files.temp_path(*o.png) : std::string());
     } catch (const std::exception& e) {
       std::cerr << "uav-sim: error: picture: " << e.what() << "\n";
       status = 2;

@@ -663,11 +663,7 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
 
 void write_flight_picture(const FlightScene& scene, const std::string& svg_path, const std::string& png_path,
                           const FlightPictureOptions& options) {
-  const std::string svg = render_flight_svg(scene, options);
-  uavexport::write_text_file(svg_path, svg);
-  if (!png_path.empty()) {
-    svg_file_to_png(svg_path, png_path);
-  }
+  write_svg_and_png(render_flight_svg(scene, options), svg_path, png_path);
 }
 
 }  // namespace render

@@ -119,4 +119,18 @@ void svg_text_to_png(const std::string& svg_text, const std::string& png_path, c
   std::remove(tmp.c_str());
 }
 
+void write_svg_and_png(const std::string& svg_text, const std::string& svg_path, const std::string& png_path,
+                       const PngOptions& options) {
+  if (svg_path.empty()) {
+    if (!png_path.empty()) {
+      svg_text_to_png(svg_text, png_path, options);
+    }
+    return;
+  }
+  uavexport::write_text_file(svg_path, svg_text);
+  if (!png_path.empty()) {
+    svg_file_to_png(svg_path, png_path, options);
+  }
+}
+
 }  // namespace render

@@ -106,7 +106,8 @@ struct FlightPictureOptions {
 [[nodiscard]] std::string render_flight_svg(const FlightScene& scene, const FlightPictureOptions& options = {});
 
 // Writes the picture to svg_path (and, if png_path is not empty, a PNG via
-// rsvg-convert). Throws std::runtime_error naming the file on failure.
+// rsvg-convert; an empty svg_path: the PNG only). Throws std::runtime_error
+// naming the file on failure.
 void write_flight_picture(const FlightScene& scene, const std::string& svg_path, const std::string& png_path = "",
                           const FlightPictureOptions& options = {});
 

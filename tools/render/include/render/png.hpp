@@ -19,4 +19,9 @@ void svg_file_to_png(const std::string& svg_path, const std::string& png_path, c
 // removes the temporary file.
 void svg_text_to_png(const std::string& svg_text, const std::string& png_path, const PngOptions& options = {});
 
+// A picture's files: the SVG text to svg_path and, if png_path is not empty,
+// its PNG; an empty svg_path writes the PNG only (svg_text_to_png).
+void write_svg_and_png(const std::string& svg_text, const std::string& svg_path, const std::string& png_path,
+                       const PngOptions& options = {});
+
 }  // namespace render
