@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <limits>
 #include <cmath>
 #include <ctime>
@@ -570,20 +569,8 @@ int write_outputs(const Options& o, const sim_runner::MissionReport& r, const si
   if (o.svg || o.png) {
     try {
       const render::FlightScene scene = sim_runner::make_flight_scene(r, m, rec);
-      const std::string png = o.png ? files.temp_path(*o.png) : std::string();
-      if (o.svg) {
-        render::write_flight_picture(scene, files.temp_path(*o.svg), png);
-      } else {
-        // PNG only: through a temporary SVG next to it.
-        const std::string tmp = png + ".svg";
-        try {
-          render::write_flight_picture(scene, tmp, png);
-        } catch (...) {
-          std::remove(tmp.c_str());
-          throw;
-        }
-        std::remove(tmp.c_str());
-      }
+      render::write_flight_picture(scene, o.svg ? files.temp_path(*o.svg) : std::string(),
+                                   o.png ? files.temp_path(*o.png) : std::string());
     } catch (const std::exception& e) {
       std::cerr << "uav-sim: error: picture: " << e.what() << "\n";
       status = 2;
@@ -641,17 +628,6 @@ int run(int argc, char** argv, uavcli::OutputFiles& files) {
 
 int main(int argc, char** argv) {
   uavcli::OutputFiles files("uav-sim", std::cerr);
-  int status = 2;
-  try {
-    status = run(argc, argv, files);
-  } catch (const uavcli::UsageError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n(see uav-sim --help)\n";
-  } catch (const uavcfg::ConfigError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  } catch (const sim_bus::LogError& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "uav-sim: error: " << e.what() << "\n";
-  }
+  const int status = uavcli::run_reporting_errors("uav-sim", [&] { return run(argc, argv, files); });
   return files.finish_with(status);
 }

@@ -281,6 +281,34 @@ std::uint32_t as_u32(const DecodedFrame& f, const char* name) {
   return s == nullptr ? 0U : static_cast<std::uint32_t>(s->raw);
 }
 
+// What the flight code's signal table and a DBC signal describe alike (under
+// the same names): name, bits, signedness, scaling, range and unit.
+template <class SignalDescription>
+SignalSpec layout_and_scaling(const SignalDescription& d) {
+  SignalSpec s;
+  s.name = d.name;
+  s.start_bit = d.start_bit;
+  s.length = d.length;
+  s.is_signed = d.is_signed;
+  s.factor = d.factor;
+  s.offset = d.offset;
+  s.min = d.min;
+  s.max = d.max;
+  s.unit = d.unit;
+  return s;
+}
+
+// The integrity counters of the log's summary and of each message's
+// statistics, in the order both objects give them.
+void integrity_json(JsonWriter& w, const FrameCounters& c) {
+  w.key("bad_crc").unsigned_integer(c.bad_crc);
+  w.key("wrong_dlc").unsigned_integer(c.wrong_dlc);
+  w.key("counter_gaps").unsigned_integer(c.counter_gaps);
+  w.key("frames_lost").unsigned_integer(c.frames_lost);
+  w.key("counter_repeats").unsigned_integer(c.counter_repeats);
+  w.key("stale_periods").unsigned_integer(c.stale_periods);
+}
+
 }  // namespace
 
 const MessageSpec* MessageSet::find(const hal::CanFrame& f) const {
@@ -314,18 +342,9 @@ MessageSet native_message_set(std::uint16_t id_base) {
     spec.stale_timeout_us = static_cast<std::uint64_t>(md.stale_timeout_ms) * 1000U;
     spec.e2e = md.protected_e2e;
     for (const hal::proto::SignalDef& sd : hal::native::message_signals(m)) {
-      SignalSpec s;
-      s.name = sd.name;
-      s.start_bit = sd.start_bit;
-      s.length = sd.length;
-      s.is_signed = sd.is_signed;
+      SignalSpec s = layout_and_scaling(sd);
       s.kind = native_kind(sd.kind);
-      s.factor = sd.factor;
-      s.offset = sd.offset;
       s.has_range = sd.kind != hal::proto::SignalKind::kCounter && sd.kind != hal::proto::SignalKind::kCrc8;
-      s.min = sd.min;
-      s.max = sd.max;
-      s.unit = sd.unit;
       if (hal::proto::has_na(sd)) {
         s.na_bits = hal::proto::na_pattern(sd);
       }
@@ -375,18 +394,9 @@ MessageSet dbc_message_set(const DbcDatabase& db) {
                      " is E2E protected but lacks Counter 48|4 / Crc8 56|8 in an 8-byte standard frame");
     }
     for (const DbcSignal& ds : m.signals) {
-      SignalSpec s;
-      s.name = ds.name;
-      s.start_bit = ds.start_bit;
-      s.length = ds.length;
+      SignalSpec s = layout_and_scaling(ds);
       s.little_endian = ds.little_endian;
-      s.is_signed = ds.is_signed;
-      s.factor = ds.factor;
-      s.offset = ds.offset;
       s.has_range = !(ds.min == 0.0 && ds.max == 0.0);
-      s.min = ds.min;
-      s.max = ds.max;
-      s.unit = ds.unit;
       s.values = ds.values;
       s.value_type = ds.value_type;
       if (auto it = ds.attributes.find("NotAvailableRaw"); it != ds.attributes.end()) {
@@ -434,6 +444,11 @@ LogDecoder::LogDecoder(const MessageSet& set) : set_(set), state_(set.messages.s
     st.name = m.name;
     summary_.per_message.push_back(st);
   }
+}
+
+void LogDecoder::count(MessageStats& st, std::uint64_t FrameCounters::*counter, std::uint64_t n) {
+  st.*counter += n;
+  summary_.*counter += n;
 }
 
 void LogDecoder::fail_route(DecodedFrame* out, std::vector<std::string>* notes, const std::string& text) {
@@ -604,8 +619,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     out.problems |= kWrongDlc;
     out.notes.push_back("WRONG DLC: " + std::to_string(frame.len) + " bytes, " + m->name + " has " +
                         std::to_string(m->dlc));
-    ++st.wrong_dlc;
-    ++summary_.wrong_dlc;
+    count(st, &FrameCounters::wrong_dlc);
     if (is_route_transfer(m->name) && xfer_.open) {
       fail_route(&out, nullptr, "route " + std::to_string(xfer_.route_id) + ": malformed " + m->name + " frame");
     }
@@ -616,8 +630,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     if (want != frame.data[7]) {
       out.problems |= kBadCrc;
       out.notes.push_back("BAD CRC: byte 7 is 0x" + hex(frame.data[7], 2) + ", expected 0x" + hex(want, 2));
-      ++st.bad_crc;
-      ++summary_.bad_crc;
+      count(st, &FrameCounters::bad_crc);
       return out;
     }
   }
@@ -627,14 +640,12 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
     DecodedSignal d = decode_signal(s, frame);
     if (d.not_available) {
       out.problems |= kNotAvailable;
-      ++st.not_available;
-      ++summary_.not_available;
+      count(st, &FrameCounters::not_available);
     }
     if (d.out_of_range) {
       out.problems |= kOutOfRange;
       out.notes.push_back("OUT OF RANGE: " + s.name + " = " + d.text);
-      ++st.out_of_range;
-      ++summary_.out_of_range;
+      count(st, &FrameCounters::out_of_range);
     }
     if (s.kind == SignalKind::kCounter) {
       const auto c = static_cast<std::uint8_t>(d.raw & 0x0FU);
@@ -645,16 +656,13 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
           repeat = true;
           out.problems |= kCounterRepeat;
           out.notes.push_back("COUNTER REPEAT: " + std::to_string(c) + " again (duplicate or frozen sender)");
-          ++st.counter_repeats;
-          ++summary_.counter_repeats;
+          count(st, &FrameCounters::counter_repeats);
         } else if (cc == hal::native::CounterCheck::kGap) {
           out.problems |= kCounterGap;
           out.notes.push_back("COUNTER GAP: " + std::to_string(ms.counter) + " -> " + std::to_string(c) + ", " +
                               std::to_string(lost) + (lost == 1 ? " frame" : " frames") + " lost");
-          ++st.counter_gaps;
-          st.frames_lost += lost;
-          ++summary_.counter_gaps;
-          summary_.frames_lost += lost;
+          count(st, &FrameCounters::counter_gaps);
+          count(st, &FrameCounters::frames_lost, lost);
         }
       }
       ms.have_counter = true;
@@ -672,8 +680,7 @@ DecodedFrame LogDecoder::decode(std::uint64_t time_us, std::string_view iface, c
         out.problems |= kStale;
         out.notes.push_back("STALE: " + fixed_trim(static_cast<double>(gap) / 1000.0, 3) + " ms since the previous " +
                             m->name + " (timeout " + std::to_string(m->stale_timeout_us / 1000U) + " ms)");
-        ++st.stale_periods;
-        ++summary_.stale_periods;
+        count(st, &FrameCounters::stale_periods);
       }
     }
     ms.seen = true;
@@ -706,8 +713,7 @@ std::vector<std::string> LogDecoder::finish() {
     MessageStats& st = summary_.per_message[i];
     if (state_[i].seen && m.stale_timeout_us > 0 && summary_.last_us - state_[i].last_us > m.stale_timeout_us) {
       st.stale_at_end = true;
-      ++st.stale_periods;
-      ++summary_.stale_periods;
+      count(st, &FrameCounters::stale_periods);
       notes.push_back("STALE AT END: last " + m.name + " at " + format_time(state_[i].last_us) + ", " +
                       fixed_trim(static_cast<double>(summary_.last_us - state_[i].last_us) / 1000.0, 3) +
                       " ms before the end of the log (timeout " + std::to_string(m.stale_timeout_us / 1000U) + " ms)");
@@ -867,12 +873,7 @@ void write_summary_json(JsonWriter& w, const Summary& s) {
   w.key("frames").unsigned_integer(s.frames);
   w.key("decoded").unsigned_integer(s.decoded);
   w.key("duration_s").number(s.frames > 0 ? static_cast<double>(s.last_us - s.first_us) / 1e6 : 0.0, 6);
-  w.key("bad_crc").unsigned_integer(s.bad_crc);
-  w.key("wrong_dlc").unsigned_integer(s.wrong_dlc);
-  w.key("counter_gaps").unsigned_integer(s.counter_gaps);
-  w.key("frames_lost").unsigned_integer(s.frames_lost);
-  w.key("counter_repeats").unsigned_integer(s.counter_repeats);
-  w.key("stale_periods").unsigned_integer(s.stale_periods);
+  integrity_json(w, s);
   w.key("error_frames").unsigned_integer(s.error_frames);
   w.key("remote_frames").unsigned_integer(s.remote_frames);
   w.key("unknown_id_frames").unsigned_integer(s.unknown_ids);
@@ -891,12 +892,7 @@ void write_summary_json(JsonWriter& w, const Summary& s) {
     w.begin_object(true);
     w.key("name").string(m.name);
     w.key("frames").unsigned_integer(m.frames);
-    w.key("bad_crc").unsigned_integer(m.bad_crc);
-    w.key("wrong_dlc").unsigned_integer(m.wrong_dlc);
-    w.key("counter_gaps").unsigned_integer(m.counter_gaps);
-    w.key("frames_lost").unsigned_integer(m.frames_lost);
-    w.key("counter_repeats").unsigned_integer(m.counter_repeats);
-    w.key("stale_periods").unsigned_integer(m.stale_periods);
+    integrity_json(w, m);
     w.key("stale_at_end").boolean(m.stale_at_end);
     w.key("longest_gap_ms").number(static_cast<double>(m.longest_gap_us) / 1000.0, 3);
     w.end_object();

@@ -45,19 +45,11 @@ struct RouteReport {
   double beta_max_deg = 0.0;
 };
 
-// The published limits and the truth's available power at one time.
-struct LimitsSnapshot {
-  double t_s = 0.0;
-  double theta_max_deg = 0.0;
-  double beta_max_deg = 0.0;
-  double l_min_m = 0.0;
-  double planning_airspeed_mps = 0.0;
+// The published limits and the truth's available power at one time: the
+// recorder's LimitsPoint and what only the report gives.
+struct LimitsSnapshot : LimitsPoint {
   double max_climb_rate_mps = 0.0;
   double range_m = 0.0;
-  double power_available_w = 0.0;
-  std::uint8_t epoch = 0;
-  bool valid = false;
-  bool degraded = false;
   std::string source;  // LIVE | FALLBACK_TABLE | OVERRIDE
 };
 
@@ -112,19 +104,7 @@ struct EngineOutReport {
 };
 
 struct FirmwareReport {  // lockstep only
-  std::uint64_t steps = 0;
-  std::uint64_t replans_started = 0;
-  std::uint64_t routes_activated = 0;
-  std::uint64_t no_solution = 0;
-  std::uint64_t routes_kept = 0;  // failed replans whose route still fit
-  std::uint64_t limits_epochs = 0;
-  std::uint64_t fallback_entries = 0;
-  std::uint64_t route_transfers = 0;
-  std::uint64_t acks_accepted = 0;
-  std::uint64_t acks_rejected = 0;
-  std::uint64_t rx_frames = 0;
-  std::uint64_t bus_off_entries = 0;
-  std::uint64_t tx_dropped = 0;
+  firmware::AppCounters counters{};  // the application's own, as they stood at the end
   std::uint64_t input_faults = 0;
   std::string final_state;
   std::string final_health;
