@@ -23,7 +23,6 @@
 #include "reference/report.hpp"
 #include "reference/scenario.hpp"
 #include "reference/solver.hpp"
-#include "uavcfg/toml_reader.hpp"
 #include "uavcli/args.hpp"
 
 namespace {
@@ -78,22 +77,20 @@ constexpr const char* kTableHelp =
     "failures), 1 a scenario failed with an internal error, 2 bad usage or a bad\n"
     "scenario file (all files are read before any is solved).\n";
 
-uavref::Effort effort_option(const uavcli::Args& args) {
-  uavref::Effort e = uavref::Effort::kNormal;
+// --effort and --time-limit, which both commands take.
+uavref::SolveOptions solve_options(const uavcli::Args& args) {
+  uavref::SolveOptions opt;
   if (const auto v = args.value("effort")) {
-    if (!uavref::parse_effort(*v, e)) {
+    if (!uavref::parse_effort(*v, opt.effort)) {
       throw uavcli::UsageError("--effort must be quick, normal or large, not '" + *v + "'");
     }
   }
-  return e;
-}
-
-double time_limit_option(const uavcli::Args& args) {
   const std::optional<double> t = args.number("time-limit");
   if (t && !(*t > 0.0)) {
     throw uavcli::UsageError("--time-limit must be > 0 seconds");
   }
-  return t ? *t : 0.0;
+  opt.time_limit_s = t ? *t : 0.0;
+  return opt;
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -116,10 +113,8 @@ int cmd_solve(int argc, char** argv) {
     return 0;
   }
   args.expect_positional(1, 1, "one SCENARIO file");
-  const uavref::Effort effort = effort_option(args);
-  uavref::SolveOptions opt;
-  opt.effort = effort;
-  opt.time_limit_s = time_limit_option(args);
+  const uavref::SolveOptions opt = solve_options(args);
+  const uavref::Effort effort = opt.effort;
   const uavref::Problem pb = uavref::load_problem(args.positional()[0]);
   const uavref::SolveResult r = uavref::solve(pb, opt);
   const std::optional<std::string> json = args.value("json");
@@ -185,10 +180,8 @@ int cmd_table(int argc, char** argv) {
   if (jobs < 1 || jobs > 256) {
     throw uavcli::UsageError("--jobs must be 1..256");
   }
-  const uavref::Effort effort = effort_option(args);
-  uavref::SolveOptions opt;
-  opt.effort = effort;
-  opt.time_limit_s = time_limit_option(args);
+  const uavref::SolveOptions opt = solve_options(args);
+  const uavref::Effort effort = opt.effort;
 
   const std::vector<std::string> files = collect_files(args.positional());
   std::vector<uavref::Problem> problems;
@@ -280,18 +273,7 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   for (const Subcommand& s : kSubcommands) {
     if (name == s.name) {
-      try {
-        return s.fn(argc - 2, argv + 2);
-      } catch (const uavcli::UsageError& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n(see uav-ref " << name << " --help)\n";
-        return 2;
-      } catch (const uavcfg::ConfigError& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n";
-        return 2;
-      } catch (const std::exception& e) {
-        std::cerr << "uav-ref " << name << ": error: " << e.what() << "\n";
-        return 2;
-      }
+      return uavcli::run_reporting_errors("uav-ref " + name, [&] { return s.fn(argc - 2, argv + 2); });
     }
   }
   std::cerr << "uav-ref: unknown command '" << name << "'\n" << kUsage;

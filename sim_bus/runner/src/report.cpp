@@ -7,6 +7,7 @@
 
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
+#include "glide_outcome.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/flyability.hpp"
 #include "sim_runner/lockstep.hpp"
@@ -77,18 +78,11 @@ double power_at(const FlightRecorder* rec, double t_s, bool later) {
 
 LimitsSnapshot snap(const sim_bus::LimitsSample& l, const FlightRecorder* rec, bool later_power = false) {
   LimitsSnapshot s;
-  s.t_s = secs(l.t_ns);
-  s.theta_max_deg = l.a.theta_max_deg;
-  s.beta_max_deg = l.a.beta_max_deg;
-  s.l_min_m = l.a.l_min_m;
-  s.planning_airspeed_mps = l.has_b ? l.b.planning_airspeed_mps : kNaN;
+  const double t_s = secs(l.t_ns);
+  static_cast<LimitsPoint&>(s) = limits_point(l, t_s, power_at(rec, t_s, later_power));
   s.max_climb_rate_mps = l.has_b ? l.b.max_climb_rate_mps : kNaN;
   s.range_m = l.has_b ? l.b.range_m : kNaN;
-  s.epoch = l.a.limits_epoch;
-  s.valid = l.a.limits_valid;
-  s.degraded = l.a.degraded;
   s.source = sim_bus::value_name(hn::MsgId::kPlnLimitsA, "LimitsSource", static_cast<int>(l.a.limits_source));
-  s.power_available_w = power_at(rec, s.t_s, later_power);
   return s;
 }
 
@@ -302,21 +296,8 @@ MissionReport build_report(const ReportInputs& in) {
   }
 
   if (in.app != nullptr) {
-    const firmware::AppCounters& c = in.app->counters();
     FirmwareReport fw;
-    fw.steps = c.steps;
-    fw.replans_started = c.replans_started;
-    fw.routes_activated = c.routes_activated;
-    fw.no_solution = c.no_solution;
-    fw.routes_kept = c.routes_kept;
-    fw.limits_epochs = c.limits_epochs;
-    fw.fallback_entries = c.fallback_entries;
-    fw.route_transfers = c.route_transfers;
-    fw.acks_accepted = c.acks_accepted;
-    fw.acks_rejected = c.acks_rejected;
-    fw.rx_frames = c.rx_frames;
-    fw.bus_off_entries = c.bus_off_entries;
-    fw.tx_dropped = c.tx_dropped;
+    fw.counters = in.app->counters();
     fw.input_faults = in.app->input_fault_count();
     fw.final_state = state_name(in.app->state());
     fw.final_health = health_name(in.app->health());
@@ -329,13 +310,7 @@ MissionReport build_report(const ReportInputs& in) {
     e.failed_at_s = g.failed_at_s;
     e.detected_at_s = kNaN;
     e.site = g.emergency_route ? g.site : std::string();
-    e.reached_gate = g.reached_gate;
-    e.gate_crossed = g.gate_crossed;
-    e.gate_lateral_error_m = g.gate_crossed ? g.gate_lateral_error_m : kNaN;
-    e.gate_height_error_m = g.gate_crossed ? g.gate_height_error_m : kNaN;
-    e.min_clearance_m = g.min_clearance_m;
-    e.glide_routes = g.routes;
-    e.ground_contact = g.ground_contact;
+    detail::take_gate_outcome(g, e);
     e.margin_m = kNaN;
     e.status = !g.emergency_route ? "no_glide_route" : (e.site.empty() ? "no_reachable_site" : "site_route");
     e.gate = {g.gate_e_m, g.gate_n_m, g.gate_u_m};
@@ -352,7 +327,7 @@ MissionReport build_report(const ReportInputs& in) {
       }
       if (eo.has_detection_plan()) {
         const glide::GlidePlan& p0 = eo.detection_plan();
-        e.margin_m = p0.status == glide::GlideStatus::kSiteRoute ? p0.margin_m : kNaN;
+        e.margin_m = detail::site_margin_m(p0);
         for (std::size_t i = 0; i < glide::kFootprintDirections; ++i) {
           e.footprint.push_back({p0.footprint.end_e_m[i], p0.footprint.end_n_m[i]});
         }
@@ -517,13 +492,14 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
   }
   if (r.firmware) {
     const FirmwareReport& fw = *r.firmware;
-    os << "  onboard application: " << fw.steps << " steps, " << fw.replans_started << " plans started, "
-       << fw.routes_activated << " routes, " << fw.no_solution << " without a solution, "
-       << fw.routes_kept << " kept the route in force, "
-       << fw.limits_epochs
+    const firmware::AppCounters& c = fw.counters;
+    os << "  onboard application: " << c.steps << " steps, " << c.replans_started << " plans started, "
+       << c.routes_activated << " routes, " << c.no_solution << " without a solution, "
+       << c.routes_kept << " kept the route in force, "
+       << c.limits_epochs
        << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
-    if (fw.limits_epochs >= 16U) {
-      os << "    (the bus numbers limits epochs mod 16: with " << fw.limits_epochs
+    if (c.limits_epochs >= 16U) {
+      os << "    (the bus numbers limits epochs mod 16: with " << c.limits_epochs
          << " epochs in this flight the epoch numbers above repeat)\n";
     }
   }
@@ -737,20 +713,21 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
   }
   if (r.firmware) {
     const FirmwareReport& fw = *r.firmware;
+    const firmware::AppCounters& c = fw.counters;
     j.key("firmware").begin_object();
-    j.key("steps").unsigned_integer(fw.steps);
-    j.key("replans_started").unsigned_integer(fw.replans_started);
-    j.key("routes_activated").unsigned_integer(fw.routes_activated);
-    j.key("no_solution").unsigned_integer(fw.no_solution);
-    j.key("routes_kept").unsigned_integer(fw.routes_kept);
-    j.key("limits_epochs").unsigned_integer(fw.limits_epochs);
-    j.key("fallback_entries").unsigned_integer(fw.fallback_entries);
-    j.key("route_transfers").unsigned_integer(fw.route_transfers);
-    j.key("acks_accepted").unsigned_integer(fw.acks_accepted);
-    j.key("acks_rejected").unsigned_integer(fw.acks_rejected);
-    j.key("rx_frames").unsigned_integer(fw.rx_frames);
-    j.key("bus_off_entries").unsigned_integer(fw.bus_off_entries);
-    j.key("tx_dropped").unsigned_integer(fw.tx_dropped);
+    j.key("steps").unsigned_integer(c.steps);
+    j.key("replans_started").unsigned_integer(c.replans_started);
+    j.key("routes_activated").unsigned_integer(c.routes_activated);
+    j.key("no_solution").unsigned_integer(c.no_solution);
+    j.key("routes_kept").unsigned_integer(c.routes_kept);
+    j.key("limits_epochs").unsigned_integer(c.limits_epochs);
+    j.key("fallback_entries").unsigned_integer(c.fallback_entries);
+    j.key("route_transfers").unsigned_integer(c.route_transfers);
+    j.key("acks_accepted").unsigned_integer(c.acks_accepted);
+    j.key("acks_rejected").unsigned_integer(c.acks_rejected);
+    j.key("rx_frames").unsigned_integer(c.rx_frames);
+    j.key("bus_off_entries").unsigned_integer(c.bus_off_entries);
+    j.key("tx_dropped").unsigned_integer(c.tx_dropped);
     j.key("input_faults").unsigned_integer(fw.input_faults);
     j.key("final_state").string(fw.final_state);
     j.key("final_health").string(fw.final_health);

@@ -609,11 +609,7 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
     svg.close("g");
   }
   svg.close("g");
-  detail::draw_peaks(svg, s.world, t);
-  detail::draw_start_marker(svg, t.px(s.start.x_m), t.py(s.start.y_m), "start");
-  detail::draw_goal_marker(svg, t.px(s.goal.x_m), t.py(s.goal.y_m), "goal");
-  detail::draw_map_frame(svg, s.world, t);
-  svg.close("g");
+  detail::close_map(svg, s.world, t, s.start, "start", s.goal, "goal");
 
   svg.open("g", {{"id", "legend"}});
   const double bar_h = std::min(150.0, std::max(100.0, t.height_px - 380.0));
@@ -667,11 +663,7 @@ std::string render_flight_svg(const FlightScene& s, const FlightPictureOptions& 
 
 void write_flight_picture(const FlightScene& scene, const std::string& svg_path, const std::string& png_path,
                           const FlightPictureOptions& options) {
-  const std::string svg = render_flight_svg(scene, options);
-  uavexport::write_text_file(svg_path, svg);
-  if (!png_path.empty()) {
-    svg_file_to_png(svg_path, png_path);
-  }
+  write_svg_and_png(render_flight_svg(scene, options), svg_path, png_path);
 }
 
 }  // namespace render
