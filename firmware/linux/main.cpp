@@ -312,20 +312,13 @@ int run(const Options& o, uavcli::OutputFiles& files) {
 
 int main(int argc, char** argv) {
   uavcli::OutputFiles files("uav-planner", std::cerr);
-  int status = 2;
-  try {
+  const int status = uavcli::run_reporting_errors("uav-planner", [&] {
     const Options o = parse(argc, argv);
     if (o.help) {
       std::cout << kUsage;
       return 0;
     }
-    status = run(o, files);
-  } catch (const uavcli::UsageError& e) {
-    std::cerr << "uav-planner: error: " << e.what() << "\n(see uav-planner --help)\n";
-  } catch (const uavcfg::ConfigError& e) {
-    std::cerr << "uav-planner: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "uav-planner: error: " << e.what() << "\n";
-  }
+    return run(o, files);
+  });
   return files.finish_with(status);
 }

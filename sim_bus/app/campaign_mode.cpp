@@ -30,22 +30,11 @@ double cpu_s(int who) {
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
-// The picture through the output files' temporary paths; PNG only: through a
-// temporary SVG next to the PNG's temporary file.
+// The picture through the output files' temporary paths (PNG only: the
+// renderer's own temporary SVG next to the PNG's temporary file).
 void write_picture(const Options& o, const render::CampaignScene& scene, uavcli::OutputFiles& files) {
-  const std::string png = o.png ? files.temp_path(*o.png) : std::string();
-  if (o.svg) {
-    render::write_campaign_picture(scene, files.temp_path(*o.svg), png);
-    return;
-  }
-  const std::string tmp = png + ".svg";
-  try {
-    render::write_campaign_picture(scene, tmp, png);
-  } catch (...) {
-    (void)std::remove(tmp.c_str());
-    throw;
-  }
-  (void)std::remove(tmp.c_str());
+  render::write_campaign_picture(scene, o.svg ? files.temp_path(*o.svg) : std::string(),
+                                 o.png ? files.temp_path(*o.png) : std::string());
 }
 
 void progress(std::size_t done, std::size_t total) {

@@ -29,6 +29,7 @@ except ImportError:
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[3] / "tests" / "support"))
 from uav_crc import native_e2e_crc  # noqa: E402 (after the path)
+from hil_checks import Checks  # noqa: E402 (after the path)
 
 LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]*)$")
 
@@ -39,13 +40,7 @@ def main():
         return 2
     out = pathlib.Path(sys.argv[1])
     src = pathlib.Path(sys.argv[2])
-    failures = 0
-
-    def check(ok, what):
-        nonlocal failures
-        print(("PASS: " if ok else "FAIL: ") + what)
-        if not ok:
-            failures += 1
+    check = Checks()
 
     db = canmatrix.formats.loadp_flat(str(src / "hal/dbc/uav_native.dbc"))
     frames = {}  # id -> list of (t, decoded, data)
@@ -114,8 +109,8 @@ def main():
           "JSON limits_a_sent %d = LIMITS_A on the bus %d" % (summary["counters"]["limits_a_sent"], len(la)))
     check(summary["route"]["valid"] is False, "JSON: no route (no navigation)")
     check(summary["planner_state"] == 3, "JSON: planner state DEGRADED")
-    print("hil planner smoke: %d failure(s)" % failures)
-    return 1 if failures else 0
+    print("hil planner smoke: %d failure(s)" % check.failures)
+    return 1 if check.failures else 0
 
 
 if __name__ == "__main__":

@@ -497,7 +497,8 @@ void write_report_text(const MissionReport& r, std::ostream& os) {
        << c.routes_activated << " routes, " << c.no_solution << " without a solution, "
        << c.routes_kept << " kept the route in force, "
        << c.limits_epochs
-       << " limits epochs, final state " << fw.final_state << " / " << fw.final_health << "\n";
+       << " limits epochs, " << c.holds_entered << " escape holds (" << c.hold_search_failures
+       << " searches without a clear one), final state " << fw.final_state << " / " << fw.final_health << "\n";
     if (c.limits_epochs >= 16U) {
       os << "    (the bus numbers limits epochs mod 16: with " << c.limits_epochs
          << " epochs in this flight the epoch numbers above repeat)\n";
@@ -720,6 +721,8 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
     j.key("routes_activated").unsigned_integer(c.routes_activated);
     j.key("no_solution").unsigned_integer(c.no_solution);
     j.key("routes_kept").unsigned_integer(c.routes_kept);
+    j.key("holds_entered").unsigned_integer(c.holds_entered);
+    j.key("hold_search_failures").unsigned_integer(c.hold_search_failures);
     j.key("limits_epochs").unsigned_integer(c.limits_epochs);
     j.key("fallback_entries").unsigned_integer(c.fallback_entries);
     j.key("route_transfers").unsigned_integer(c.route_transfers);

@@ -329,11 +329,7 @@ std::string render_campaign_svg(const CampaignScene& s) {
 }
 
 void write_campaign_picture(const CampaignScene& scene, const std::string& svg_path, const std::string& png_path) {
-  const std::string svg = render_campaign_svg(scene);
-  uavexport::write_text_file(svg_path, svg);
-  if (!png_path.empty()) {
-    svg_file_to_png(svg_path, png_path);
-  }
+  write_svg_and_png(render_campaign_svg(scene), svg_path, png_path);
 }
 
 }  // namespace render

@@ -64,8 +64,9 @@ struct CampaignScene {
 // around its count / n, a non-finite track sample, times out of order.
 [[nodiscard]] std::string render_campaign_svg(const CampaignScene& scene);
 
-// Writes the picture to svg_path (and, if png_path is not empty, a PNG via
-// rsvg-convert). Throws std::runtime_error naming the file on failure.
+// Writes the picture to svg_path (empty: no SVG) and, if png_path is not
+// empty, a PNG via rsvg-convert (render::write_svg_and_png). Throws
+// std::runtime_error naming the file on failure.
 void write_campaign_picture(const CampaignScene& scene, const std::string& svg_path, const std::string& png_path = "");
 
 }  // namespace render
