@@ -22,6 +22,7 @@
 #include "export/json_writer.hpp"
 #include "firmware/app.hpp"
 #include "firmware_linux/can_open_error.hpp"
+#include "firmware_linux/counters_json.hpp"
 #include "firmware_linux/flight_loop.hpp"
 #include "firmware_linux/setup.hpp"
 #include "firmware_linux/stderr_log.hpp"
@@ -198,29 +199,7 @@ void write_summary(FdLogSink& sink, const Options& o, const LoopStats& ls, const
   j.key("acknowledged").boolean(g_app.route_acknowledged());
   j.end_object();
   j.key("counters").begin_object();
-  j.key("steps").unsigned_integer(c.steps);
-  j.key("rx_frames").unsigned_integer(c.rx_frames);
-  j.key("rx_budget_hits").unsigned_integer(c.rx_budget_hits);
-  j.key("rx_errors").unsigned_integer(c.rx_errors);
-  j.key("limits_a_sent").unsigned_integer(c.limits_a_sent);
-  j.key("limits_b_sent").unsigned_integer(c.limits_b_sent);
-  j.key("heartbeats_sent").unsigned_integer(c.heartbeats_sent);
-  j.key("tx_dropped").unsigned_integer(c.tx_dropped);
-  j.key("tx_failed").unsigned_integer(c.tx_failed);
-  j.key("replans_started").unsigned_integer(c.replans_started);
-  j.key("routes_activated").unsigned_integer(c.routes_activated);
-  j.key("no_solution").unsigned_integer(c.no_solution);
-  j.key("routes_kept").unsigned_integer(c.routes_kept);
-  j.key("holds_entered").unsigned_integer(c.holds_entered);
-  j.key("hold_search_failures").unsigned_integer(c.hold_search_failures);
-  j.key("route_transfers").unsigned_integer(c.route_transfers);
-  j.key("acks_accepted").unsigned_integer(c.acks_accepted);
-  j.key("acks_rejected").unsigned_integer(c.acks_rejected);
-  j.key("route_requests").unsigned_integer(c.route_requests);
-  j.key("limits_epochs").unsigned_integer(c.limits_epochs);
-  j.key("fallback_entries").unsigned_integer(c.fallback_entries);
-  j.key("bus_off_entries").unsigned_integer(c.bus_off_entries);
-  j.key("link_down_entries").unsigned_integer(c.link_down_entries);
+  firmware::linux_process::app_counters_json(j, c);
   j.key("log_suppressed").unsigned_integer(g_app.log_suppressed());
   j.end_object();
   j.key("telemetry").begin_object();

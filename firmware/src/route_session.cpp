@@ -10,11 +10,29 @@ namespace firmware {
 
 namespace {
 
-// The buffer r (not in force) takes route under the id `id`.
-void stage(ActiveRoute& r, const AppRoute& route, std::uint8_t id) noexcept {
+// The buffer r (not in force) takes `route` under the id `id`, activated at
+// `now_ns`, with the record of a route no plan made (a glide or a hold); a
+// planned route then sets what its plan gives. Not yet valid.
+void stage(ActiveRoute& r, const AppRoute& route, std::uint8_t id, std::uint64_t now_ns) noexcept {
   r.route = route;
   r.cost_m = route.cost_m;
   r.route_id = id;
+  r.planned_limits = planner::Limits{};
+  r.planned_mode = LimitsMode::kLive;
+  r.limits_epoch = 0;
+  r.reasons = 0;
+  r.bus_reason = hal::native::ReplanReason::kStartOfFlight;
+  r.has_start_heading = false;
+  r.start_heading_rad = 0.0;
+  r.goal_m = planner::Vec3{};
+  r.activated_ns = now_ns;
+  r.plan_time_s = 0.0;
+  r.plan_status = planner::PlanStatus::kOk;
+  r.refined = false;
+  r.plan_ops = 0;
+  r.emergency = false;
+  r.hold = false;
+  r.valid = false;
 }
 
 // Distance from p to the segment a-b (3-D).
@@ -144,22 +162,11 @@ void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch,
   const std::size_t prev = active_;
   const std::size_t next = 1U - active_;
   ActiveRoute& r = routes_[next];
-  stage(r, route, next_route_id_);
-  r.planned_limits = planner::Limits{};
-  r.planned_mode = LimitsMode::kLive;
+  stage(r, route, next_route_id_, now_ns);
   r.limits_epoch = epoch;
-  r.reasons = 0;
   r.bus_reason = hal::native::ReplanReason::kEngineOut;
-  r.has_start_heading = false;
-  r.start_heading_rad = 0.0;
   r.goal_m = route.count > 0U ? route.points[route.count - 1U] : planner::Vec3{};
-  r.activated_ns = now_ns;
-  r.plan_time_s = 0.0;
-  r.plan_status = planner::PlanStatus::kOk;
-  r.refined = false;
-  r.plan_ops = 0;
   r.emergency = true;
-  r.hold = false;
   r.valid = route.count >= 2U;
   active_ = next;
   if (!r.valid || !sender_->load(r)) {
@@ -540,21 +547,10 @@ void RouteSession::enter_hold(std::uint64_t now_ns) noexcept {
   const std::size_t prev = active_;
   const std::size_t next = 1U - active_;
   ActiveRoute& r = routes_[next];
-  stage(r, hold, next_route_id_);
-  r.planned_limits = plan_limits_;
-  r.planned_mode = plan_mode_;
-  r.limits_epoch = plan_epoch_;
-  r.reasons = plan_reasons_;
+  stage(r, hold, next_route_id_, now_ns);
+  set_plan_record(r);
   r.bus_reason = hal::native::ReplanReason::kHold;
-  r.has_start_heading = false;
-  r.start_heading_rad = 0.0;
   r.goal_m = h.point_m;  // not the mission's goal: a failed plan never keeps the hold as "still fits"
-  r.activated_ns = now_ns;
-  r.plan_time_s = 0.0;
-  r.plan_status = planner::PlanStatus::kOk;
-  r.refined = false;
-  r.plan_ops = 0;
-  r.emergency = false;
   r.hold = true;
   r.valid = true;
   active_ = next;
@@ -583,26 +579,27 @@ void RouteSession::enter_hold(std::uint64_t now_ns) noexcept {
   }
 }
 
-void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcept {
-  const std::size_t prev = active_;
-  const std::size_t next = 1U - active_;
-  ActiveRoute& r = routes_[next];
-  stage(r, route, next_route_id_);
+void RouteSession::set_plan_record(ActiveRoute& r) const noexcept {
   r.planned_limits = plan_limits_;
   r.planned_mode = plan_mode_;
   r.limits_epoch = plan_epoch_;
   r.reasons = plan_reasons_;
+}
+
+void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcept {
+  const std::size_t prev = active_;
+  const std::size_t next = 1U - active_;
+  ActiveRoute& r = routes_[next];
+  stage(r, route, next_route_id_, now_ns);
+  set_plan_record(r);
   r.bus_reason = to_bus_reason(plan_reasons_);
   r.has_start_heading = plan_query_.has_start_heading;
   r.start_heading_rad = plan_query_.start_heading_rad;
   r.goal_m = plan_query_.goal_m;
-  r.activated_ns = now_ns;
   r.plan_time_s = static_cast<double>(now_ns - plan_begin_ns_) * 1e-9;
   r.plan_status = planner_.result().status;
   r.refined = planner_.result().refined;
   r.plan_ops = planner_.result().work.ops;
-  r.emergency = false;
-  r.hold = false;
   r.valid = true;
   // The swap: one index flip once the standby copy is complete.
   active_ = next;

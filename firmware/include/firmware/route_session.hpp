@@ -129,6 +129,9 @@ class RouteSession {
   // The route at routes_[active_] is loaded: a new id, counted, sending starts.
   void activated(std::uint64_t now_ns) noexcept;
   void activate(const AppRoute& route, std::uint64_t now_ns) noexcept;
+  // What the plan in progress was made under (limits, mode, epoch, reasons),
+  // into the record of the route it produced (or of the hold it led to).
+  void set_plan_record(ActiveRoute& r) const noexcept;
   // Starts a check of the active route's remaining part (from the segment
   // nearest the aircraft) against `limits`; O(waypoints).
   void begin_remaining_check(CheckKind kind, const planner::Limits& limits) noexcept;

@@ -7,6 +7,7 @@
 
 #include "export/format.hpp"
 #include "export/json_writer.hpp"
+#include "firmware_linux/counters_json.hpp"
 #include "glide_outcome.hpp"
 #include "sim_bus/summary_json.hpp"
 #include "sim_runner/flyability.hpp"
@@ -716,21 +717,7 @@ void write_report_json(const MissionReport& r, std::ostream& os) {
     const FirmwareReport& fw = *r.firmware;
     const firmware::AppCounters& c = fw.counters;
     j.key("firmware").begin_object();
-    j.key("steps").unsigned_integer(c.steps);
-    j.key("replans_started").unsigned_integer(c.replans_started);
-    j.key("routes_activated").unsigned_integer(c.routes_activated);
-    j.key("no_solution").unsigned_integer(c.no_solution);
-    j.key("routes_kept").unsigned_integer(c.routes_kept);
-    j.key("holds_entered").unsigned_integer(c.holds_entered);
-    j.key("hold_search_failures").unsigned_integer(c.hold_search_failures);
-    j.key("limits_epochs").unsigned_integer(c.limits_epochs);
-    j.key("fallback_entries").unsigned_integer(c.fallback_entries);
-    j.key("route_transfers").unsigned_integer(c.route_transfers);
-    j.key("acks_accepted").unsigned_integer(c.acks_accepted);
-    j.key("acks_rejected").unsigned_integer(c.acks_rejected);
-    j.key("rx_frames").unsigned_integer(c.rx_frames);
-    j.key("bus_off_entries").unsigned_integer(c.bus_off_entries);
-    j.key("tx_dropped").unsigned_integer(c.tx_dropped);
+    firmware::linux_process::app_counters_json(j, c);
     j.key("input_faults").unsigned_integer(fw.input_faults);
     j.key("final_state").string(fw.final_state);
     j.key("final_health").string(fw.final_health);
