@@ -3,7 +3,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 
 #include "detmath/detmath.hpp"
 
@@ -39,40 +38,6 @@ double distance_to_segment(double px, double py, double ax, double ay, double bx
   const double ex = px - (ax + dx * t);
   const double ey = py - (ay + dy * t);
   return std::sqrt(ex * ex + ey * ey);
-}
-
-// The largest cell bound over the cells within `r_m` of the segment a-b (a
-// point when a = b), cells counted in by their centre's distance less half
-// a diagonal, so that every cell the footprint touches is read. The
-// footprint lies inside the box (checked by the caller).
-double max_cell_bound(const AppWorld& world, const HoldTerrainBounds& tb, double ax, double ay, double bx, double by,
-                      double r_m, std::uint32_t& reads) noexcept {
-  constexpr std::size_t n = kHoldBoundCells;
-  const planner::Box& box = world.box();
-  const double cw = (box.x_max_m - box.x_min_m) / static_cast<double>(n);
-  const double ch = (box.y_max_m - box.y_min_m) / static_cast<double>(n);
-  const double reach = r_m + 0.5 * std::sqrt(cw * cw + ch * ch);
-  const auto index = [](double v, double lo, double pitch) noexcept {
-    const double c = (v - lo) / pitch;
-    return c > 0.0 ? (c < static_cast<double>(n - 1U) ? static_cast<std::size_t>(c) : n - 1U) : std::size_t{0};
-  };
-  const std::size_t i0 = index((ax < bx ? ax : bx) - r_m, box.x_min_m, cw);
-  const std::size_t i1 = index((ax > bx ? ax : bx) + r_m, box.x_min_m, cw);
-  const std::size_t j0 = index((ay < by ? ay : by) - r_m, box.y_min_m, ch);
-  const std::size_t j1 = index((ay > by ? ay : by) + r_m, box.y_min_m, ch);
-  double m = 0.0;
-  for (std::size_t j = j0; j <= j1; ++j) {
-    const double cy = box.y_min_m + (static_cast<double>(j) + 0.5) * ch;
-    for (std::size_t i = i0; i <= i1; ++i) {
-      const double cx = box.x_min_m + (static_cast<double>(i) + 0.5) * cw;
-      if (distance_to_segment(cx, cy, ax, ay, bx, by) <= reach) {
-        ++reads;
-        const double v = tb.at(cx, cy);
-        m = v > m ? v : m;
-      }
-    }
-  }
-  return m;
 }
 
 // Upper bound of the terrain over the capsule of radius r around a-b, cut
@@ -166,7 +131,7 @@ HoldSearch find_hold(const AppWorld& world, const HoldTerrainBounds& bounds, con
   const double rho = cfg.loiter_radius_m + cfg.margin_m;
   const double width = 2.0 * turn_radius_m + cfg.margin_m;
   out.status = HoldStatus::kNoClearHold;
-  if (!(z0 >= box.z_min_m && z0 <= box.z_max_m) || !world.inside_box(aircraft_m)) {
+  if (!world.inside_box(aircraft_m)) {
     return out;
   }
   for (std::size_t i = 0; i < kCandidates.size(); ++i) {
@@ -187,8 +152,8 @@ HoldSearch find_hold(const AppWorld& world, const HoldTerrainBounds& bounds, con
         zone_near(world, ax, ay, px, py, width, z0, extra_clearance_m)) {
       continue;
     }
-    if (max_cell_bound(world, bounds, ax, ay, px, py, width, out.cells_read) > ceiling_m ||
-        max_cell_bound(world, bounds, px, py, px, py, rho, out.cells_read) > ceiling_m) {
+    if (bounds.near_segment(ax, ay, px, py, width, out.cells_read) > ceiling_m ||
+        bounds.near_segment(px, py, px, py, rho, out.cells_read) > ceiling_m) {
       continue;
     }
     if (!capsule_inside && gaussian_bound_over_capsule(world, ax, ay, px, py, width) > ceiling_m) {

@@ -159,21 +159,28 @@ void RouteSession::abort(std::uint64_t now_ns) noexcept {
 void RouteSession::activate_emergency(const AppRoute& route, std::uint8_t epoch, std::uint64_t now_ns) noexcept {
   planning_ = false;
   check_ = CheckKind::kNone;
-  const std::size_t prev = active_;
-  const std::size_t next = 1U - active_;
-  ActiveRoute& r = routes_[next];
+  ActiveRoute& r = standby();
   stage(r, route, next_route_id_, now_ns);
   r.limits_epoch = epoch;
   r.bus_reason = hal::native::ReplanReason::kEngineOut;
   r.goal_m = route.count > 0U ? route.points[route.count - 1U] : planner::Vec3{};
   r.emergency = true;
   r.valid = route.count >= 2U;
-  active_ = next;
-  if (!r.valid || !sender_->load(r)) {
-    keep_previous(r, prev);
+  if (!swap_in(now_ns)) {
     return;
   }
+}
+
+bool RouteSession::swap_in(std::uint64_t now_ns) noexcept {
+  const std::size_t prev = active_;
+  active_ = 1U - active_;  // the swap: one index flip once the standby copy is complete
+  ActiveRoute& r = routes_[active_];
+  if (!r.valid || !sender_->load(r)) {
+    keep_previous(r, prev);
+    return false;
+  }
   activated(now_ns);
+  return true;
 }
 
 void RouteSession::keep_previous(ActiveRoute& r, std::size_t prev) noexcept {
@@ -544,21 +551,16 @@ void RouteSession::enter_hold(std::uint64_t now_ns) noexcept {
   hold.points[1] = h.point_m;
   hold.count = 2;
   hold.cost_m = (h.point_m - position_m_).norm();
-  const std::size_t prev = active_;
-  const std::size_t next = 1U - active_;
-  ActiveRoute& r = routes_[next];
+  ActiveRoute& r = standby();
   stage(r, hold, next_route_id_, now_ns);
   set_plan_record(r);
   r.bus_reason = hal::native::ReplanReason::kHold;
   r.goal_m = h.point_m;  // not the mission's goal: a failed plan never keeps the hold as "still fits"
   r.hold = true;
   r.valid = true;
-  active_ = next;
-  if (!sender_->load(r)) {
-    keep_previous(r, prev);  // inside the box that init() checked: cannot happen
-    return;
+  if (!swap_in(now_ns)) {
+    return;  // inside the box that init() checked: cannot happen
   }
-  activated(now_ns);
   no_solution_ = true;  // still no route to the goal: the retries go on
   ++counters_->holds_entered;
   if (log_->begin(LogLevel::kWarning, LogEvent::kHold, now_ns)) {
@@ -587,9 +589,7 @@ void RouteSession::set_plan_record(ActiveRoute& r) const noexcept {
 }
 
 void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcept {
-  const std::size_t prev = active_;
-  const std::size_t next = 1U - active_;
-  ActiveRoute& r = routes_[next];
+  ActiveRoute& r = standby();
   stage(r, route, next_route_id_, now_ns);
   set_plan_record(r);
   r.bus_reason = to_bus_reason(plan_reasons_);
@@ -601,16 +601,12 @@ void RouteSession::activate(const AppRoute& route, std::uint64_t now_ns) noexcep
   r.refined = planner_.result().refined;
   r.plan_ops = planner_.result().work.ops;
   r.valid = true;
-  // The swap: one index flip once the standby copy is complete.
-  active_ = next;
-  if (!sender_->load(r)) {
+  if (!swap_in(now_ns)) {
     // Cannot happen for a route inside a box that init() checked against the
     // transfer's ranges; if it does, the previous route stays in force.
-    keep_previous(r, prev);
     plan_failed("route encoding", now_ns);
     return;
   }
-  activated(now_ns);
   if (log_->begin(LogLevel::kInfo, LogEvent::kRoute, now_ns)) {
     log_->text()
         .str("route ")

@@ -48,6 +48,15 @@ double terrain(const uavcfg::Scenario& s, double x, double y) {
   return z;
 }
 
+// The lowest height of a flown track above the test's own terrain.
+double lowest_above_terrain(const std::vector<sim_runner::TrackSample>& track, const uavcfg::Scenario& sc) {
+  double low = 1e9;
+  for (const sim_runner::TrackSample& t : track) {
+    low = std::min(low, t.u_m - terrain(sc, t.e_m, t.n_m));
+  }
+  return low;
+}
+
 }  // namespace
 
 TEST(Campaign, WilsonIntervalSolvesTheScoreEquation) {
@@ -258,11 +267,7 @@ TEST(Campaign, EngineAwareKeepsTheClearanceWhereTheOfflinePoliciesHitTheTerrain)
   const sim_runner::MissionResult r = sim_runner::run_campaign_mission(s, 53, &tr);
   const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 53);
   const auto lowest = [&](Policy p) {
-    double low = 1e9;
-    for (const sim_runner::TrackSample& t : tr.policy[static_cast<std::size_t>(p)].track) {
-      low = std::min(low, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
-    }
-    return low;
+    return lowest_above_terrain(tr.policy[static_cast<std::size_t>(p)].track, d.scenario);
   };
   const auto closest_to_goal = [&](Policy p) {
     double c = 1e9;
@@ -350,13 +355,7 @@ TEST(Campaign, TheClimbMarginReachesTheApplicationOnly) {
 TEST(Campaign, ClimbTransitionKeepsTheClearanceWhereTheDirectClimbFellBehind) {
   sim_runner::CampaignSetup s = setup(1, 1000);
   const sim_runner::DrawnMission d = sim_runner::draw_mission(s, 0);
-  const auto lowest = [&](const sim_runner::MissionTraces& tr) {
-    double low = 1e9;
-    for (const sim_runner::TrackSample& t : tr.policy[0].track) {
-      low = std::min(low, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
-    }
-    return low;
-  };
+  const auto lowest = [&](const sim_runner::MissionTraces& tr) { return lowest_above_terrain(tr.policy[0].track, d.scenario); };
   const auto closest_to_goal = [&](const sim_runner::MissionTraces& tr) {
     double c = 1e9;
     for (const sim_runner::TrackSample& t : tr.policy[0].track) {
@@ -490,13 +489,12 @@ TEST(Campaign, EngineFailureAboveBestGlideSpeedStillReachesTheSite) {
   ASSERT_TRUE(ea.engine_failed);
   const auto& track = tr.policy[static_cast<std::size_t>(Policy::kEngineAware)].track;
   double tas_at_failure = 0.0;
-  double lowest = 1e9;
   for (const sim_runner::TrackSample& t : track) {
     if (t.t_s <= ea.engine_failed_at_s) {
       tas_at_failure = t.airspeed_mps;
     }
-    lowest = std::min(lowest, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
   }
+  const double lowest = lowest_above_terrain(track, d.scenario);
   EXPECT_GT(tas_at_failure, 45.0);  // the case it stands for: far above best glide (about 26 m/s)
   EXPECT_TRUE(ea.landed_at_site);
   EXPECT_FALSE(ea.ground_contact);
@@ -525,9 +523,6 @@ TEST(Campaign, ClimbDeficitWithoutARouteEscapesIntoAHoldAndReachesTheGoal) {
   EXPECT_TRUE(ea.goal_reached);
   EXPECT_FALSE(ea.ground_contact);
   EXPECT_FALSE(ea.clearance_violation);
-  double lowest = 1e9;
-  for (const sim_runner::TrackSample& t : tr.policy[static_cast<std::size_t>(Policy::kEngineAware)].track) {
-    lowest = std::min(lowest, t.u_m - terrain(d.scenario, t.e_m, t.n_m));
-  }
-  EXPECT_GE(lowest, 100.0);  // the scenario's required clearance
+  EXPECT_GE(lowest_above_terrain(tr.policy[static_cast<std::size_t>(Policy::kEngineAware)].track, d.scenario),
+            100.0);  // the scenario's required clearance
 }

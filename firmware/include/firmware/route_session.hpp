@@ -123,6 +123,12 @@ class RouteSession {
   // stays NO_SOLUTION and the decision's retries plan from the hold. A hold
   // in force is kept. Cost: find_hold() plus one route encode (2 points).
   void enter_hold(std::uint64_t now_ns) noexcept;
+  // The slot the next route is built in (not in force).
+  [[nodiscard]] ActiveRoute& standby() noexcept { return routes_[1U - active_]; }
+  // The standby route becomes the route in force (one index flip) and is
+  // loaded and sent (activated()); when it is not valid or cannot be
+  // loaded, the previous route stays in force (keep_previous()) and false.
+  [[nodiscard]] bool swap_in(std::uint64_t now_ns) noexcept;
   // The new route r (at routes_[active_]) could not be loaded into the sender:
   // count it, mark it invalid and keep the route prev in force.
   void keep_previous(ActiveRoute& r, std::size_t prev) noexcept;

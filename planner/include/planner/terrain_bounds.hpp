@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "planner/det_math.hpp"
 #include "planner/world.hpp"
@@ -64,6 +65,41 @@ class TerrainBounds {
   // Upper bound of the terrain at (x, y) (inside the box).
   [[nodiscard]] double at(double x, double y) const noexcept {
     return static_cast<double>(cell_[index(col(x), row(y))]);
+  }
+
+  // Upper bound of the terrain within r_m of the horizontal segment a-b (a
+  // point when a = b): the largest bound of every cell whose centre lies
+  // within r_m plus half a cell diagonal of it, so every cell the region
+  // touches is read. Only the cells inside the grid: the caller keeps the
+  // region inside the box. `cells` counts the cells read. O(cells of the
+  // region's bounding box).
+  [[nodiscard]] double near_segment(double xa, double ya, double xb, double yb, double r_m,
+                                    std::uint32_t& cells) const noexcept {
+    const double reach = r_m + 0.5 * std::sqrt(cw_ * cw_ + ch_ * ch_);
+    const std::size_t i0 = col((xa < xb ? xa : xb) - r_m);
+    const std::size_t i1 = col((xa > xb ? xa : xb) + r_m);
+    const std::size_t j0 = row((ya < yb ? ya : yb) - r_m);
+    const std::size_t j1 = row((ya > yb ? ya : yb) + r_m);
+    const double dx = xb - xa;
+    const double dy = yb - ya;
+    const double l2 = dx * dx + dy * dy;
+    double m = 0.0;
+    for (std::size_t j = j0; j <= j1; ++j) {
+      const double cy = y0_ + (static_cast<double>(j) + 0.5) * ch_;
+      for (std::size_t i = i0; i <= i1; ++i) {
+        const double cx = x0_ + (static_cast<double>(i) + 0.5) * cw_;
+        double t = l2 > 0.0 ? ((cx - xa) * dx + (cy - ya) * dy) / l2 : 0.0;
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+        const double ex = cx - (xa + dx * t);
+        const double ey = cy - (ya + dy * t);
+        if (ex * ex + ey * ey <= reach * reach) {
+          ++cells;
+          const double v = static_cast<double>(cell_[index(i, j)]);
+          m = v > m ? v : m;
+        }
+      }
+    }
+    return m;
   }
 
   // Upper bound of the terrain along the horizontal segment (x0, y0)-(x1, y1).

@@ -582,6 +582,8 @@ class OutcomeMonitor final : public SimObserver {
     o.routes_flown = static_cast<std::uint32_t>(s.routes_activated);
     o.replans = static_cast<std::uint32_t>(s.replans);
     // A hold is not a route to the goal: a flight with holds only had none.
+    // (The route records stop at the history's capacity; without a hold
+    // among them, any activation counts.)
     std::uint32_t to_goal = 0;
     for (const sim_bus::RouteRecord& rr : s.routes) {
       if (rr.activated) {
